@@ -1,0 +1,2 @@
+// (interface only; implementations live beside it)
+#include "perception/perception.h"

@@ -1,0 +1,47 @@
+// The planner interface of the lockstep loop. Every method (ViGO, the EGO-style planner,
+// the ablations, the straight-line follower) sits behind it and is configured by data.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/map_view.h"
+#include "core/types.h"
+
+namespace vigo {
+
+// What the planner sees at each tick (odometry rate, 100 Hz by default).
+struct PlannerInput {
+  double time_s{0.0};
+  VehicleState state;                      // odometry
+  const StaticMapView* map{nullptr};       // static map from perception (never null)
+  std::vector<DynamicObstacle> obstacles;  // moving obstacles from perception
+  Vec3 goal{Vec3::Zero()};                 // episode goal
+};
+
+// Counters that the benchmark stores per episode.
+struct PlannerStats {
+  int replans{0};            // planning calls
+  int failures{0};           // planning calls that returned no trajectory
+  std::vector<double> plan_wall_ms;  // wall time of each planning call (timings only)
+};
+
+class Planner {
+ public:
+  virtual ~Planner() = default;
+  // Start of an episode: start state and goal. Clears all internal state.
+  virtual void reset(const VehicleState& start, const Vec3& goal) = 0;
+  // One tick: the planner decides itself whether to replan at this time.
+  virtual void tick(const PlannerInput& input) = 0;
+  // The setpoint to track at time t, or nothing when the planner has no valid trajectory
+  // (the loop then holds position; holding too long is a freeze).
+  virtual std::optional<Setpoint> setpoint(double time_s) const = 0;
+  virtual const PlannerStats& stats() const = 0;
+  // Sampled current trajectory, for pictures and debugging (may be empty).
+  virtual std::vector<Vec3> currentTrajectory() const { return {}; }
+  // Why the last planning call failed, if it did.
+  virtual std::string lastFailure() const { return {}; }
+};
+
+}  // namespace vigo

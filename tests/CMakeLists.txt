@@ -1,0 +1,24 @@
+include(GoogleTest)
+
+# vigo_add_test(NAME SOURCES a.cpp b.cpp LIBS lib1 lib2 [LABELS l1 l2])
+# One GoogleTest executable per call; its tests are registered with ctest individually.
+# Label "long" marks runs that CI executes only in their reduced form.
+function(vigo_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main vigo_warnings)
+  target_compile_definitions(${name} PRIVATE VIGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             VIGO_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  if(NOT T_LABELS)
+    set(T_LABELS unit)
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(sim)
+add_subdirectory(sensors)
+add_subdirectory(perception)
+add_subdirectory(planning)
+add_subdirectory(bench)
+add_subdirectory(app)
