@@ -4,3 +4,5 @@ foreach(src ${VIGO_TESTS})
   get_filename_component(name ${src} NAME_WE)
   vigo_add_test(${name} SOURCES ${src} LIBS vigo_bench)
 endforeach()
+# The end-to-end tests run the `vigo` program itself.
+add_dependencies(test_cli vigo)

@@ -1,0 +1,84 @@
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "app/commands.h"
+#include "bench/episode_runner.h"
+#include "sensors/depth_camera.h"
+#include "sim/scenario.h"
+
+namespace vigo::app {
+
+namespace fs = std::filesystem;
+
+void addEpisodeCommand(CLI::App& app, Runner* run) {
+  auto* cmd = app.add_subcommand("episode", "Fly one trajectory (goal G-1 -> goal G of run R) and print its outcome as JSON");
+  struct Opts {
+    std::string suite, env, method{"straight"}, dump, configs;
+    int goal{1}, run{0};
+  };
+  auto o = std::make_shared<Opts>();
+  cmd->add_option("suite", o->suite, "Suite YAML file")->required();
+  cmd->add_option("--env", o->env, "Environment name")->required();
+  cmd->add_option("--goal", o->goal, "Goal index G (1..7): the drone flies from goal G-1 to goal G")->required();
+  cmd->add_option("--run", o->run, "Run index (seeds the moving obstacles and the noise)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--method", o->method, "Method name: configs/<name>.yaml")->capture_default_str();
+  cmd->add_option("--configs", o->configs, "Directory of method configs (default: configs/ beside scenarios/)");
+  cmd->add_option("--dump", o->dump, "Write depth frames (16-bit PNG, mm) and the flown trajectory (CSV) to this directory");
+  *run = [=] {
+    const SuiteSpec s = loadSuite(o->suite);
+    EpisodeRunner runner(s, configsDirFor(o->suite, o->configs));
+    EpisodeOptions opts;
+    EpisodeTrace trace;
+    if (!o->dump.empty()) {
+      fs::create_directories(o->dump);
+      opts.trace = &trace;
+      const std::string dir = o->dump;
+      opts.on_frame = [dir](int i, const DepthFrame& f) {
+        std::ostringstream name;
+        name << dir << "/depth_" << std::setw(5) << std::setfill('0') << i << ".png";
+        writeDepthPng(f, name.str());
+      };
+    }
+    const EpisodeResult r = runner.run(o->env, o->method, o->run, o->goal, opts);
+    if (!o->dump.empty()) {
+      std::ofstream csv(o->dump + "/trajectory.csv");
+      csv << "t,x,y,z,vx,vy,vz,yaw,sx,sy,sz,holding\n" << std::setprecision(9);
+      for (const auto& p : trace.samples)
+        csv << p.t << "," << p.position.x() << "," << p.position.y() << "," << p.position.z() << ","
+            << p.velocity.x() << "," << p.velocity.y() << "," << p.velocity.z() << "," << p.yaw << ","
+            << p.setpoint.x() << "," << p.setpoint.y() << "," << p.setpoint.z() << "," << p.holding << "\n";
+      if (!csv) throw std::runtime_error(o->dump + "/trajectory.csv: cannot write");
+    }
+    nlohmann::ordered_json j;
+    j["env"] = r.key.env;
+    j["method"] = r.key.method;
+    j["run"] = r.key.run;
+    j["goal"] = r.key.goal;
+    j["seed"] = r.key.seed;
+    j["outcome"] = outcomeName(r.outcome);
+    j["reason"] = r.reason;
+    j["flight_time_s"] = r.flight_time_s;
+    j["path_length_m"] = r.path_length_m;
+    j["min_clearance_static_m"] = r.min_clearance_static_m;
+    j["min_clearance_dynamic_m"] = r.min_clearance_dynamic_m;
+    j["replans"] = r.replans;
+    j["planner_failures"] = r.planner_failures;
+    j["digest"] = r.digest;
+    nlohmann::ordered_json t;
+    t["wall_ms"] = r.timings.wall_ms;
+    t["render_ms"] = r.timings.render_ms;
+    t["perception_ms"] = r.timings.perception_ms;
+    t["planning_ms"] = r.timings.planning_ms;
+    t["physics_ms"] = r.timings.physics_ms;
+    t["frames"] = r.timings.frames;
+    t["sim_seconds_per_wall_second"] = r.timings.wall_ms > 0 ? r.flight_time_s / (r.timings.wall_ms / 1000.0) : 0.0;
+    j["timings"] = t;
+    std::cout << j.dump() << "\n";
+    return 0;
+  };
+}
+
+}  // namespace vigo::app

@@ -1,0 +1,21 @@
+// Subcommands of the `vigo` program. Each registers its options on the CLI11 app and
+// returns the process exit code when run.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+namespace vigo::app {
+
+using Runner = std::function<int()>;
+
+// Each adds a subcommand and returns a pointer to the function that runs it.
+void addCheckCommand(CLI::App& app, Runner* run);
+void addRenderCommand(CLI::App& app, Runner* run);
+void addEpisodeCommand(CLI::App& app, Runner* run);
+
+// Suite path and configs directory, shared by several commands.
+std::string configsDirFor(const std::string& suite_file, const std::string& override_dir);
+
+}  // namespace vigo::app

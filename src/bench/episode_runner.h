@@ -1,0 +1,63 @@
+// One episode is one function call with no hidden state:
+// (suite settings, environment, method, run, goal) -> EpisodeResult, in simulated lockstep.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bench/episode_result.h"
+#include "bench/method_registry.h"
+#include "core/depth_image.h"
+#include "sim/scenario.h"
+
+namespace vigo {
+
+// What an episode can record besides its result (for dumps, videos and maps).
+struct TraceSample {
+  double t{0};
+  Vec3 position{Vec3::Zero()};
+  Vec3 velocity{Vec3::Zero()};
+  double yaw{0};
+  Vec3 setpoint{Vec3::Zero()};
+  bool holding{false};
+};
+
+struct EpisodeTrace {
+  std::vector<TraceSample> samples;  // at odometry rate
+  Vec3 start{Vec3::Zero()}, goal{Vec3::Zero()};
+};
+
+struct EpisodeOptions {
+  EpisodeTrace* trace{nullptr};
+  // Called for every rendered depth frame (e.g. to dump it); nullptr = none.
+  std::function<void(int index, const DepthFrame&)> on_frame;
+};
+
+class EpisodeRunner {
+ public:
+  EpisodeRunner(const SuiteSpec& suite, std::string configs_dir);
+  // Runs one episode. Throws ConfigError for an unknown environment, method or goal index.
+  EpisodeResult run(const std::string& env, const std::string& method, int run, int goal,
+                    const EpisodeOptions& options = {}) const;
+  const SuiteSpec& suite() const { return suite_; }
+  const std::string& configsDir() const { return configs_dir_; }
+
+ private:
+  const SuiteSpec& suite_;
+  std::string configs_dir_;
+};
+
+// Digest of a flown trajectory: FNV-1a 64 over the odometry samples and the outcome.
+class TrajectoryDigest {
+ public:
+  void add(double v);
+  void add(const Vec3& v) { add(v.x()), add(v.y()), add(v.z()); }
+  std::string hex() const;
+
+ private:
+  std::uint64_t h_{0xcbf29ce484222325ULL};
+};
+
+}  // namespace vigo

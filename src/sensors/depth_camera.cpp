@@ -1,0 +1,131 @@
+#include "sensors/depth_camera.h"
+
+#include <GL/osmesa.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <mutex>
+#include <stdexcept>
+#include <vector>
+
+#include "sim/mujoco_support.h"
+
+namespace vigo {
+
+namespace {
+
+// One OSMesa context per process, made current once and kept (processes, not threads, are
+// the unit of parallelism). The colour buffer grows to the largest camera requested.
+struct OsMesaContext {
+  OSMesaContext ctx{nullptr};
+  std::vector<unsigned char> buffer;
+  int width{0}, height{0};
+};
+
+OsMesaContext& osmesa() {
+  static OsMesaContext c;
+  return c;
+}
+
+void ensureContext(int width, int height) {
+  OsMesaContext& c = osmesa();
+  if (!c.ctx) {
+    c.ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
+    if (!c.ctx) throw MujocoError("OSMesaCreateContextExt failed: no off-screen OpenGL context");
+  }
+  if (width > c.width || height > c.height) {
+    c.width = std::max(width, c.width);
+    c.height = std::max(height, c.height);
+    c.buffer.assign(static_cast<std::size_t>(c.width) * c.height * 4, 0);
+  }
+  if (!OSMesaMakeCurrent(c.ctx, c.buffer.data(), GL_UNSIGNED_BYTE, c.width, c.height))
+    throw MujocoError("OSMesaMakeCurrent failed");
+}
+
+}  // namespace
+
+DepthCamera::DepthCamera(World& world, const CameraSpec& spec, std::uint64_t noise_seed)
+    : world_(world), spec_(spec), rng_(noise_seed) {
+  installMujocoHandlers();
+  intr_.width = spec.width;
+  intr_.height = spec.height;
+  intr_.fx = intr_.fy = spec.fx;
+  // MuJoCo renders a centred principal point; with pixel centres at integer coordinates
+  // (the OpenCV convention used by perception) that is (W-1)/2, (H-1)/2.
+  intr_.cx = 0.5 * (spec.width - 1);
+  intr_.cy = 0.5 * (spec.height - 1);
+  intr_.min_range_m = spec.min_range_m;
+  intr_.max_range_m = spec.max_range_m;
+  noise_.enabled = spec.noise;
+  noise_.baseline_m = spec.baseline_m;
+  noise_.subpixel_px = spec.subpixel_px;
+  noise_.dropout_prob = spec.dropout_prob;
+
+  ensureContext(spec.width, spec.height);
+  mjModel* m = const_cast<mjModel*>(world_.model());
+  // The off-screen buffer must be at least the image size, set before mjr_makeContext.
+  m->vis.global.offwidth = std::max(m->vis.global.offwidth, spec.width);
+  m->vis.global.offheight = std::max(m->vis.global.offheight, spec.height);
+  m->cam_fovy[world_.cameraId()] = 2.0 * std::atan(0.5 * spec.height / spec.fx) * 180.0 / M_PI;
+  mjv_defaultScene(&scn_);
+  mjr_defaultContext(&con_);
+  mjv_defaultCamera(&cam_);
+  mjv_defaultOption(&opt_);
+  mjv_makeScene(m, &scn_, 2000);
+  mjr_makeContext(m, &con_, mjFONTSCALE_50);
+  mjr_setBuffer(mjFB_OFFSCREEN, &con_);
+  if (con_.currentBuffer != mjFB_OFFSCREEN) throw MujocoError("off-screen framebuffer not available");
+  cam_.type = mjCAMERA_FIXED;
+  cam_.fixedcamid = world_.cameraId();
+  for (int g = 0; g < mjNGROUP; ++g) opt_.geomgroup[g] = 0;
+  opt_.geomgroup[kWorldGeomGroup] = 1;  // the drone's own geoms stay invisible to its camera
+  for (int g = 0; g < mjNGROUP; ++g) opt_.sitegroup[g] = 0;
+  scn_.flags[mjRND_SHADOW] = 0;
+  scn_.flags[mjRND_REFLECTION] = 0;
+  scn_.flags[mjRND_SKYBOX] = 0;
+  scn_.flags[mjRND_FOG] = 0;
+  scn_.flags[mjRND_HAZE] = 0;
+  raw_.resize(static_cast<std::size_t>(spec.width) * spec.height);
+}
+
+DepthCamera::~DepthCamera() {
+  mjr_freeContext(&con_);
+  mjv_freeScene(&scn_);
+}
+
+void DepthCamera::render(DepthFrame* frame) {
+  const mjModel* m = world_.model();
+  mjData* d = world_.data();
+  // Several cameras may share the process's GL context: bind this camera's buffer each time.
+  mjr_setBuffer(mjFB_OFFSCREEN, &con_);
+  mjv_updateScene(m, d, &opt_, nullptr, &cam_, mjCAT_STATIC | mjCAT_DYNAMIC, &scn_);
+  const mjrRect vp{0, 0, spec_.width, spec_.height};
+  mjr_render(vp, &scn_, &con_);
+  mjr_readPixels(nullptr, raw_.data(), vp, &con_);
+
+  frame->time_s = d->time;
+  frame->intrinsics = intr_;
+  frame->world_T_camera = world_.cameraPose();
+  frame->depth_m.resize(raw_.size());
+  // Buffer value to z-depth: z = n f / (f - d (f - n)); d == 1 means nothing was hit.
+  const double n = scn_.camera[0].frustum_near, f = scn_.camera[0].frustum_far;
+  const int w = spec_.width, h = spec_.height;
+  const float zmin = static_cast<float>(spec_.min_range_m), zmax = static_cast<float>(spec_.max_range_m);
+  for (int row = 0; row < h; ++row) {
+    const float* src = raw_.data() + static_cast<std::size_t>(h - 1 - row) * w;  // rows come bottom-up
+    float* dst = frame->depth_m.data() + static_cast<std::size_t>(row) * w;
+    for (int col = 0; col < w; ++col) {
+      const double b = src[col];
+      float z = 0.0f;
+      if (b < 1.0) {
+        z = static_cast<float>(n * f / (f - b * (f - n)));
+        if (z < zmin || z > zmax) z = 0.0f;
+      }
+      dst[col] = z;
+    }
+  }
+  applyDepthNoise(frame->depth_m, spec_.fx, spec_.min_range_m, spec_.max_range_m, noise_, rng_);
+}
+
+}  // namespace vigo

@@ -1,0 +1,46 @@
+// The simulated Intel RealSense D435i depth stream: MuJoCo's renderer through an OSMesa
+// off-screen context, converted to z-depth in metres, with the seeded stereo noise model.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <cstdint>
+#include <memory>
+
+#include "core/depth_image.h"
+#include "core/rng.h"
+#include "sensors/depth_noise.h"
+#include "sim/scenario.h"
+#include "sim/world.h"
+
+namespace vigo {
+
+class DepthCamera {
+ public:
+  DepthCamera(World& world, const CameraSpec& spec, std::uint64_t noise_seed);
+  ~DepthCamera();
+  DepthCamera(const DepthCamera&) = delete;
+  DepthCamera& operator=(const DepthCamera&) = delete;
+
+  // Render the current state of the world (call World::updateKinematics or step first).
+  // Noise (if enabled) is drawn from this camera's own generator.
+  void render(DepthFrame* frame);
+  const CameraIntrinsics& intrinsics() const { return intr_; }
+
+ private:
+  World& world_;
+  CameraSpec spec_;
+  CameraIntrinsics intr_;
+  DepthNoiseConfig noise_;
+  Rng rng_;
+  mjvScene scn_;
+  mjrContext con_;
+  mjvCamera cam_;
+  mjvOption opt_;
+  std::vector<float> raw_;
+};
+
+// Write a depth frame as a 16-bit PNG in millimetres (0 = invalid).
+void writeDepthPng(const DepthFrame& frame, const std::string& path);
+
+}  // namespace vigo

@@ -1,0 +1,168 @@
+// Scenario parsing: the shipped suites load; every kind of bad input gets its error.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "sim/scenario.h"
+
+namespace vigo {
+
+namespace {
+const std::string kRoot = VIGO_SOURCE_DIR;
+
+// Writes `text` as an environment file, and a suite that names it, into a fresh directory.
+std::string writeSuite(const std::string& test, const std::string& env_text,
+                       const std::string& suite_extra = "") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("vigo_scn_" + test);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "env.yaml") << env_text;
+  std::ofstream(dir / "suite.yaml") << "name: t\nseed: 1\nruns: 1\nenvironments: [env.yaml]\n" << suite_extra;
+  return (dir / "suite.yaml").string();
+}
+
+const char* kGoodEnv =
+    "name: e\n"
+    "bounds: {min: [-1, -5, 0], max: [10, 5, 3]}\n"
+    "start: [0, 0]\n"
+    "goals: [[5, 0]]\n"
+    "static:\n"
+    "  - {type: cylinder, center: [2.5, 2.0], radius: 0.3}\n"
+    "moving:\n"
+    "  - {pattern: crossing, from: [3, -3], to: [3, 3], speed: [0.5, 1.0]}\n";
+
+// Expects loadSuite to throw a ConfigError whose message contains all the fragments.
+void expectError(const std::string& suite, const std::vector<std::string>& fragments, int line = -1) {
+  try {
+    loadSuite(suite);
+    FAIL() << "no error for " << suite;
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    for (const auto& f : fragments) {
+      EXPECT_NE(msg.find(f), std::string::npos) << "'" << f << "' not in: " << msg;
+    }
+    if (line >= 0) {
+      EXPECT_EQ(e.line(), line) << msg;
+    }
+  }
+}
+}  // namespace
+
+TEST(Scenario, ShippedPaperSuiteLoads) {
+  const SuiteSpec s = loadSuite(kRoot + "/scenarios/paper.yaml");
+  EXPECT_EQ(s.runs, 20);
+  ASSERT_EQ(s.environments.size(), 3u);
+  for (const auto& e : s.environments) EXPECT_EQ(e.numTrajectories(), 7) << e.name;
+  EXPECT_EQ(s.methods.size(), 4u);
+  const auto& forest = s.environment("forest");
+  int trees = 0;
+  for (const auto& sh : forest.shapes) trees += sh.name.rfind("tree_", 0) == 0;
+  EXPECT_GT(trees, 20);
+}
+
+TEST(Scenario, ForestIsDeterministicAndKeepsItsSpacing) {
+  const SuiteSpec a = loadSuite(kRoot + "/scenarios/paper.yaml");
+  const SuiteSpec b = loadSuite(kRoot + "/scenarios/paper.yaml");
+  const auto& fa = a.environment("forest").shapes;
+  const auto& fb = b.environment("forest").shapes;
+  ASSERT_EQ(fa.size(), fb.size());
+  for (std::size_t i = 0; i < fa.size(); ++i) EXPECT_EQ(fa[i].center, fb[i].center);
+  const auto& spec = a.environment("forest").forest;
+  for (std::size_t i = 0; i < fa.size(); ++i)
+    for (std::size_t j = i + 1; j < fa.size(); ++j) {
+      const double gap = Vec2(fa[i].center.x() - fa[j].center.x(), fa[i].center.y() - fa[j].center.y()).norm() -
+                         fa[i].radius() - fa[j].radius();
+      EXPECT_GE(gap, spec.min_spacing_m - 1e-9);
+    }
+}
+
+TEST(Scenario, MovingObstaclesAreSeededPerRun) {
+  const SuiteSpec s = loadSuite(kRoot + "/scenarios/paper.yaml");
+  const auto& env = s.environment("corridor");
+  const auto a = instantiateMovingObstacles(env, runSeed(s.seed, env.name, 0), env.goals[0], 1.5, 40);
+  const auto b = instantiateMovingObstacles(env, runSeed(s.seed, env.name, 0), env.goals[0], 1.5, 40);
+  const auto c = instantiateMovingObstacles(env, runSeed(s.seed, env.name, 1), env.goals[0], 1.5, 40);
+  ASSERT_EQ(a.size(), 9u);
+  bool differs = false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].trajectory.position(3.7), b[i].trajectory.position(3.7));
+    differs = differs || a[i].trajectory.position(3.7) != c[i].trajectory.position(3.7);
+    EXPECT_GE(a[i].trajectory.speed(), 0.5);
+    EXPECT_LE(a[i].trajectory.speed(), 1.5);
+  }
+  EXPECT_TRUE(differs);
+}
+
+TEST(Scenario, GoodFileLoads) {
+  const SuiteSpec s = loadSuite(writeSuite("good", kGoodEnv));
+  EXPECT_EQ(s.environments[0].goals.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.environments[0].goals[1].z(), 1.0);
+}
+
+TEST(Scenario, MalformedYaml) {
+  expectError(writeSuite("malformed", "name: e\nbounds: {min: [0, 0, 0], max: [1, 1\n"), {"env.yaml", "malformed YAML"});
+}
+
+TEST(Scenario, UnknownKey) {
+  std::string env = kGoodEnv;
+  env += "colour: red\n";
+  expectError(writeSuite("unknown_key", env), {"env.yaml:9", "colour", "unknown key"}, 9);
+}
+
+TEST(Scenario, WrongType) {
+  std::string env = kGoodEnv;
+  env.replace(env.find("radius: 0.3"), 11, "radius: big");
+  expectError(writeSuite("wrong_type", env), {"env.yaml:6", "radius", "expected a number"}, 6);
+}
+
+TEST(Scenario, NegativeSpeed) {
+  std::string env = kGoodEnv;
+  env.replace(env.find("speed: [0.5, 1.0]"), 17, "speed: -1.0");
+  expectError(writeSuite("negative_speed", env), {"env.yaml:8", "speed", "> 0"}, 8);
+}
+
+TEST(Scenario, GoalInsideObstacle) {
+  std::string env = kGoodEnv;
+  env.replace(env.find("goals: [[5, 0]]"), 15, "goals: [[2.5, 2.0]]");
+  expectError(writeSuite("goal_inside", env), {"env.yaml:4", "goal 1", "inside", "cylinder_0"}, 4);
+}
+
+TEST(Scenario, GoalOutsideWorld) {
+  std::string env = kGoodEnv;
+  env.replace(env.find("goals: [[5, 0]]"), 15, "goals: [[50, 0]]");
+  expectError(writeSuite("goal_outside", env), {"env.yaml:4", "goal 1", "outside the world"}, 4);
+}
+
+TEST(Scenario, MissingFile) {
+  expectError(kRoot + "/no/such/suite.yaml", {"suite.yaml", "cannot open"});
+  const std::string suite = writeSuite("missing_env", kGoodEnv);
+  std::filesystem::remove(std::filesystem::path(suite).parent_path() / "env.yaml");
+  expectError(suite, {"suite.yaml:4", "env.yaml", "does not exist"}, 4);
+}
+
+TEST(Scenario, BadSuiteSettings) {
+  expectError(writeSuite("bad_noise", kGoodEnv, "camera: {noise: heavy}\n"), {"camera.noise", "d435i"});
+  expectError(writeSuite("bad_limit", kGoodEnv, "episode: {time_limit: -3}\n"), {"episode.time_limit", "positive"});
+  expectError(writeSuite("bad_suite_key", kGoodEnv, "speed: 3\n"), {"suite.yaml:5", "speed", "unknown key"}, 5);
+}
+
+TEST(Scenario, ShapeDistances) {
+  StaticShape box;
+  box.kind = StaticShape::Kind::Box;
+  box.center = Vec3(0, 0, 1);
+  box.size = Vec3(2, 1, 2);
+  box.yaw = M_PI / 2;  // now 1 m along x, 2 m along y
+  EXPECT_NEAR(box.distance(Vec3(1.5, 0, 1)), 1.0, 1e-9);
+  EXPECT_NEAR(box.distance(Vec3(0, 2, 1)), 1.0, 1e-9);
+  EXPECT_NEAR(box.distance(Vec3(0, 0, 1)), -0.5, 1e-9);
+  StaticShape cyl;
+  cyl.kind = StaticShape::Kind::Cylinder;
+  cyl.center = Vec3(0, 0, 1);
+  cyl.size = Vec3(1, 1, 2);
+  EXPECT_NEAR(cyl.distance(Vec3(3, 0, 1)), 2.5, 1e-9);
+  EXPECT_NEAR(cyl.distance(Vec3(0, 0, 4)), 2.0, 1e-9);
+}
+
+}  // namespace vigo
