@@ -4,6 +4,8 @@
 
 #include "app/commands.h"
 #include "core/config.h"
+#include "bench/result_store.h"
+#include "bench/results_table.h"
 #include "sim/mujoco_support.h"
 
 int main(int argc, char** argv) {
@@ -16,6 +18,9 @@ int main(int argc, char** argv) {
   vigo::app::addCheckCommand(app, &runners["check"]);
   vigo::app::addRenderCommand(app, &runners["render"]);
   vigo::app::addEpisodeCommand(app, &runners["episode"]);
+  vigo::app::addBenchCommand(app, &runners["bench"]);
+  vigo::app::addTableCommand(app, &runners["table"]);
+  vigo::app::addMergeCommand(app, &runners["merge"]);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -24,6 +29,15 @@ int main(int argc, char** argv) {
   try {
     for (auto* sub : app.get_subcommands()) return runners.at(sub->get_name())();
   } catch (const vigo::ConfigError& e) {
+    std::cerr << "vigo: error: " << e.what() << "\n";
+    return 2;
+  } catch (const vigo::StoreError& e) {
+    std::cerr << "vigo: results database error: " << e.what() << "\n";
+    return 2;
+  } catch (const vigo::BaselineError& e) {
+    std::cerr << "vigo: baseline error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
     std::cerr << "vigo: error: " << e.what() << "\n";
     return 2;
   } catch (const vigo::MujocoError& e) {

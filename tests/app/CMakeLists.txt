@@ -6,3 +6,4 @@ foreach(src ${VIGO_TESTS})
 endforeach()
 # The end-to-end tests run the `vigo` program itself.
 add_dependencies(test_cli vigo)
+add_dependencies(test_bench_cli vigo)

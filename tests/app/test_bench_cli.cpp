@@ -1,0 +1,164 @@
+// The batch benchmark end to end: results do not depend on --jobs or on sharding, an
+// interrupted run resumes to the same database, and bad input leaves existing data untouched.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "bench/result_store.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kVigo = std::string(VIGO_BINARY_DIR) + "/src/app/vigo";
+const std::string kTiny = std::string(VIGO_SOURCE_DIR) + "/tests/data/tiny_suite.yaml";
+const std::string kMethods = "--methods straight,straight_silent --runs 1";
+
+struct CmdResult {
+  int code;
+  std::string out;
+};
+
+CmdResult sh(const std::string& args) {
+  FILE* p = popen((kVigo + " " + args + " 2>&1 </dev/null").c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int status = p ? pclose(p) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string dir() {
+  const fs::path d = fs::temp_directory_path() / "vigo_bench_cli";
+  fs::create_directories(d);
+  return d.string();
+}
+
+std::string db(const std::string& name) {
+  const std::string p = dir() + "/" + name;
+  fs::remove(p);
+  fs::remove(p + "-journal");
+  return p;
+}
+
+// Deterministic content of a database: every episode's key, outcome and digest, in order.
+std::string rows(const std::string& path) {
+  std::ostringstream s;
+  for (const auto& r : vigo::ResultStore::openReadOnly(path).episodes(false))
+    s << r.key.method << "/" << r.key.env << "/" << r.key.run << "/" << r.key.goal << " " << vigo::outcomeName(r.outcome)
+      << " " << r.digest << " " << r.flight_time_s << "\n";
+  return s.str();
+}
+
+std::string bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+TEST(BenchCli, SameDatabaseForOneAndTwoJobsAndForMergedShards) {
+  const std::string a = db("jobs1.sqlite"), b = db("jobs2.sqlite");
+  ASSERT_EQ(sh("bench " + kTiny + " " + kMethods + " --jobs 1 -q --db " + a).code, 0);
+  ASSERT_EQ(sh("bench " + kTiny + " " + kMethods + " --jobs 2 -q --db " + b).code, 0);
+  const std::string ra = rows(a);
+  EXPECT_EQ(std::count(ra.begin(), ra.end(), '\n'), 8);  // 4 trajectories x 2 methods
+  EXPECT_EQ(ra, rows(b));
+
+  const std::string s1 = db("shard1.sqlite"), s2 = db("shard2.sqlite"), m = db("merged.sqlite");
+  ASSERT_EQ(sh("bench " + kTiny + " " + kMethods + " -q --shard 1/2 --db " + s1).code, 0);
+  ASSERT_EQ(sh("bench " + kTiny + " " + kMethods + " -q --shard 2/2 --db " + s2).code, 0);
+  EXPECT_NE(rows(s1), ra);
+  const CmdResult mr = sh("merge " + m + " " + s1 + " " + s2);
+  ASSERT_EQ(mr.code, 0) << mr.out;
+  EXPECT_EQ(rows(m), ra);
+}
+
+TEST(BenchCli, KilledRunResumesToTheSameTable) {
+  const std::string full = db("full.sqlite"), killed = db("killed.sqlite");
+  ASSERT_EQ(sh("bench " + kTiny + " " + kMethods + " -q --jobs 1 --db " + full).code, 0);
+  // Start, kill -9 after a while, resume.
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl(kVigo.c_str(), "vigo", "bench", kTiny.c_str(), "--methods", "straight,straight_silent", "--runs", "1",
+          "-q", "--jobs", "1", "--db", killed.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const CmdResult again = sh("bench " + kTiny + " " + kMethods + " -q --jobs 2 --db " + killed);
+  EXPECT_NE(again.code, 0);  // exists: refuses without --resume
+  EXPECT_NE(again.out.find("--resume"), std::string::npos) << again.out;
+  const CmdResult resumed = sh("bench " + kTiny + " " + kMethods + " -q --jobs 2 --resume --db " + killed);
+  ASSERT_EQ(resumed.code, 0) << resumed.out;
+  EXPECT_EQ(rows(killed), rows(full));
+  const CmdResult t1 = sh("table --db " + full + " --format json"), t2 = sh("table --db " + killed + " --format json");
+  EXPECT_EQ(t1.code, 0);
+  EXPECT_EQ(t1.out, t2.out);
+  EXPECT_NE(t1.out.find("\"success_rate\""), std::string::npos) << t1.out;
+}
+
+TEST(BenchCli, BadInputLeavesExistingDataUntouched) {
+  const std::string good = db("good.sqlite");
+  ASSERT_EQ(sh("bench " + kTiny + " --methods straight --runs 1 -q --db " + good).code, 0);
+  const std::string before = bytes(good);
+
+  // A corrupt file and a foreign SQLite file are refused and left as they were.
+  const std::string corrupt = dir() + "/corrupt.sqlite";
+  std::ofstream(corrupt, std::ios::binary) << std::string(4096, '\x5a');
+  const std::string corrupt_bytes = bytes(corrupt);
+  CmdResult r = sh("bench " + kTiny + " --methods straight --runs 1 -q --resume --db " + corrupt);
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find(corrupt), std::string::npos) << r.out;
+  EXPECT_EQ(bytes(corrupt), corrupt_bytes);
+  r = sh("table --db " + corrupt);
+  EXPECT_NE(r.code, 0);
+
+  // An unwritable path.
+  r = sh("bench " + kTiny + " --methods straight --runs 1 -q --db /nonexistent-dir/x.sqlite");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("/nonexistent-dir"), std::string::npos) << r.out;
+
+  // A suite with errors, an unknown method, a bad shard: nothing is written.
+  const std::string bad_suite = dir() + "/bad_suite.yaml";
+  std::ofstream(bad_suite) << "name: tiny\nseed: 7\nruns: -1\nenvironments: []\n";
+  r = sh("bench " + bad_suite + " --resume -q --db " + good);
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("runs"), std::string::npos) << r.out;
+  r = sh("bench " + kTiny + " --methods teleport --resume -q --db " + good);
+  EXPECT_NE(r.code, 0);
+  r = sh("bench " + kTiny + " --methods straight --runs 1 --shard 3/2 --resume -q --db " + good);
+  EXPECT_NE(r.code, 0);
+  EXPECT_EQ(bytes(good), before);
+
+  // Merging databases of different suites is refused.
+  const std::string other = db("other.sqlite"), out = db("out.sqlite");
+  ASSERT_EQ(sh("bench " + std::string(VIGO_SOURCE_DIR) + "/tests/data/noisy_suite.yaml --methods straight --runs 1 -q --db " + other).code, 0);
+  r = sh("merge " + out + " " + good + " " + other);
+  EXPECT_NE(r.code, 0);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(BenchCli, CheckAgainstABaseline) {
+  const std::string d = db("check.sqlite");
+  const std::string ok = dir() + "/baseline_ok.json", bad = dir() + "/baseline_bad.json";
+  std::ofstream(ok) << R"({"tolerance": 0.1, "methods": {"straight": {"success_rate": 0.75}}})";
+  std::ofstream(bad) << R"({"tolerance": 0.1, "methods": {"straight": {"success_rate": 0.95}}})";
+  CmdResult r = sh("bench " + kTiny + " --methods straight --runs 1 -q --db " + d + " --check " + ok);
+  EXPECT_EQ(r.code, 0) << r.out;
+  r = sh("bench " + kTiny + " --methods straight --runs 1 -q --resume --db " + d + " --check " + bad);
+  EXPECT_EQ(r.code, 4) << r.out;
+  EXPECT_NE(r.out.find("straight"), std::string::npos) << r.out;
+}
