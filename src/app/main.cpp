@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   vigo::app::addBenchCommand(app, &runners["bench"]);
   vigo::app::addTableCommand(app, &runners["table"]);
   vigo::app::addMergeCommand(app, &runners["merge"]);
+  vigo::app::addTrackEvalCommand(app, &runners["track-eval"]);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

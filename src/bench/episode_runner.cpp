@@ -118,6 +118,7 @@ EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string&
       perception->processFrame(in);
       obstacles = perception->dynamicObstacles();
       result.timings.perception_ms += msSince(t0);
+      if (options.on_perception) options.on_perception(in, *perception);
     }
 
     // Odometry -> planner tick (100 Hz), bookkeeping of the flown trajectory.

@@ -33,6 +33,9 @@ struct EpisodeOptions {
   EpisodeTrace* trace{nullptr};
   // Called for every rendered depth frame (e.g. to dump it); nullptr = none.
   std::function<void(int index, const DepthFrame&)> on_frame;
+  // Called after perception has processed each frame (e.g. to evaluate tracking against the
+  // ground truth in `input.true_moving_obstacles`); nullptr = none.
+  std::function<void(const PerceptionInput& input, const Perception& perception)> on_perception;
 };
 
 class EpisodeRunner {

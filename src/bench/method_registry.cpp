@@ -4,7 +4,10 @@
 #include <set>
 
 #include "bench/null_perception.h"
+#include "perception/perception_modes.h"
+#include "planning/ego_planner.h"
 #include "planning/straight_line_planner.h"
+#include "planning/vigo_planner.h"
 
 namespace vigo {
 
@@ -27,12 +30,18 @@ MethodSpec loadMethod(const std::string& name, const std::string& configs_dir) {
     }
     if (!seen.insert(current).second) throw ConfigError(p.string(), 0, "base", "cycle of base methods");
     ConfigNode n = loadConfigFile(p.string());
+    if (!n.has("planner"))
+      throw ConfigError(p.string(), 0, "planner", "'" + current + "' is not a method: it has no 'planner' section");
     n.expectKeys({"base", "description", "planner", "perception"});
     chain.push_back(n);
     if (!n.has("base")) break;
     current = n.getString("base");
   }
+  // Perception parameters shared by every method (perception.yaml) come first; each method
+  // file overrides what it changes.
   YAML::Node merged(YAML::NodeType::Map);
+  const fs::path shared = fs::path(configs_dir) / "perception.yaml";
+  if (fs::exists(shared)) merged["perception"] = loadConfigFile(shared.string()).yaml();
   for (auto it = chain.rbegin(); it != chain.rend(); ++it) merged = mergeYaml(merged, it->yaml());
   merged.remove("base");
   MethodSpec m;
@@ -52,7 +61,9 @@ std::unique_ptr<Planner> makePlanner(const MethodSpec& method) {
     return std::make_unique<StraightLinePlanner>(
         StraightLineConfig::fromConfig(ConfigNode(copy, method.file, "planner")));
   }
-  p.at("type").fail("unknown planner type '" + type + "' (expected straight)");
+  if (type == "vigo") return makeVigoPlanner(p);
+  if (type == "ego") return makeEgoPlanner(p);
+  p.at("type").fail("unknown planner type '" + type + "' (expected vigo, ego or straight)");
 }
 
 std::unique_ptr<Perception> makeMethodPerception(const MethodSpec& method, const Box3& world_bounds) {
@@ -60,7 +71,7 @@ std::unique_ptr<Perception> makeMethodPerception(const MethodSpec& method, const
   const ConfigNode p = root.at("perception");
   const std::string mode = p.getString("mode");
   if (mode == "none") return std::make_unique<NullPerception>(world_bounds);
-  p.at("mode").fail("unknown perception mode '" + mode + "' (expected none)");
+  return makePerception(p, world_bounds);
 }
 
 std::string defaultConfigsDir(const std::string& suite_file) {

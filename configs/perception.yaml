@@ -1,0 +1,84 @@
+# Perception: the vision-aided 3D dynamic map (paper Sec. III-A).
+# Defaults are the authors' released values (shared/reference/vigo-code-notes.md sections 1-4);
+# entries marked "ours" are not in the released code.
+mode: vision            # vision | ground_truth | map_only
+
+occupancy_map:
+  resolution_m: 0.1
+  p_hit: 0.70
+  p_miss: 0.35
+  p_min: 0.12
+  p_max: 0.97
+  p_occ: 0.80
+  depth_min_m: 0.5
+  depth_max_m: 5.0
+  raycast_max_length_m: 5.0
+  depth_filter_margin_px: 2
+  depth_skip_pixel: 2
+  raycast_stop_traversals: 2   # ours; released code: 1 (first traversed voxel); 4: ~99% exact, ~45% slower; 0: exact
+  local_update_range_m: [5.0, 5.0, 3.0]   # half extents around the camera (ICRA era)
+  robot_size_m: [0.5, 0.5, 0.3]           # inflation: ceil(half size / resolution) voxels
+
+udepth_detector:
+  row_downsample: 4          # depth bins = rows / 4 = 120
+  column_downsample: 2       # col_scale 0.5
+  min_dist_m: 0.01
+  max_dist_m: 8.0            # ICRA-era constructor default
+  threshold_point: 3         # cell of interest: count >= 3 * row_downsample
+  threshold_line: 2          # line kept if sum > 2 * max cell
+  min_length_line: 6         # u-map columns
+  min_box_area: 25           # u-map cells
+  blur_kernel_cols: 5
+  blur_kernel_bins: 9
+  blur_sigma: 10
+  depth_continuity_px: 15    # num_check
+  far_depth_factor: 1.3
+
+map_depth_fusion:
+  raw_box_width_limit_upper_m: 1.3
+  raw_box_height_limit_upper_m: 2.0
+  raw_box_height_clamp_m: 1.9
+  inflate_coefficient: 1.15  # map_refinement_inflate_coefficient (code default; yaml key mismatch)
+  map_refine_floor_m: 0.2
+  square_footprint: max      # ours; released code: mean (see map_depth_fusion.h)
+
+tracker:
+  timestep_s: 0.033          # only when frame times give no positive step
+  overlap_threshold: 0.3
+  match_distance_m: 0.22
+  kf_e_p: 0.3
+  kf_e_q: 0.002
+  kf_e_r: 0.3
+  avg_velocity_history_size: 10
+  history_size: 20           # now_history_size
+  box_history_size: 50       # pre_history_clean_size
+  max_missed_frames: 2       # ours; released code: 0
+  ground_thickness_m: 0.0
+
+dynamic_filter:
+  velocity_threshold_mps: 0.4
+  continuity_thresh: 0.8
+  continuity_filter_history_size: 20
+  continuity_filter_interval: 10
+  vote_history_size: 20
+  dynamic_thresh: 16
+  static_thresh: 4
+  size_ratio_lower: 0.2
+  size_ratio_upper: 0.7
+  fused_box_width_limit_lower_m: 0.4
+  fused_box_width_limit_upper_m: 1.2
+  height_limit_lower_m: 1.3
+  height_limit_upper_m: 2.0
+  lowest_point_limit_m: 0.2
+
+region_cleaning:
+  history_size: 50           # pre_history_clean_size
+  history_skip: 1
+  inflate_coefficient: 1.15
+  extra_height_m: 0.2        # clean_extra_dist
+  min_step_m: 0.1
+
+ground_truth:                # the simulation fake detector
+  view_range_m: 7.0
+  view_fov_rad: 1.5708
+  clean_margin_m: 0.3

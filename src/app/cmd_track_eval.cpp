@@ -1,0 +1,66 @@
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "app/commands.h"
+#include "bench/track_eval.h"
+
+namespace vigo::app {
+
+void addTrackEvalCommand(CLI::App& app, Runner* run) {
+  auto* cmd = app.add_subcommand(
+      "track-eval",
+      "Fly a suite's episodes and compare every confirmed dynamic track with the true moving\n"
+      "obstacle it belongs to (the paper's Table I): position, velocity and size errors, recall\n"
+      "of the true obstacles in view, and static objects called dynamic");
+  struct Opts {
+    std::string suite, env, format{"md"}, method{"vigo"}, configs;
+    int runs{1};
+  };
+  auto o = std::make_shared<Opts>();
+  cmd->add_option("suite", o->suite, "Suite YAML file")->required();
+  cmd->add_option("--env", o->env, "Only this environment (default: all)");
+  cmd->add_option("--runs", o->runs, "Runs per environment")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--method", o->method, "Method whose perception is evaluated")->capture_default_str();
+  cmd->add_option("--format", o->format, "md or json")->check(CLI::IsMember({"md", "json"}))->capture_default_str();
+  cmd->add_option("--configs", o->configs, "Directory of method configs");
+  *run = [=] {
+    const SuiteSpec suite = loadSuite(o->suite);
+    EpisodeRunner runner(suite, configsDirFor(o->suite, o->configs));
+    TrackEvalOptions opt;
+    opt.method = o->method;
+    opt.runs = o->runs;
+    if (!o->env.empty()) opt.envs = {suite.environment(o->env).name};
+    const TrackEvalReport rep = evaluateTracking(runner, opt);
+    auto toJson = [](const TrackEvalResult& r) {
+      nlohmann::ordered_json j;
+      j["position_error_m"] = r.position_error_m;
+      j["velocity_error_mps"] = r.velocity_error_mps;
+      j["size_error_m"] = r.size_error_m;
+      j["recall"] = r.recall;
+      j["false_dynamic"] = r.false_dynamic;
+      j["matched_samples"] = r.matched_samples;
+      return j;
+    };
+    if (o->format == "json") {
+      nlohmann::ordered_json j = toJson(rep.total);
+      j["episodes"] = rep.episodes;
+      for (const auto& [env, r] : rep.per_env) j["environments"][env] = toJson(r);
+      std::cout << j.dump() << "\n";
+      return 0;
+    }
+    std::cout << "| environment | position error (m) | velocity error (m/s) | size error (m) | recall | false dynamic |\n"
+              << "|---|---|---|---|---|---|\n" << std::fixed;
+    auto row = [](const std::string& name, const TrackEvalResult& r) {
+      std::cout << "| " << name << " | " << std::setprecision(3) << r.position_error_m << " | " << r.velocity_error_mps
+                << " | " << r.size_error_m << " | " << std::setprecision(2) << r.recall << " | " << r.false_dynamic << " |\n";
+    };
+    for (const auto& [env, r] : rep.per_env) row(env, r);
+    row("all", rep.total);
+    std::cout << "| paper (simulation) | 0.09 | 0.10 | 0.25 | | |\n";
+    return 0;
+  };
+}
+
+}  // namespace vigo::app

@@ -1,0 +1,33 @@
+// Evaluation of the dynamic-obstacle tracking against the simulator's ground truth
+// (the paper's Table I): fly episodes and compare every confirmed dynamic track per frame.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "bench/episode_runner.h"
+#include "perception/track_evaluator.h"
+
+namespace vigo {
+
+struct TrackEvalOptions {
+  std::string method{"vigo"};
+  std::vector<std::string> envs;  // empty = all of the suite's
+  int runs{1};
+  double visible_range_m{5.0};    // true obstacles farther than this count as not in view
+};
+
+// A true obstacle is in view when its centre projects into the image within the range and the
+// rendered depth at that pixel shows it (not hidden behind static geometry).
+std::vector<bool> obstaclesInView(const DepthFrame& frame, const std::vector<DynamicObstacle>& truth,
+                                  double range_m);
+
+struct TrackEvalReport {
+  TrackEvalResult total;
+  std::vector<std::pair<std::string, TrackEvalResult>> per_env;
+  int episodes{0};
+};
+
+TrackEvalReport evaluateTracking(const EpisodeRunner& runner, const TrackEvalOptions& options);
+
+}  // namespace vigo

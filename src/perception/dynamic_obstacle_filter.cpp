@@ -1,0 +1,81 @@
+#include "perception/dynamic_obstacle_filter.h"
+
+#include <numeric>
+
+namespace vigo {
+
+DynamicObstacleFilterConfig DynamicObstacleFilterConfig::fromConfig(const ConfigNode& node) {
+  DynamicObstacleFilterConfig c;
+  if (!node.valid()) return c;
+  node.expectKeys({"velocity_threshold_mps", "continuity_thresh", "continuity_filter_history_size",
+                   "continuity_filter_interval", "vote_history_size", "dynamic_thresh", "static_thresh",
+                   "size_ratio_lower", "size_ratio_upper", "fused_box_width_limit_lower_m",
+                   "fused_box_width_limit_upper_m", "height_limit_lower_m", "height_limit_upper_m",
+                   "lowest_point_limit_m"});
+  c.velocity_threshold_mps = node.getNonNegative("velocity_threshold_mps", c.velocity_threshold_mps);
+  c.continuity_thresh = node.getInRange("continuity_thresh", -1.0, 1.0, c.continuity_thresh);
+  c.continuity_filter_history_size =
+      node.getIntInRange("continuity_filter_history_size", 2, 10000, c.continuity_filter_history_size);
+  c.continuity_filter_interval = node.getIntInRange("continuity_filter_interval", 1, 10000, c.continuity_filter_interval);
+  if (c.continuity_filter_interval + 2 > c.continuity_filter_history_size)
+    node.fail("continuity_filter_history_size must exceed continuity_filter_interval + 1");
+  c.vote_history_size = node.getIntInRange("vote_history_size", 1, 10000, c.vote_history_size);
+  c.dynamic_thresh = node.getIntInRange("dynamic_thresh", 0, c.vote_history_size, c.dynamic_thresh);
+  c.static_thresh = node.getIntInRange("static_thresh", 0, c.vote_history_size, c.static_thresh);
+  c.size_ratio_lower = node.getNonNegative("size_ratio_lower", c.size_ratio_lower);
+  c.size_ratio_upper = node.getNonNegative("size_ratio_upper", c.size_ratio_upper);
+  c.fused_box_width_limit_lower_m = node.getNonNegative("fused_box_width_limit_lower_m", c.fused_box_width_limit_lower_m);
+  c.fused_box_width_limit_upper_m = node.getNonNegative("fused_box_width_limit_upper_m", c.fused_box_width_limit_upper_m);
+  c.height_limit_lower_m = node.getNonNegative("height_limit_lower_m", c.height_limit_lower_m);
+  c.height_limit_upper_m = node.getNonNegative("height_limit_upper_m", c.height_limit_upper_m);
+  c.lowest_point_limit_m = node.getDouble("lowest_point_limit_m", c.lowest_point_limit_m);
+  return c;
+}
+
+// The paper filters "using the history of object velocities"; we use the measured (unfiltered)
+// box centres, because the Kalman-filtered ones turn a static object's jitter into a smooth,
+// continuous drift (the released code used the filtered box corner).
+double DynamicObstacleFilter::continuity(const std::deque<Vec2>& centers) const {
+  const int n = cfg_.continuity_filter_history_size, k = cfg_.continuity_filter_interval;
+  if (static_cast<int>(centers.size()) < n) return cfg_.continuity_thresh;
+  const int base = static_cast<int>(centers.size()) - n;
+  double sum = 0.0;
+  int count = 0;
+  for (int j = k; j + 1 < n; ++j) {
+    const Vec2 a = centers[base + j] - centers[base + j - k];
+    const Vec2 b = centers[base + j + 1] - centers[base + j + 1 - k];
+    const double na = a.norm(), nb = b.norm();
+    // No displacement is no evidence of motion.
+    sum += (na > 1e-9 && nb > 1e-9) ? a.dot(b) / (na * nb) : 0.0;
+    ++count;
+  }
+  return count > 0 ? sum / count : cfg_.continuity_thresh;
+}
+
+bool DynamicObstacleFilter::isPersonShaped(const Box3& box) const {
+  const double wx = box.size.x(), wy = box.size.y(), h = box.size.z();
+  if (h < cfg_.height_limit_lower_m || h > cfg_.height_limit_upper_m) return false;
+  const double rx = wx / h, ry = wy / h;
+  if (rx < cfg_.size_ratio_lower || rx > cfg_.size_ratio_upper) return false;
+  if (ry < cfg_.size_ratio_lower || ry > cfg_.size_ratio_upper) return false;
+  if (wx < cfg_.fused_box_width_limit_lower_m && wy < cfg_.fused_box_width_limit_lower_m) return false;
+  if (wx > cfg_.fused_box_width_limit_upper_m && wy > cfg_.fused_box_width_limit_upper_m) return false;
+  return box.center.z() - 0.5 * h <= cfg_.lowest_point_limit_m;
+}
+
+void DynamicObstacleFilter::classify(double mean_speed_mps, const std::deque<Vec2>& centers,
+                                     const Box3& box, DynamicVoteState& s) const {
+  const bool vote = s.force_dynamic || (mean_speed_mps > cfg_.velocity_threshold_mps &&
+                                        continuity(centers) >= cfg_.continuity_thresh &&
+                                        isPersonShaped(box));
+  s.votes.push_back(vote ? 1 : 0);
+  while (static_cast<int>(s.votes.size()) > cfg_.vote_history_size) s.votes.pop_front();
+  const int sum = std::accumulate(s.votes.begin(), s.votes.end(), 0);
+  if (static_cast<int>(s.votes.size()) == cfg_.vote_history_size && sum == cfg_.vote_history_size)
+    s.force_dynamic = true;
+  if (s.force_dynamic || sum >= cfg_.dynamic_thresh) s.dynamic = true;
+  else if (sum <= cfg_.static_thresh) s.dynamic = false;
+  else s.dynamic = vote;
+}
+
+}  // namespace vigo

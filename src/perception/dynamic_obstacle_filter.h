@@ -1,0 +1,60 @@
+// Dynamic obstacle filtering (paper Sec. III-A, third step): which tracks are moving. A track
+// votes "dynamic" when its mean speed clears a threshold, its motion is continuous (the
+// continuity filter rejects the back-and-forth shaking that detection noise gives static
+// objects) and its box is person-shaped; the decision is a vote over recent frames.
+#pragma once
+
+#include <deque>
+
+#include "core/config.h"
+#include "core/types.h"
+
+namespace vigo {
+
+// Defaults from the ICRA-era firstLayerDetect / secondLayerDetect (reference notes, 3.1).
+struct DynamicObstacleFilterConfig {
+  double velocity_threshold_mps{0.4};
+  double continuity_thresh{0.8};
+  int continuity_filter_history_size{20};
+  int continuity_filter_interval{10};
+  int vote_history_size{20};
+  int dynamic_thresh{16};
+  int static_thresh{4};
+  // Person-shape test (metres).
+  double size_ratio_lower{0.2};  // width / height and length / height
+  double size_ratio_upper{0.7};
+  double fused_box_width_limit_lower_m{0.4};  // not both widths below
+  double fused_box_width_limit_upper_m{1.2};  // not both widths above
+  double height_limit_lower_m{1.3};
+  double height_limit_upper_m{2.0};
+  double lowest_point_limit_m{0.2};  // the box must reach down to the ground
+
+  static DynamicObstacleFilterConfig fromConfig(const ConfigNode& node);
+};
+
+// What the filter reads and writes in a track.
+struct DynamicVoteState {
+  std::deque<int> votes;
+  bool force_dynamic{false};
+  bool dynamic{false};
+};
+
+class DynamicObstacleFilter {
+ public:
+  explicit DynamicObstacleFilter(const DynamicObstacleFilterConfig& config) : cfg_(config) {}
+
+  // Mean cosine between consecutive displacement vectors over the centre history (oldest
+  // first); returns the threshold itself while the history is short (passes, as released).
+  double continuity(const std::deque<Vec2>& centers) const;
+  bool isPersonShaped(const Box3& box) const;
+  // One frame: first-layer vote, then the vote over the recent history.
+  void classify(double mean_speed_mps, const std::deque<Vec2>& centers, const Box3& box,
+                DynamicVoteState& state) const;
+
+  const DynamicObstacleFilterConfig& config() const { return cfg_; }
+
+ private:
+  DynamicObstacleFilterConfig cfg_;
+};
+
+}  // namespace vigo

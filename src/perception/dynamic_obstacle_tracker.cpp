@@ -1,0 +1,136 @@
+#include "perception/dynamic_obstacle_tracker.h"
+
+#include <algorithm>
+#include <tuple>
+
+namespace vigo {
+
+DynamicObstacleTrackerConfig DynamicObstacleTrackerConfig::fromConfig(const ConfigNode& node) {
+  DynamicObstacleTrackerConfig c;
+  if (!node.valid()) return c;
+  node.expectKeys({"timestep_s", "overlap_threshold", "match_distance_m", "kf_e_p", "kf_e_q", "kf_e_r",
+                   "avg_velocity_history_size", "history_size", "box_history_size", "max_missed_frames",
+                   "ground_thickness_m"});
+  c.timestep_s = node.getPositive("timestep_s", c.timestep_s);
+  c.overlap_threshold = node.getInRange("overlap_threshold", 0.0, 1.0, c.overlap_threshold);
+  c.match_distance_m = node.getNonNegative("match_distance_m", c.match_distance_m);
+  c.kf_e_p = node.getPositive("kf_e_p", c.kf_e_p);
+  c.kf_e_q = node.getPositive("kf_e_q", c.kf_e_q);
+  c.kf_e_r = node.getPositive("kf_e_r", c.kf_e_r);
+  c.avg_velocity_history_size = node.getIntInRange("avg_velocity_history_size", 1, 10000, c.avg_velocity_history_size);
+  c.history_size = node.getIntInRange("history_size", 1, 10000, c.history_size);
+  c.box_history_size = node.getIntInRange("box_history_size", 1, 100000, c.box_history_size);
+  c.max_missed_frames = node.getIntInRange("max_missed_frames", 0, 1000, c.max_missed_frames);
+  c.ground_thickness_m = node.getDouble("ground_thickness_m", c.ground_thickness_m);
+  return c;
+}
+
+DynamicObstacleTracker::DynamicObstacleTracker(const DynamicObstacleTrackerConfig& tracker_config,
+                                               const DynamicObstacleFilterConfig& filter_config)
+    : cfg_(tracker_config), filter_(filter_config) {}
+
+// Overlapping footprints (both overlap ratios above the threshold) or close centres. Paper
+// fix: the released code multiplied the y-overlap by itself in the second ratio; we use x*y.
+bool DynamicObstacleTracker::associates(const Box3& a, const Box3& b) const {
+  const Vec2 d = (a.center - b.center).head<2>();
+  if (d.norm() < cfg_.match_distance_m) return true;
+  const double ox = std::min(a.max().x(), b.max().x()) - std::max(a.min().x(), b.min().x());
+  const double oy = std::min(a.max().y(), b.max().y()) - std::max(a.min().y(), b.min().y());
+  if (ox <= 0.0 || oy <= 0.0) return false;
+  const double overlap = ox * oy;
+  const double area_a = a.size.x() * a.size.y(), area_b = b.size.x() * b.size.y();
+  return area_a > 0.0 && area_b > 0.0 && overlap / area_a > cfg_.overlap_threshold &&
+         overlap / area_b > cfg_.overlap_threshold;
+}
+
+void DynamicObstacleTracker::push(Track& t, const Box3& measured) {
+  t.centers.push_back(measured.center.head<2>());
+  while (static_cast<int>(t.centers.size()) > cfg_.history_size) t.centers.pop_front();
+  t.velocities.push_back(t.kf.state().tail<2>());
+  while (static_cast<int>(t.velocities.size()) > cfg_.avg_velocity_history_size) t.velocities.pop_front();
+  Vec2 sum = Vec2::Zero();
+  for (const Vec2& v : t.velocities) sum += v;
+  t.mean_velocity = sum / static_cast<double>(t.velocities.size());
+  t.box_history.push_back(t.box);
+  while (static_cast<int>(t.box_history.size()) > cfg_.box_history_size) t.box_history.pop_front();
+}
+
+void DynamicObstacleTracker::update(const std::vector<Box3>& boxes, double time_s) {
+  double dt = cfg_.timestep_s;
+  if (have_time_ && time_s - last_time_s_ > 0.0) dt = time_s - last_time_s_;
+  have_time_ = true;
+  last_time_s_ = time_s;
+
+  // Candidate pairs, nearest first; each track and each box is used at most once (the
+  // released code let several boxes pick the same previous box).
+  std::vector<std::tuple<double, int, int>> pairs;
+  for (int ti = 0; ti < static_cast<int>(tracks_.size()); ++ti)
+    for (int bi = 0; bi < static_cast<int>(boxes.size()); ++bi)
+      if (associates(tracks_[ti].box, boxes[bi]))
+        pairs.emplace_back((tracks_[ti].box.center - boxes[bi].center).head<2>().norm(), ti, bi);
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<int> box_of_track(tracks_.size(), -1);
+  std::vector<bool> box_used(boxes.size(), false);
+  for (const auto& [d, ti, bi] : pairs) {
+    if (box_of_track[ti] >= 0 || box_used[bi]) continue;
+    box_of_track[ti] = bi;
+    box_used[bi] = true;
+  }
+
+  std::vector<Track> kept;
+  kept.reserve(tracks_.size() + boxes.size());
+  for (int ti = 0; ti < static_cast<int>(tracks_.size()); ++ti) {
+    Track& t = tracks_[ti];
+    const Vec2 prev = t.kf.state().head<2>();
+    t.kf.predict(dt);
+    const int bi = box_of_track[ti];
+    if (bi < 0) {
+      if (++t.missed > cfg_.max_missed_frames) continue;  // track death
+      t.box.center.head<2>() = t.kf.state().head<2>();
+      kept.push_back(std::move(t));
+      continue;
+    }
+    const Box3& m = boxes[bi];
+    // Velocity observation: displacement from the previous filtered position over dt.
+    ConstantVelocityKalmanFilter::Vec4 z;
+    z << m.center.x(), m.center.y(), (m.center.x() - prev.x()) / dt, (m.center.y() - prev.y()) / dt;
+    t.kf.update(z);
+    t.box = m;
+    t.box.center.head<2>() = t.kf.state().head<2>();
+    t.missed = 0;
+    ++t.age;
+    push(t, m);
+    filter_.classify(t.mean_velocity.norm(), t.centers, t.box, t.vote);
+    kept.push_back(std::move(t));
+  }
+  // Track birth: new tracks start at rest.
+  for (int bi = 0; bi < static_cast<int>(boxes.size()); ++bi) {
+    if (box_used[bi]) continue;
+    Track t;
+    t.id = next_id_++;
+    ConstantVelocityKalmanFilter::Vec4 s;
+    s << boxes[bi].center.x(), boxes[bi].center.y(), 0.0, 0.0;
+    t.kf.init(s, cfg_.kf_e_p, cfg_.kf_e_q, cfg_.kf_e_r);
+    t.box = boxes[bi];
+    t.age = 1;
+    push(t, boxes[bi]);
+    kept.push_back(std::move(t));
+  }
+  tracks_ = std::move(kept);
+}
+
+std::vector<DynamicObstacle> DynamicObstacleTracker::dynamicObstacles() const {
+  std::vector<DynamicObstacle> out;
+  for (const Track& t : tracks_) {
+    if (!t.vote.dynamic) continue;
+    DynamicObstacle o;
+    o.id = t.id;
+    o.position = Vec3(t.box.center.x(), t.box.center.y(), 0.5 * t.box.size.z() + cfg_.ground_thickness_m);
+    o.velocity = Vec3(t.mean_velocity.x(), t.mean_velocity.y(), 0.0);
+    o.size = t.box.size;
+    out.push_back(o);
+  }
+  return out;
+}
+
+}  // namespace vigo

@@ -1,0 +1,74 @@
+// Tracking of fused obstacle boxes across frames (paper Sec. III-A, third step): data
+// association, one constant-velocity Kalman filter per track, track birth and death, and the
+// histories that the dynamic filter and the region cleaner read.
+#pragma once
+
+#include <deque>
+#include <vector>
+
+#include "core/config.h"
+#include "core/types.h"
+#include "perception/dynamic_obstacle_filter.h"
+#include "perception/kalman_filter.h"
+
+namespace vigo {
+
+// Defaults from the ICRA-era tracker (reference notes, section 3.1).
+struct DynamicObstacleTrackerConfig {
+  double timestep_s{0.033};          // used when frame times give no positive step
+  double overlap_threshold{0.3};     // footprint overlap / each footprint area
+  double match_distance_m{0.22};     // or centres closer than this
+  double kf_e_p{0.3};
+  double kf_e_q{0.002};
+  double kf_e_r{0.3};
+  int avg_velocity_history_size{10};  // reported velocity = mean of the last n filter velocities
+  int history_size{20};               // centre history (continuity filter)
+  int box_history_size{50};           // box history (region cleaning)
+  // Frames a track survives without a detection (predicted meanwhile). The released code
+  // drops a track at its first missed frame (0); one missed frame must not reset the votes.
+  int max_missed_frames{2};
+  double ground_thickness_m{0.0};     // dynamic boxes stand on the ground: z = h/2 + this
+
+  static DynamicObstacleTrackerConfig fromConfig(const ConfigNode& node);
+};
+
+struct Track {
+  int id{-1};
+  ConstantVelocityKalmanFilter kf;
+  Box3 box;                      // filtered centre (x, y); measured z and size
+  std::deque<Vec2> centers;      // measured centres, oldest first
+  std::deque<Vec2> velocities;   // filter velocities, oldest first
+  std::deque<Box3> box_history;  // boxes, oldest first
+  Vec2 mean_velocity{Vec2::Zero()};
+  DynamicVoteState vote;
+  int age{0};     // frames with a detection
+  int missed{0};  // consecutive frames without one
+};
+
+class DynamicObstacleTracker {
+ public:
+  DynamicObstacleTracker(const DynamicObstacleTrackerConfig& tracker_config,
+                         const DynamicObstacleFilterConfig& filter_config);
+
+  // One frame of fused boxes at time `time_s`.
+  void update(const std::vector<Box3>& boxes, double time_s);
+
+  const std::vector<Track>& tracks() const { return tracks_; }
+  // Confirmed moving obstacles (position = box centre on the ground plane convention).
+  std::vector<DynamicObstacle> dynamicObstacles() const;
+
+  const DynamicObstacleTrackerConfig& config() const { return cfg_; }
+
+ private:
+  bool associates(const Box3& track_box, const Box3& box) const;
+  void push(Track& t, const Box3& measured);
+
+  DynamicObstacleTrackerConfig cfg_;
+  DynamicObstacleFilter filter_;
+  std::vector<Track> tracks_;
+  int next_id_{0};
+  bool have_time_{false};
+  double last_time_s_{0.0};
+};
+
+}  // namespace vigo

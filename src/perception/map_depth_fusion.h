@@ -1,0 +1,51 @@
+// Map-depth fusion (paper Sec. III-A, second step): a u-depth proposal gives only a rough box;
+// the occupancy map inside the inflated proposal gives its position and footprint.
+#pragma once
+
+#include <vector>
+
+#include "core/config.h"
+#include "core/types.h"
+#include "perception/dynamic_region_cleaner.h"
+#include "perception/occupancy_map.h"
+#include "perception/udepth_detector.h"
+
+namespace vigo {
+
+// Defaults from the ICRA-era mapRefine (reference notes, section 2).
+struct MapDepthFusionConfig {
+  double raw_box_width_limit_upper_m{1.3};   // drop a proposal wider than this in x AND y
+  double raw_box_height_limit_upper_m{2.0};  // taller proposals are clamped ...
+  double raw_box_height_clamp_m{1.9};        // ... to this height
+  double inflate_coefficient{1.15};          // search region = proposal enlarged by this
+  double map_refine_floor_m{0.2};            // search from this height up (skips the ground)
+  // How the square footprint is made from the voxel hull: "mean" of the x/y extents (the
+  // released code) or "max". A depth camera sees only the near faces of an object, so the
+  // extent along the view is underestimated; "max" is the better footprint for people, and
+  // the hull is grown away from the camera to that square.
+  bool square_footprint_max{true};
+
+  static MapDepthFusionConfig fromConfig(const ConfigNode& node);
+};
+
+struct FusedObstacle {
+  Box3 box;  // refined world box
+  RegionProposal proposal;
+};
+
+class MapDepthFusion {
+ public:
+  explicit MapDepthFusion(const MapDepthFusionConfig& config) : cfg_(config) {}
+
+  // Refine each proposal from the occupied (or previously cleaned) voxels inside it; a
+  // proposal with none is dropped. `cleaner` may be null.
+  std::vector<FusedObstacle> refine(const std::vector<RegionProposal>& proposals, const OccupancyMap& map,
+                                    const DynamicRegionCleaner* cleaner, const Vec3& camera_position) const;
+
+  const MapDepthFusionConfig& config() const { return cfg_; }
+
+ private:
+  MapDepthFusionConfig cfg_;
+};
+
+}  // namespace vigo

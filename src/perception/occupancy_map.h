@@ -1,0 +1,114 @@
+// The static part of the vision-aided 3D dynamic map (paper Sec. III-A): a log-odds occupancy
+// voxel grid over a fixed world box, updated by ray casting depth images, inflated by the
+// robot size for planning.
+#pragma once
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "core/config.h"
+#include "core/depth_image.h"
+#include "core/map_view.h"
+#include "core/types.h"
+
+namespace vigo {
+
+// Defaults are the authors' committed values (reference notes, section 4).
+struct OccupancyMapConfig {
+  double resolution_m{0.1};
+  double p_hit{0.70};
+  double p_miss{0.35};
+  double p_min{0.12};
+  double p_max{0.97};
+  double p_occ{0.80};
+  double depth_min_m{0.5};
+  double depth_max_m{5.0};
+  double raycast_max_length_m{5.0};
+  int depth_filter_margin_px{2};
+  int depth_skip_pixel{2};
+  // A ray traced back to the camera stops at the first voxel that this many other rays already
+  // traversed this frame. The released map stops at 1, which leaves holes in the free space of
+  // a static view (about 15% of the free voxels after 5 identical frames); 2 keeps most of the
+  // saving where rays are dense (near the camera); 4 leaves ~1% holes at ~45% more cost; 0: never.
+  int raycast_stop_traversals{2};
+  Vec3 local_update_range_m{5.0, 5.0, 3.0};  // half extents of the update box around the camera
+  Vec3 robot_size_m{0.5, 0.5, 0.3};          // inflation: ceil(half size / resolution) voxels
+
+  static OccupancyMapConfig fromConfig(const ConfigNode& node);
+};
+
+// Integer voxel coordinates.
+using Index3 = Eigen::Vector3i;
+
+class OccupancyMap : public StaticMapView {
+ public:
+  OccupancyMap(const OccupancyMapConfig& config, const Box3& world_bounds);
+
+  // Ray-cast one depth frame into the map: per-frame hit/miss counting, then one log-odds
+  // update per touched voxel inside the local update box, then incremental inflation.
+  void integrateDepthFrame(const DepthFrame& frame);
+
+  // StaticMapView. Outside the map: occupied and inflated-occupied, not unknown.
+  double resolution() const override { return res_; }
+  bool isInflatedOccupied(const Vec3& p) const override;
+  bool isOccupied(const Vec3& p) const override;
+  bool isUnknown(const Vec3& p) const override;
+  bool isInflatedOccupiedLine(const Vec3& a, const Vec3& b) const override;
+  // Observed and not occupied (outside the map: false).
+  bool isFree(const Vec3& p) const;
+
+  // Voxel-level access for map-depth fusion and dynamic-region cleaning.
+  const Index3& dims() const { return dims_; }
+  const Box3& bounds() const { return bounds_; }
+  bool toIndex(const Vec3& p, Index3& idx) const;
+  int linear(const Index3& i) const { return (i.z() * dims_.y() + i.y()) * dims_.x() + i.x(); }
+  Vec3 voxelCenter(const Index3& i) const {
+    return origin_ + (i.cast<double>() + Vec3::Constant(0.5)) * res_;
+  }
+  bool isOccupiedAt(int linear_index) const { return log_odds_[linear_index] >= occ_log_; }
+  // Set an occupied voxel to the minimum log-odds (free); returns true if it was occupied.
+  bool clearVoxel(int linear_index);
+  // Voxel index range [lo, hi] (inclusive) covering a world box, clipped to the map; false if
+  // the box misses the map.
+  bool indexRange(const Vec3& box_min, const Vec3& box_max, Index3& lo, Index3& hi) const;
+
+  // Number of voxels that received a log-odds update in the last frame (for benchmarks).
+  std::size_t lastUpdatedVoxelCount() const { return last_updated_; }
+  const OccupancyMapConfig& config() const { return cfg_; }
+
+ private:
+  // Per-frame counters live in a scratch grid around the camera (rays are at most
+  // raycast_max_length long), so the world-sized arrays hold only what persists.
+  struct ScratchVoxel {
+    std::uint32_t stamp{0};  // (frame id << 1) | "a ray already ended here this frame"
+    std::uint16_t hits{0};
+    std::uint16_t misses{0};
+  };
+
+  ScratchVoxel& touch(int scratch_index, int world_index);
+  void castRay(const Vec3& cam_g, const Vec3& end_g, bool hit);
+  void applyUpdates(const Vec3& camera_pos);
+  void changeInflation(const Index3& g, int delta);
+
+  OccupancyMapConfig cfg_;
+  Box3 bounds_;
+  Vec3 origin_;  // world position of voxel (0,0,0)'s min corner
+  double res_;
+  Index3 dims_;
+  float hit_log_, miss_log_, min_log_, max_log_, occ_log_, unknown_log_;
+  Index3 inflate_;
+
+  std::vector<float> log_odds_;
+  std::vector<std::uint16_t> inflation_count_;  // occupied voxels within the robot box
+
+  Index3 scratch_dims_;
+  Index3 scratch_origin_;  // world voxel index of scratch (0,0,0) this frame
+  int scratch_stride_[3]{1, 1, 1};
+  std::vector<ScratchVoxel> scratch_;
+  std::vector<std::pair<int, int>> touched_;  // (scratch, world) indices counted this frame
+  std::uint32_t frame_id_{0};
+  std::size_t last_updated_{0};
+};
+
+}  // namespace vigo

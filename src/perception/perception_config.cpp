@@ -1,0 +1,52 @@
+#include <string>
+
+#include "perception/perception_modes.h"
+
+namespace vigo {
+
+GroundTruthPerceptionConfig GroundTruthPerceptionConfig::fromConfig(const ConfigNode& node) {
+  GroundTruthPerceptionConfig c;
+  if (!node.valid()) return c;
+  node.expectKeys({"view_range_m", "view_fov_rad", "clean_margin_m"});
+  c.view.range_m = node.getPositive("view_range_m", c.view.range_m);
+  c.view.fov_rad = node.getInRange("view_fov_rad", 0.0, 2.0 * M_PI, c.view.fov_rad);
+  c.clean_margin_m = node.getNonNegative("clean_margin_m", c.clean_margin_m);
+  return c;
+}
+
+PerceptionConfig PerceptionConfig::fromConfig(const ConfigNode& node) {
+  node.expectKeys({"mode", "occupancy_map", "udepth_detector", "map_depth_fusion", "tracker", "dynamic_filter",
+                   "region_cleaning", "ground_truth"});
+  PerceptionConfig c;
+  const std::string mode = node.getString("mode");
+  if (mode == "vision") c.mode = PerceptionMode::Vision;
+  else if (mode == "ground_truth") c.mode = PerceptionMode::GroundTruth;
+  else if (mode == "map_only") c.mode = PerceptionMode::MapOnly;
+  else node.at("mode").fail("unknown perception mode '" + mode + "' (expected vision, ground_truth or map_only)");
+  c.occupancy_map = OccupancyMapConfig::fromConfig(node.child("occupancy_map"));
+  c.udepth_detector = UDepthDetectorConfig::fromConfig(node.child("udepth_detector"));
+  c.map_depth_fusion = MapDepthFusionConfig::fromConfig(node.child("map_depth_fusion"));
+  c.tracker = DynamicObstacleTrackerConfig::fromConfig(node.child("tracker"));
+  c.dynamic_filter = DynamicObstacleFilterConfig::fromConfig(node.child("dynamic_filter"));
+  c.region_cleaning = DynamicRegionCleanerConfig::fromConfig(node.child("region_cleaning"));
+  c.ground_truth = GroundTruthPerceptionConfig::fromConfig(node.child("ground_truth"));
+  return c;
+}
+
+std::unique_ptr<Perception> makePerception(const PerceptionConfig& config, const Box3& world_bounds) {
+  switch (config.mode) {
+    case PerceptionMode::Vision:
+      return std::make_unique<VisionPerception>(config, world_bounds);
+    case PerceptionMode::GroundTruth:
+      return std::make_unique<GroundTruthPerception>(config, world_bounds);
+    case PerceptionMode::MapOnly:
+      return std::make_unique<MapOnlyPerception>(config.occupancy_map, world_bounds);
+  }
+  return nullptr;
+}
+
+std::unique_ptr<Perception> makePerception(const ConfigNode& perception_cfg, const Box3& world_bounds) {
+  return makePerception(PerceptionConfig::fromConfig(perception_cfg), world_bounds);
+}
+
+}  // namespace vigo

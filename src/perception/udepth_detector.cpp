@@ -1,0 +1,198 @@
+#include "perception/udepth_detector.h"
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace vigo {
+
+UDepthDetectorConfig UDepthDetectorConfig::fromConfig(const ConfigNode& node) {
+  UDepthDetectorConfig c;
+  if (!node.valid()) return c;
+  node.expectKeys({"row_downsample", "column_downsample", "min_dist_m", "max_dist_m", "threshold_point",
+                   "threshold_line", "min_length_line", "min_box_area", "blur_kernel_cols",
+                   "blur_kernel_bins", "blur_sigma", "depth_continuity_px", "far_depth_factor"});
+  c.row_downsample = node.getIntInRange("row_downsample", 1, 64, c.row_downsample);
+  c.column_downsample = node.getIntInRange("column_downsample", 1, 16, c.column_downsample);
+  c.min_dist_m = node.getNonNegative("min_dist_m", c.min_dist_m);
+  c.max_dist_m = node.getPositive("max_dist_m", c.max_dist_m);
+  if (c.max_dist_m <= c.min_dist_m) node.fail("max_dist_m must exceed min_dist_m");
+  c.threshold_point = node.getIntInRange("threshold_point", 0, 10000, c.threshold_point);
+  c.threshold_line = node.getNonNegative("threshold_line", c.threshold_line);
+  c.min_length_line = node.getIntInRange("min_length_line", 0, 10000, c.min_length_line);
+  c.min_box_area = node.getIntInRange("min_box_area", 0, 1000000, c.min_box_area);
+  c.blur_kernel_cols = node.getIntInRange("blur_kernel_cols", 1, 99, c.blur_kernel_cols);
+  c.blur_kernel_bins = node.getIntInRange("blur_kernel_bins", 1, 99, c.blur_kernel_bins);
+  if (c.blur_kernel_cols % 2 == 0) node.at("blur_kernel_cols").fail("expected an odd kernel size");
+  if (c.blur_kernel_bins % 2 == 0) node.at("blur_kernel_bins").fail("expected an odd kernel size");
+  c.blur_sigma = node.getPositive("blur_sigma", c.blur_sigma);
+  c.depth_continuity_px = node.getIntInRange("depth_continuity_px", 0, 1000, c.depth_continuity_px);
+  c.far_depth_factor = node.getInRange("far_depth_factor", 1.0, 10.0, c.far_depth_factor);
+  return c;
+}
+
+void UDepthDetector::buildUMap(const DepthFrame& frame) {
+  const CameraIntrinsics& in = frame.intrinsics;
+  bins_ = std::max(1, in.height / cfg_.row_downsample);
+  cols_ = std::max(1, in.width / cfg_.column_downsample);
+  bin_width_m_ = (cfg_.max_dist_m - cfg_.min_dist_m) / bins_;
+  umap_.assign(static_cast<std::size_t>(bins_) * cols_, 0.0f);
+  const float lo = static_cast<float>(cfg_.min_dist_m), hi = static_cast<float>(cfg_.max_dist_m);
+  const float inv_bw = static_cast<float>(1.0 / bin_width_m_);
+  for (int v = 0; v < in.height; ++v) {
+    const float* row = &frame.depth_m[static_cast<std::size_t>(v) * in.width];
+    for (int c = 0; c < cols_; ++c) {
+      const float d = row[c * cfg_.column_downsample];
+      if (!(d > lo && d < hi)) continue;
+      const int b = std::min(bins_ - 1, static_cast<int>((d - lo) * inv_bw));
+      float& cell = umap_[static_cast<std::size_t>(b) * cols_ + c];
+      cell = std::min(255.0f, cell + 1.0f);  // the released map is 8-bit and saturates
+    }
+  }
+  blurred_.resize(umap_.size());
+  const cv::Mat src(bins_, cols_, CV_32F, umap_.data());
+  cv::Mat dst(bins_, cols_, CV_32F, blurred_.data());
+  cv::GaussianBlur(src, dst, cv::Size(cfg_.blur_kernel_cols, cfg_.blur_kernel_bins), cfg_.blur_sigma,
+                   cfg_.blur_sigma);
+}
+
+// Runs of interesting cells in each u-map row become lines; lines overlapping in columns in
+// consecutive rows belong to one object (union-find); each object is one u-map box.
+std::vector<UDepthDetector::UBox> UDepthDetector::groupLines() const {
+  struct Line {
+    int bin, c0, c1;
+  };
+  std::vector<Line> lines;
+  std::vector<int> parent;
+  const auto root = [&parent](int i) {
+    while (parent[i] != i) {
+      parent[i] = parent[parent[i]];
+      i = parent[i];
+    }
+    return i;
+  };
+  const float thresh = static_cast<float>(cfg_.threshold_point * cfg_.row_downsample);
+  std::size_t prev_begin = 0, prev_end = 0;
+  for (int b = 0; b < bins_; ++b) {
+    const std::size_t row_begin = lines.size();
+    const float* row = &blurred_[static_cast<std::size_t>(b) * cols_];
+    int start = -1;
+    float sum = 0.0f, mx = 0.0f;
+    for (int c = 0; c <= cols_; ++c) {
+      const bool on = c < cols_ && row[c] >= thresh;
+      if (on) {
+        if (start < 0) {
+          start = c;
+          sum = 0.0f;
+          mx = 0.0f;
+        }
+        sum += row[c];
+        mx = std::max(mx, row[c]);
+        continue;
+      }
+      if (start >= 0) {
+        const int len = c - start;
+        if (len > cfg_.min_length_line && sum > cfg_.threshold_line * mx) {
+          const int id = static_cast<int>(lines.size());
+          lines.push_back({b, start, c - 1});
+          parent.push_back(id);
+          for (std::size_t p = prev_begin; p < prev_end; ++p) {
+            if (lines[p].c0 <= c - 1 && start <= lines[p].c1) {
+              const int ra = root(id), rb = root(static_cast<int>(p));
+              if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+            }
+          }
+        }
+        start = -1;
+      }
+    }
+    prev_begin = row_begin;
+    prev_end = lines.size();
+  }
+
+  std::vector<UBox> boxes;
+  std::vector<int> box_of(lines.size(), -1);
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const int r = root(static_cast<int>(i));
+    if (box_of[r] < 0) {
+      box_of[r] = static_cast<int>(boxes.size());
+      boxes.push_back({lines[i].c0, lines[i].c1, lines[i].bin, lines[i].bin});
+    }
+    UBox& bx = boxes[box_of[r]];
+    bx.col_min = std::min(bx.col_min, lines[i].c0);
+    bx.col_max = std::max(bx.col_max, lines[i].c1);
+    bx.bin_min = std::min(bx.bin_min, lines[i].bin);
+    bx.bin_max = std::max(bx.bin_max, lines[i].bin);
+  }
+  std::vector<UBox> kept;
+  for (const UBox& bx : boxes) {
+    const int area = (bx.col_max - bx.col_min + 1) * (bx.bin_max - bx.bin_min + 1);
+    if (area >= cfg_.min_box_area) kept.push_back(bx);
+  }
+  return kept;
+}
+
+bool UDepthDetector::backProject(const DepthFrame& frame, const UBox& box, RegionProposal& out) {
+  const CameraIntrinsics& in = frame.intrinsics;
+  const double near = cfg_.min_dist_m + box.bin_min * bin_width_m_;
+  const double extent = (box.bin_max - box.bin_min + 1) * bin_width_m_;
+  const double far = near + cfg_.far_depth_factor * extent;
+  const float lo = static_cast<float>(near), hi = static_cast<float>(far);
+  const int u_min = box.col_min * cfg_.column_downsample;
+  const int u_max = std::min(in.width - 1, (box.col_max + 1) * cfg_.column_downsample - 1);
+  const int need = cfg_.depth_continuity_px + 1;
+  int y_up = in.height, y_down = -1;
+  // Depth continuity: a pixel in [near, far] counts only with `depth_continuity_px` in-range
+  // pixels below it. The released code then ends the box at the last accepted pixel, 15 px
+  // above the run's end; we take the run's end so the box reaches the object's bottom.
+  for (int c = box.col_min; c <= box.col_max; ++c) {
+    const int u = c * cfg_.column_downsample;
+    int run = 0;
+    for (int v = in.height - 1; v >= 0; --v) {
+      const float d = frame.depth_m[static_cast<std::size_t>(v) * in.width + u];
+      run = (d >= lo && d <= hi) ? run + 1 : 0;
+      if (run >= need) {
+        y_up = std::min(y_up, v);
+        y_down = std::max(y_down, v + run - 1);
+      }
+    }
+  }
+  if (y_down < y_up) return false;
+
+  out.u_min = u_min;
+  out.u_max = u_max;
+  out.v_min = y_up;
+  out.v_max = y_down;
+  const double z = 0.5 * (near + far);
+  const double uc = 0.5 * (u_min + u_max), vc = 0.5 * (y_up + y_down);
+  out.camera_box.center = Vec3((uc - in.cx) * z / in.fx, (vc - in.cy) * z / in.fy, z);
+  out.camera_box.size = Vec3((u_max - u_min + 1) * z / in.fx, (y_down - y_up + 1) * z / in.fy, far - near);
+
+  // Transform all 8 corners and take the axis-aligned hull (the current detector's way; the
+  // ICRA-era code only moved the centre, assuming a level camera).
+  Vec3 wmin = Vec3::Constant(1e300), wmax = Vec3::Constant(-1e300);
+  for (int k = 0; k < 8; ++k) {
+    const Vec3 sgn((k & 1) ? 0.5 : -0.5, (k & 2) ? 0.5 : -0.5, (k & 4) ? 0.5 : -0.5);
+    const Vec3 w = frame.world_T_camera * (out.camera_box.center + sgn.cwiseProduct(out.camera_box.size));
+    wmin = wmin.cwiseMin(w);
+    wmax = wmax.cwiseMax(w);
+  }
+  out.world_box.center = 0.5 * (wmin + wmax);
+  out.world_box.size = wmax - wmin;
+  return true;
+}
+
+std::vector<RegionProposal> UDepthDetector::detect(const DepthFrame& frame) {
+  buildUMap(frame);
+  std::vector<RegionProposal> out;
+  for (const UBox& b : groupLines()) {
+    RegionProposal p;
+    if (backProject(frame, b, p)) out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace vigo

@@ -1,0 +1,88 @@
+// The four cost terms of the ViGO objective (paper Eqn. 2) with their analytic gradients.
+// Each term lives here once; every planner that needs it calls these functions. A term
+// returns its cost and ADDS its gradient with respect to every control point into `grad`
+// (3 x N, same shape as the control points); `grad` may be null when only the cost is needed.
+#pragma once
+
+#include <vector>
+
+#include "core/types.h"
+#include "planning/bspline.h"
+
+namespace vigo {
+
+// C_control (paper Eqn. 4): per-axis quadratic hinge on the velocity and acceleration
+// control points beyond v_max / a_max, normalised by v_max^2 and a_max^2 (the paper's unit
+// normalisation factors lambda_vel, lambda_acc) so that the term is dimensionless.
+double controlLimitCost(const ControlPoints& p, double dt, double v_max, double a_max,
+                        ControlPoints* grad);
+
+// C_smooth (paper Eqn. 5): sum of squared jerk control points J_i (physical units, m/s^3).
+// Follows the paper; the released code drops the 1/dt^3 factor.
+double smoothnessCost(const ControlPoints& p, double dt, ControlPoints* grad);
+
+// One guide point of a colliding control point (paper Sec. III-C): the point on the
+// collision-free detour and the unit direction from the control point to it (fixed when the
+// pair is made, from the control point's position at that time).
+struct GuidePair {
+  int index{-1};
+  Vec3 point{Vec3::Zero()};
+  Vec3 direction{Vec3::UnitX()};
+};
+
+// Penalty of the guide constraint as a function of the violation e = d_safe - signDist:
+// 0 for e <= 0, e^3 up to e = d_safe, then the C1 quadratic continuation
+// 3 d e^2 - 3 d^2 e + d^3 so that far-away points get a bounded push (reference notes 5.4).
+double guidePenalty(double e, double d_safe, double* de_grad);
+
+// C_static (paper Eqn. 6): sum over guide pairs of penalty(d_safe - (P_i - guide) . v).
+double staticGuideCost(const ControlPoints& p, const std::vector<GuidePair>& pairs,
+                       double d_safe, ControlPoints* grad);
+
+// Parameters of the receding-horizon distance field (paper Sec. III-D).
+struct RecedingHorizonParams {
+  double prediction_horizon_s{2.0};  // T: apex O_k = O_0 + T v
+  double safety_distance_m{0.8};     // added to the obstacle's horizontal half-diagonal
+  bool use_prediction{true};         // false: circle at the current position only (w/o RH)
+  double vertical_margin_m{0.5};     // points this far above/below the box are unaffected
+};
+
+// The receding-horizon distance field of a set of moving obstacles. For each obstacle the
+// unsafe region is the convex hull of the circle of safe radius r around its current
+// position O_0 and the apex O_k (the union of circles whose radius shrinks linearly from r
+// to 0 along the linear prediction). Penetration depth dd (positive inside):
+//   case 1 (circular sector behind the tangent points A, B): dd = r - |P - O_0|
+//   case 2 (polygon A O_0 B O_k): dd = distance from P to the tangent line on P's side.
+// Planar: only x, y are used and the z gradient is zero.
+// The paper's linearly shrinking cone; the released code's integer division n/N makes the
+// radius constant except at the last sample (a tube), which is not reproduced here.
+class RecedingHorizonField {
+ public:
+  RecedingHorizonField() = default;
+  RecedingHorizonField(const std::vector<DynamicObstacle>& obstacles,
+                       const RecedingHorizonParams& params);
+
+  bool empty() const { return shapes_.empty(); }
+  std::size_t size() const { return shapes_.size(); }
+  // Penetration depth of point p into obstacle k's region, with its gradient (may be null).
+  double penetration(std::size_t k, const Vec3& p, Vec3* grad) const;
+  // Sum over obstacles of max(dd, 0)^3 at one point; adds its gradient into *grad.
+  double pointCost(const Vec3& p, Vec3* grad) const;
+  // C_dynamic (paper Eqn. 9): pointCost over the control points with indices [first, last].
+  double cost(const ControlPoints& p, int first, int last, ControlPoints* grad) const;
+
+ private:
+  struct Shape {
+    Vec2 center{Vec2::Zero()};
+    double radius{0.0};
+    bool cone{false};          // apex outside the circle
+    Vec2 axis{Vec2::UnitX()};  // unit O_0 -> O_k
+    Vec2 normal{Vec2::UnitY()};
+    double cos_phi{1.0};  // phi: angle at O_0 between the axis and the tangent point
+    double sin_phi{0.0};
+    double z_lo{0.0}, z_hi{0.0};
+  };
+  std::vector<Shape> shapes_;
+};
+
+}  // namespace vigo

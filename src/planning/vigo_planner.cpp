@@ -1,0 +1,296 @@
+#include "planning/vigo_planner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace vigo {
+
+VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
+  node.expectKeys({"type", "limits", "navigation", "optimizer", "dynamic_cost", "guide_points"});
+  VigoPlannerConfig c;
+  const ConfigNode limits = node.child("limits");
+  if (limits.valid()) {
+    limits.expectKeys({"v_max", "a_max"});
+    c.v_max_mps = limits.getPositive("v_max", c.v_max_mps);
+    c.a_max_mps2 = limits.getPositive("a_max", c.a_max_mps2);
+  }
+  const ConfigNode nav = node.child("navigation");
+  if (nav.valid()) {
+    nav.expectKeys({"replan_period_s", "max_path_length_m", "flight_height_m", "cruise_speed_mps",
+                    "profile_acceleration_mps2", "knot_interval_s", "min_path_samples",
+                    "min_plan_distance_m", "max_tracking_error_m", "yaw_rate_max_radps",
+                    "yaw_step_s", "yaw_min_speed_mps", "trajectory_sample_step_s"});
+    c.replan_period_s = nav.getPositive("replan_period_s", c.replan_period_s);
+    c.max_path_length_m = nav.getPositive("max_path_length_m", c.max_path_length_m);
+    c.flight_height_m = nav.getDouble("flight_height_m", c.flight_height_m);
+    c.cruise_speed_mps = nav.getPositive("cruise_speed_mps", c.cruise_speed_mps);
+    c.profile_acceleration_mps2 = nav.getPositive("profile_acceleration_mps2", c.profile_acceleration_mps2);
+    c.knot_interval_s = nav.getInRange("knot_interval_s", 0.01, 1.0, c.knot_interval_s);
+    c.min_path_samples = nav.getIntInRange("min_path_samples", 5, 1000, c.min_path_samples);
+    c.min_plan_distance_m = nav.getNonNegative("min_plan_distance_m", c.min_plan_distance_m);
+    c.max_tracking_error_m = nav.getPositive("max_tracking_error_m", c.max_tracking_error_m);
+    c.yaw_rate_max_radps = nav.getPositive("yaw_rate_max_radps", c.yaw_rate_max_radps);
+    c.yaw_step_s = nav.getInRange("yaw_step_s", 0.001, 1.0, c.yaw_step_s);
+    c.yaw_min_speed_mps = nav.getNonNegative("yaw_min_speed_mps", c.yaw_min_speed_mps);
+    c.trajectory_sample_step_s = nav.getInRange("trajectory_sample_step_s", 0.001, 1.0, c.trajectory_sample_step_s);
+  }
+  c.optimizer = ReguideConfig::fromConfig(node.child("optimizer"), node.child("dynamic_cost"),
+                                          node.child("guide_points"), c.v_max_mps, c.a_max_mps2);
+  if (c.cruise_speed_mps > c.v_max_mps)
+    node.at("navigation").fail("cruise_speed_mps must not exceed limits.v_max");
+  return c;
+}
+
+namespace {
+
+double wrapAngle(double a) { return std::remainder(a, 2.0 * M_PI); }
+
+// Samples dt apart along the straight segment a -> b with a speed profile that starts at v0,
+// speeds up to the cruise speed and comes to rest at b (bounded number of samples).
+std::vector<Vec3> straightPathSamples(const Vec3& a, const Vec3& b, double v0, double cruise,
+                                      double acc, double dt, int min_samples) {
+  const double len = (b - a).norm();
+  std::vector<Vec3> out;
+  out.push_back(a);
+  if (len > 1e-9) {
+    const Vec3 e = (b - a) / len;
+    const int max_samples = 10 * static_cast<int>(std::ceil(len / (cruise * dt))) + 100;
+    double s = 0.0, v = std::max(0.0, v0);
+    for (int k = 0; k < max_samples && len - s > 1e-6; ++k) {
+      double v_next = std::min(v + acc * dt, cruise);
+      v_next = std::min(v_next, std::sqrt(2.0 * acc * (len - s)));
+      s = std::min(len, s + 0.5 * (v + v_next) * dt);
+      v = v_next;
+      out.push_back(a + e * s);
+    }
+    if ((out.back() - b).norm() > 1e-6) out.push_back(b);
+  }
+  // A short path still needs free control points between the fixed ends.
+  if (static_cast<int>(out.size()) < min_samples) {
+    out.clear();
+    for (int k = 0; k < min_samples; ++k) out.push_back(a + (b - a) * (static_cast<double>(k) / (min_samples - 1)));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::optional<ControlPoints> initialControlPoints(const BsplineState& start, const Vec3& goal,
+                                                  const VigoPlannerConfig& config) {
+  const double dt = config.knot_interval_s;
+  const double dist = (goal - start.position).norm();
+  const Vec3 dir = (goal - start.position) / std::max(dist, 1e-9);
+  const std::vector<Vec3> samples =
+      straightPathSamples(start.position, goal, start.velocity.dot(dir), config.cruise_speed_mps,
+                          config.profile_acceleration_mps2, dt, config.min_path_samples);
+  BsplineBoundary boundary;
+  boundary.start_velocity = start.velocity;
+  boundary.start_acceleration = start.acceleration;
+  auto fitted = BsplineTrajectory::fit(samples, dt, boundary);
+  if (!fitted || fitted->cols() < 7) return std::nullopt;
+  ControlPoints ctrl = *fitted;
+  // The fit is least squares; the boundary control points must hold the states exactly.
+  const auto head =
+      BsplineTrajectory::boundaryControlPoints(start.position, start.velocity, start.acceleration, dt);
+  const Eigen::Index n = ctrl.cols();
+  for (int k = 0; k < 3; ++k) {
+    ctrl.col(k) = head[static_cast<std::size_t>(k)];
+    ctrl.col(n - 1 - k) = goal;
+  }
+  return ctrl;
+}
+
+VigoPlanner::VigoPlanner(const VigoPlannerConfig& config)
+    : config_(config), optimizer_(config.optimizer) {}
+
+void VigoPlanner::reset(const VehicleState& start, const Vec3& goal) {
+  stats_ = PlannerStats{};
+  last_plan_ = VigoPlanDiagnostics{};
+  last_failure_.clear();
+  goal_ = goal;
+  start_yaw_ = start.yaw();
+  next_replan_s_ = -std::numeric_limits<double>::infinity();
+  first_plan_ = true;
+  trajectory_.reset();
+  yaw_profile_.clear();
+}
+
+bool VigoPlanner::currentTrajectoryCollides(const PlannerInput& input) const {
+  if (!trajectory_ || input.map == nullptr) return false;
+  const double tau = std::max(0.0, input.time_s - trajectory_start_s_);
+  const double step = config_.optimizer.static_check_step_fraction * input.map->resolution();
+  if (TrajectoryChecks::staticCollision(*trajectory_, *input.map, step, tau, nullptr)) return true;
+  return config_.optimizer.dynamic_enabled &&
+         TrajectoryChecks::dynamicCollision(*trajectory_, input.obstacles, config_.optimizer, tau);
+}
+
+void VigoPlanner::tick(const PlannerInput& input) {
+  if (input.map == nullptr) {
+    last_failure_ = "no map";
+    return;
+  }
+  bool replan = input.time_s >= next_replan_s_;
+  if (!replan && trajectory_ && currentTrajectoryCollides(input)) replan = true;
+  if (!replan) return;
+  next_replan_s_ = input.time_s + config_.replan_period_s;
+  plan(input);
+}
+
+void VigoPlanner::plan(const PlannerInput& input) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const StaticMapView& map = *input.map;
+  const double now = input.time_s;
+  const double dt = config_.knot_interval_s;
+  stats_.replans += 1;
+  last_plan_ = VigoPlanDiagnostics{};
+
+  // Start state: the trajectory being flown (continuity), or odometry on the first plan or
+  // when the vehicle has drifted away from it.
+  BsplineState start{input.state.position, input.state.velocity, input.state.acceleration};
+  double start_yaw = first_plan_ ? input.state.yaw() : start_yaw_;
+  if (trajectory_) {
+    const double tau = now - trajectory_start_s_;
+    const BsplineState s = trajectory_->state(tau);
+    if (tau <= trajectory_->duration() &&
+        (s.position - input.state.position).norm() <= config_.max_tracking_error_m) {
+      start = s;
+    } else if ((s.position - input.state.position).norm() <= config_.max_tracking_error_m) {
+      start = BsplineState{s.position, Vec3::Zero(), Vec3::Zero()};
+    }
+    start_yaw = yawAt(now);
+  }
+  if (!config_.optimizer.plan_in_z) {
+    start.velocity.z() = 0.0;
+    start.acceleration.z() = 0.0;
+  }
+
+  // Local goal: on the straight way to the episode goal, within the planning horizon, moved
+  // back toward the start while it is inside an inflated obstacle.
+  Vec3 goal = input.goal;
+  if (!config_.optimizer.plan_in_z) goal.z() = config_.flight_height_m;
+  Vec3 to_goal = goal - start.position;
+  const double goal_dist = to_goal.norm();
+  Vec3 local_goal = goal;
+  if (goal_dist > config_.max_path_length_m) local_goal = start.position + to_goal * (config_.max_path_length_m / goal_dist);
+  {
+    const double len = (local_goal - start.position).norm();
+    const int steps = static_cast<int>(std::ceil(len / map.resolution()));
+    const Vec3 from = local_goal;
+    for (int s = 1; s <= steps && map.isInflatedOccupied(local_goal); ++s)
+      local_goal = from + (start.position - from) * (static_cast<double>(s) / steps);
+  }
+  last_plan_.local_goal = local_goal;
+
+  auto finish = [&](bool ok, const std::string& why) {
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start).count();
+    stats_.plan_wall_ms.push_back(ms);
+    last_plan_.wall_ms = ms;
+    last_plan_.success = ok;
+    if (ok) {
+      first_plan_ = false;
+      return;
+    }
+    stats_.failures += 1;
+    last_failure_ = why;
+    // Keep flying the previous trajectory while it is still collision-free.
+    if (trajectory_ && !currentTrajectoryCollides(input)) return;
+    trajectory_.reset();
+    yaw_profile_.clear();
+  };
+
+  if (map.isInflatedOccupied(local_goal) && (local_goal - start.position).norm() > config_.min_plan_distance_m) {
+    finish(false, "no free local goal on the way to the goal");
+    return;
+  }
+
+  const double dist = (local_goal - start.position).norm();
+  if (dist < config_.min_plan_distance_m && start.velocity.norm() < config_.yaw_min_speed_mps) {
+    // At the goal and at rest: hover where we are.
+    ControlPoints hover(3, BsplineTrajectory::kMinPoints + 3);
+    for (Eigen::Index i = 0; i < hover.cols(); ++i) hover.col(i) = start.position;
+    setTrajectory(BsplineTrajectory(hover, dt), now, start_yaw);
+    finish(true, "");
+    return;
+  }
+
+  const auto initial = initialControlPoints(start, local_goal, config_);
+  if (!initial) {
+    finish(false, "B-spline fit of the initial path failed");
+    return;
+  }
+  const ControlPoints& ctrl = *initial;
+
+  const ReguideResult result = optimizer_.optimize(ctrl, dt, map, input.obstacles);
+  last_plan_.reguide_iterations = result.reguide_iterations;
+  last_plan_.solver_iterations = result.solver_iterations;
+  last_plan_.guides = result.guides;
+  if (!result.success) {
+    finish(false, result.failure);
+    return;
+  }
+  setTrajectory(result.trajectory, now, start_yaw);
+  finish(true, "");
+}
+
+void VigoPlanner::setTrajectory(const BsplineTrajectory& traj, double start_s, double start_yaw) {
+  trajectory_ = traj;
+  trajectory_start_s_ = start_s;
+  start_yaw_ = start_yaw;
+  // Yaw toward the direction of travel, rate-limited, integrated once per trajectory so that
+  // setpoint() stays a pure function of time.
+  const double step = config_.yaw_step_s;
+  const int n = std::clamp(static_cast<int>(std::ceil(traj.duration() / step)) + 1, 1, 100000);
+  yaw_profile_.assign(static_cast<std::size_t>(n), start_yaw);
+  double yaw = start_yaw;
+  const double max_delta = config_.yaw_rate_max_radps * step;
+  for (int k = 1; k < n; ++k) {
+    const Vec3 v = traj.velocity(k * step);
+    if (v.head<2>().norm() > config_.yaw_min_speed_mps) {
+      const double diff = wrapAngle(std::atan2(v.y(), v.x()) - yaw);
+      yaw = wrapAngle(yaw + std::clamp(diff, -max_delta, max_delta));
+    }
+    yaw_profile_[static_cast<std::size_t>(k)] = yaw;
+  }
+}
+
+double VigoPlanner::yawAt(double time_s) const {
+  if (yaw_profile_.empty()) return start_yaw_;
+  const double s = std::max(0.0, time_s - trajectory_start_s_) / config_.yaw_step_s;
+  const std::size_t i = static_cast<std::size_t>(std::floor(s));
+  if (i + 1 >= yaw_profile_.size()) return yaw_profile_.back();
+  const double f = s - static_cast<double>(i);
+  return wrapAngle(yaw_profile_[i] + f * wrapAngle(yaw_profile_[i + 1] - yaw_profile_[i]));
+}
+
+std::optional<Setpoint> VigoPlanner::setpoint(double time_s) const {
+  if (!trajectory_) return std::nullopt;
+  const double tau = std::max(0.0, time_s - trajectory_start_s_);
+  Setpoint sp;
+  if (tau >= trajectory_->duration()) {
+    sp.position = trajectory_->position(trajectory_->duration());
+  } else {
+    const BsplineState s = trajectory_->state(tau);
+    sp.position = s.position;
+    sp.velocity = s.velocity;
+    sp.acceleration = s.acceleration;
+  }
+  sp.yaw = yawAt(time_s);
+  return sp;
+}
+
+std::vector<Vec3> VigoPlanner::currentTrajectory() const {
+  std::vector<Vec3> out;
+  if (!trajectory_) return out;
+  const double step = config_.trajectory_sample_step_s;
+  const int n = std::clamp(static_cast<int>(std::ceil(trajectory_->duration() / step)), 1, 100000);
+  for (int k = 0; k <= n; ++k) out.push_back(trajectory_->position(trajectory_->duration() * k / n));
+  return out;
+}
+
+std::unique_ptr<Planner> makeVigoPlanner(const ConfigNode& cfg) {
+  return std::make_unique<VigoPlanner>(VigoPlannerConfig::fromConfig(cfg));
+}
+
+}  // namespace vigo

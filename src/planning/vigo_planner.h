@@ -1,0 +1,99 @@
+// ViGO navigation (paper Sec. III-B to III-E): every replanning period a straight initial path
+// from the current state toward a local goal (on the straight way to the episode goal, at most
+// max_path_length away) is fitted with a uniform cubic B-spline and optimised by the
+// iterative re-guide optimizer against the static map (guide points) and the moving
+// obstacles (receding-horizon distance field). Replans at once when the current trajectory
+// is found in collision; on failure keeps the previous trajectory while it is collision-free,
+// else reports no setpoint (the loop holds) and tries again every period.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "planning/bspline.h"
+#include "planning/planner.h"
+#include "planning/reguide_optimizer.h"
+
+namespace vigo {
+
+struct VigoPlannerConfig {
+  // Limits shared by every method.
+  double v_max_mps{1.5};
+  double a_max_mps2{2.0};
+  // Navigation.
+  double replan_period_s{0.1};
+  double max_path_length_m{7.0};
+  double flight_height_m{1.0};
+  double cruise_speed_mps{1.2};         // speed of the initial straight path
+  double profile_acceleration_mps2{1.0};  // its speed-up / slow-down
+  double knot_interval_s{0.2};
+  int min_path_samples{5};
+  double min_plan_distance_m{0.05};    // closer than this to the goal at rest: hover
+  double max_tracking_error_m{0.5};    // beyond: start from odometry, not the trajectory
+  double yaw_rate_max_radps{1.5};
+  double yaw_step_s{0.02};
+  double yaw_min_speed_mps{0.2};       // below: keep the heading
+  double trajectory_sample_step_s{0.05};  // currentTrajectory() spacing
+  ReguideConfig optimizer;
+  static VigoPlannerConfig fromConfig(const ConfigNode& node);
+};
+
+// Statistics of the last planning call (for tests and the benchmark).
+struct VigoPlanDiagnostics {
+  bool success{false};
+  int reguide_iterations{0};
+  int solver_iterations{0};
+  double wall_ms{0.0};
+  Vec3 local_goal{Vec3::Zero()};
+  std::vector<GuidePair> guides;
+};
+
+class VigoPlanner : public Planner {
+ public:
+  explicit VigoPlanner(const VigoPlannerConfig& config);
+  void reset(const VehicleState& start, const Vec3& goal) override;
+  void tick(const PlannerInput& input) override;
+  std::optional<Setpoint> setpoint(double time_s) const override;
+  const PlannerStats& stats() const override { return stats_; }
+  std::vector<Vec3> currentTrajectory() const override;
+  std::string lastFailure() const override { return last_failure_; }
+
+  const VigoPlannerConfig& config() const { return config_; }
+  const VigoPlanDiagnostics& lastPlan() const { return last_plan_; }
+  // The trajectory being flown and its start time (nullopt when holding).
+  const std::optional<BsplineTrajectory>& trajectory() const { return trajectory_; }
+  double trajectoryStartTime() const { return trajectory_start_s_; }
+
+ private:
+  void plan(const PlannerInput& input);
+  bool currentTrajectoryCollides(const PlannerInput& input) const;
+  void setTrajectory(const BsplineTrajectory& traj, double start_s, double start_yaw);
+  double yawAt(double time_s) const;
+
+  VigoPlannerConfig config_;
+  ReguideOptimizer optimizer_;
+  PlannerStats stats_;
+  VigoPlanDiagnostics last_plan_;
+  std::string last_failure_;
+  Vec3 goal_{Vec3::Zero()};
+  double start_yaw_{0.0};
+  double next_replan_s_{0.0};
+  bool first_plan_{true};
+  std::optional<BsplineTrajectory> trajectory_;
+  double trajectory_start_s_{0.0};
+  std::vector<double> yaw_profile_;  // yaw every yaw_step_s from trajectory_start_s_
+};
+
+// The initial trajectory of one planning call: a straight path from the start state to the
+// (local) goal with a speed profile up to the cruise speed, fitted by least squares, with
+// the first three control points set exactly from the start state and the last three at the
+// goal (at rest). nullopt if the fit fails.
+std::optional<ControlPoints> initialControlPoints(const BsplineState& start, const Vec3& goal,
+                                                  const VigoPlannerConfig& config);
+
+std::unique_ptr<Planner> makeVigoPlanner(const ConfigNode& cfg);
+
+}  // namespace vigo

@@ -1,0 +1,131 @@
+// Replanning cost of the ViGO planner on a fixed set of synthetic planning problems
+// (pillar fields and corridors, 0-3 moving obstacles, fixed seeds). Reports the median and
+// p99 wall time per replan and the mean number of re-guide iterations as counters.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <memory>
+#include <vector>
+
+#include "../planning/grid_map.h"
+#include "core/rng.h"
+#include "planning/vigo_planner.h"
+
+namespace vigo {
+namespace {
+
+using testing::GridMap;
+
+struct Problem {
+  std::unique_ptr<GridMap> map;
+  VehicleState start;
+  Vec3 goal{Vec3::Zero()};
+  std::vector<DynamicObstacle> obstacles;
+};
+
+std::vector<DynamicObstacle> walkers(Rng& rng, int count, double x_lo, double x_hi) {
+  std::vector<DynamicObstacle> out;
+  for (int i = 0; i < count; ++i) {
+    DynamicObstacle o;
+    o.id = i;
+    o.position = Vec3(rng.uniform(x_lo, x_hi), rng.uniform(-3.0, 3.0), 0.9);
+    const double heading = rng.uniform(-M_PI, M_PI), speed = rng.uniform(0.5, 1.5);
+    o.velocity = Vec3(speed * std::cos(heading), speed * std::sin(heading), 0.0);
+    o.size = Vec3(0.5, 0.5, 1.8);
+    out.push_back(o);
+  }
+  return out;
+}
+
+Problem pillarProblem(std::uint64_t seed, int movers) {
+  Rng rng(seed);
+  Problem p;
+  p.map = std::make_unique<GridMap>(Vec3(-3, -6, 0), Vec3(22, 12, 3), 0.1, 0.3);
+  std::vector<std::pair<Vec2, double>> placed;
+  for (int tries = 0; tries < 2000 && placed.size() < 20; ++tries) {
+    const Vec2 c(rng.uniform(1.5, 9.0), rng.uniform(-4.0, 4.0));
+    const double r = rng.uniform(0.15, 0.35);
+    bool ok = c.norm() > 1.5;
+    for (const auto& q : placed) ok = ok && (c - q.first).norm() > r + q.second + 1.2;
+    if (!ok) continue;
+    placed.emplace_back(c, r);
+    p.map->addCylinder(c, r, 0.0, 3.0);
+  }
+  p.start.position = Vec3(0, 0, 1);
+  p.start.velocity = Vec3(rng.uniform(0.0, 1.2), rng.uniform(-0.3, 0.3), 0.0);
+  p.goal = Vec3(15, rng.uniform(-2, 2), 1);
+  p.obstacles = walkers(rng, movers, 2.0, 7.0);
+  return p;
+}
+
+Problem corridorProblem(std::uint64_t seed, int movers) {
+  Rng rng(seed);
+  Problem p;
+  p.map = std::make_unique<GridMap>(Vec3(-3, -6, 0), Vec3(22, 12, 3), 0.1, 0.3);
+  p.map->addBox(Box3{Vec3(8, 2.6, 1.5), Vec3(22, 0.2, 3)});
+  p.map->addBox(Box3{Vec3(8, -2.6, 1.5), Vec3(22, 0.2, 3)});
+  for (int i = 0; i < 4; ++i) {
+    const double x = 2.0 + 2.0 * i + rng.uniform(-0.3, 0.3);
+    const double side = (i % 2 == 0) ? 1.0 : -1.0;
+    p.map->addBox(Box3{Vec3(x, side * rng.uniform(0.8, 1.6), 1.0), Vec3(0.6, 1.6, 2.0)});
+  }
+  p.start.position = Vec3(0, 0, 1);
+  p.start.velocity = Vec3(rng.uniform(0.0, 1.2), 0.0, 0.0);
+  p.goal = Vec3(16, 0, 1);
+  p.obstacles = walkers(rng, movers, 2.0, 6.0);
+  for (DynamicObstacle& o : p.obstacles) o.position.y() = rng.uniform(-1.5, 1.5);
+  return p;
+}
+
+const std::vector<Problem>& problems() {
+  static const std::vector<Problem> set = [] {
+    std::vector<Problem> v;
+    for (std::uint64_t s = 0; s < 24; ++s) v.push_back(pillarProblem(1000 + s, static_cast<int>(s % 4)));
+    for (std::uint64_t s = 0; s < 16; ++s) v.push_back(corridorProblem(2000 + s, static_cast<int>(s % 4)));
+    return v;
+  }();
+  return set;
+}
+
+void BM_VigoReplan(benchmark::State& state) {
+  const ConfigNode cfg = loadConfigFile(std::string(VIGO_SOURCE_DIR) + "/configs/vigo.yaml").at("planner");
+  const VigoPlannerConfig config = VigoPlannerConfig::fromConfig(cfg);
+  const auto& set = problems();
+  std::vector<double> ms;
+  double reguides = 0.0;
+  int successes = 0;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const Problem& p = set[k++ % set.size()];
+    VigoPlanner planner(config);
+    planner.reset(p.start, p.goal);
+    PlannerInput in;
+    in.time_s = 0.0;
+    in.state = p.start;
+    in.map = p.map.get();
+    in.obstacles = p.obstacles;
+    in.goal = p.goal;
+    planner.tick(in);
+    benchmark::DoNotOptimize(planner.setpoint(0.05));
+    ms.push_back(planner.lastPlan().wall_ms);
+    reguides += planner.lastPlan().reguide_iterations;
+    successes += planner.lastPlan().success ? 1 : 0;
+  }
+  if (ms.empty()) return;
+  std::sort(ms.begin(), ms.end());
+  const auto at = [&](double q) {
+    return ms[std::min(ms.size() - 1, static_cast<std::size_t>(q * static_cast<double>(ms.size() - 1) + 0.5))];
+  };
+  state.counters["median_ms"] = at(0.5);
+  state.counters["p99_ms"] = at(0.99);
+  state.counters["max_ms"] = ms.back();
+  state.counters["mean_reguide_iters"] = reguides / static_cast<double>(ms.size());
+  state.counters["success_rate"] = static_cast<double>(successes) / static_cast<double>(ms.size());
+  state.counters["problems"] = static_cast<double>(set.size());
+}
+BENCHMARK(BM_VigoReplan)->Iterations(400)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace vigo
+
+BENCHMARK_MAIN();

@@ -1,0 +1,116 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "test_support.h"
+
+namespace vigo {
+namespace {
+
+constexpr double kRate = 30.0;
+
+struct CrossingResult {
+  int first_dynamic_frame{-1};
+  int frames_dynamic{0};
+  double worst_velocity_error_after_settle{0.0};
+  double mean_velocity_error_after_settle{0.0};
+  int within_015{0}, settled{0};
+  double worst_position_error_after_settle{0.0};
+};
+
+// A person walking at 1 m/s along +y at x = person_x, in front of a wall, seen by a level
+// camera at height 1 m moving along +x at camera_speed.
+CrossingResult runCrossing(double camera_speed, double person_x, int frames, bool noise) {
+  PerceptionInput in;
+  VisionPerception p(test::shippedPerceptionStruct(), test::testWorld());
+  Rng rng(7);
+  test::DepthNoise dn;
+  dn.enabled = noise;
+  CrossingResult r;
+  const double settle_frames = 30;  // frames after the first confirmation before velocity is checked
+  for (int i = 0; i < frames; ++i) {
+    const double t = i / kRate;
+    const Vec3 cam(camera_speed * t, 0.0, 1.0);
+    const Box3 person = test::personBox(person_x, -2.0 + 1.0 * t);
+    const std::vector<Box3> scene{test::groundSlab(), test::makeBox(Vec3(9, -6, 0), Vec3(9.5, 6, 3)), person};
+    const DepthFrame f = test::renderDepth(scene, test::levelCameraPose(cam, 0.0), t, test::d435Intrinsics(), dn, &rng);
+    in.frame = &f;
+    p.processFrame(in);
+    const auto dyn = p.dynamicObstacles();
+    if (!dyn.empty()) {
+      ++r.frames_dynamic;
+      if (r.first_dynamic_frame < 0) r.first_dynamic_frame = i;
+    }
+    if (r.first_dynamic_frame >= 0 && i >= r.first_dynamic_frame + settle_frames) {
+      EXPECT_EQ(dyn.size(), 1u) << "frame " << i;
+      for (const auto& o : dyn) {
+        const double ev = (o.velocity - Vec3(0, 1, 0)).norm();
+        r.worst_velocity_error_after_settle = std::max(r.worst_velocity_error_after_settle, ev);
+        r.mean_velocity_error_after_settle += ev;
+        ++r.settled;
+        if (ev <= 0.15) ++r.within_015;
+        r.worst_position_error_after_settle = std::max(
+            r.worst_position_error_after_settle, (o.position.head<2>() - person.center.head<2>()).norm());
+      }
+    }
+  }
+  if (r.settled > 0) r.mean_velocity_error_after_settle /= r.settled;
+  std::printf("first dynamic frame %d, dynamic frames %d, velocity error mean %.3f worst %.3f (%d/%d frames "
+              "within 0.15 m/s), worst position error %.3f\n",
+              r.first_dynamic_frame, r.frames_dynamic, r.mean_velocity_error_after_settle,
+              r.worst_velocity_error_after_settle, r.within_015, r.settled, r.worst_position_error_after_settle);
+  return r;
+}
+
+// The velocity settles within ~0.15 m/s: on average well inside, nearly always inside, never far.
+void expectGoodVelocity(const CrossingResult& r) {
+  ASSERT_GT(r.settled, 30);
+  EXPECT_LE(r.mean_velocity_error_after_settle, 0.10);
+  EXPECT_GE(r.within_015, 0.85 * r.settled);
+  EXPECT_LE(r.worst_velocity_error_after_settle, 0.25);
+}
+
+TEST(DynamicTracking, PersonCrossingStaticCameraIsDynamicWithRightVelocity) {
+  const CrossingResult r = runCrossing(0.0, 4.0, 120, true);
+  ASSERT_GE(r.first_dynamic_frame, 0);
+  EXPECT_LE(r.first_dynamic_frame, 45);  // 1.5 s at 30 Hz
+  expectGoodVelocity(r);
+  EXPECT_LE(r.worst_position_error_after_settle, 0.4);
+}
+
+TEST(DynamicTracking, PersonCrossingSlowlyMovingCameraIsDynamic) {
+  const CrossingResult r = runCrossing(0.3, 5.0, 120, true);
+  ASSERT_GE(r.first_dynamic_frame, 0);
+  EXPECT_LE(r.first_dynamic_frame, 45);
+  expectGoodVelocity(r);
+}
+
+// Static pillars seen from a drone flying past them at 1 m/s, noise on: the detector sees
+// them (they are person-sized in footprint and reach the ground) but must never call them
+// dynamic.
+TEST(DynamicTracking, StaticPillarsFromMovingDroneAreNeverDynamic) {
+  VisionPerception p(test::shippedPerceptionStruct(), test::testWorld());
+  Rng rng(11);
+  test::DepthNoise dn;
+  dn.enabled = true;
+  PerceptionInput in;
+  const std::vector<Box3> scene{test::groundSlab(), test::makeBox(Vec3(5.0, 0.8, 0), Vec3(5.4, 1.2, 3)),
+                                test::makeBox(Vec3(6.5, -1.4, 0), Vec3(7.0, -0.9, 3)),
+                                test::makeBox(Vec3(14, -6, 0), Vec3(14.5, 6, 3))};
+  int tracked_frames = 0;
+  for (int i = 0; i < 150; ++i) {
+    const double t = i / kRate;
+    const Vec3 cam(0.5 + 1.0 * t, 0.0, 1.0 + 0.05 * std::sin(3.0 * t));
+    const DepthFrame f = test::renderDepth(scene, test::levelCameraPose(cam, 0.1 * std::sin(t)), t,
+                                           test::d435Intrinsics(), dn, &rng);
+    in.frame = &f;
+    p.processFrame(in);
+    EXPECT_TRUE(p.dynamicObstacles().empty()) << "frame " << i;
+    if (!p.tracker().tracks().empty()) ++tracked_frames;
+  }
+  EXPECT_GT(tracked_frames, 50);  // the pillars were detected and tracked, not just missed
+}
+
+}  // namespace
+}  // namespace vigo

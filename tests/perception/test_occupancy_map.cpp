@@ -1,0 +1,142 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "perception/occupancy_map.h"
+#include "test_support.h"
+
+namespace vigo {
+namespace {
+
+using test::makeBox;
+
+// Camera at x = 2 looking along +x at a wall whose face is at x = 5.05 (the middle of the
+// voxel [5.0, 5.1)).
+OccupancyMapConfig exactRaycastConfig() {
+  OccupancyMapConfig c = test::shippedPerceptionStruct().occupancy_map;
+  c.raycast_stop_traversals = 0;  // trace every ray to the camera: the exact free space
+  return c;
+}
+
+struct WallScene {
+  explicit WallScene(const OccupancyMapConfig& c = exactRaycastConfig()) : map(c, test::testWorld()) {}
+  OccupancyMap map;
+  Iso3 pose = test::levelCameraPose(Vec3(2.0, 0.0, 1.55), 0.0);
+  std::vector<Box3> boxes{makeBox(Vec3(5.05, -6, 0), Vec3(5.5, 6, 3))};
+  void frames(int n) {
+    const DepthFrame f = test::renderDepth(boxes, pose, 0.0);
+    for (int i = 0; i < n; ++i) map.integrateDepthFrame(f);
+  }
+};
+
+TEST(OccupancyMap, WallFillsExactlyItsVoxelsAndClearsTheSpaceInFront) {
+  WallScene s;
+  s.frames(5);
+  // In the middle of the view the wall layer is occupied, everything in front free, behind unknown.
+  for (double y = -1.0; y <= 1.0; y += 0.5) {
+    for (double z = 1.05; z <= 2.05; z += 0.5) {
+      EXPECT_TRUE(s.map.isOccupied(Vec3(5.05, y, z))) << y << " " << z;
+      EXPECT_FALSE(s.map.isOccupied(Vec3(4.95, y, z))) << y << " " << z;
+      EXPECT_TRUE(s.map.isUnknown(Vec3(5.15, y, z))) << y << " " << z;
+      // Voxels in front of the wall and well inside the view frustum (hfov 79, vfov 64 deg).
+      for (double x = 2.55; x < 5.0; x += 0.1) {
+        if (std::abs(y) + 0.15 > 0.8 * (x - 2.0) || std::abs(z - 1.55) + 0.15 > 0.6 * (x - 2.0)) continue;
+        EXPECT_TRUE(s.map.isFree(Vec3(x, y, z))) << x << " " << y << " " << z;
+      }
+    }
+  }
+  // Nothing else in the whole map is occupied: every occupied voxel lies in the wall layer.
+  const Index3 d = s.map.dims();
+  int occupied = 0;
+  for (int z = 0; z < d.z(); ++z)
+    for (int y = 0; y < d.y(); ++y)
+      for (int x = 0; x < d.x(); ++x) {
+        const Index3 g(x, y, z);
+        if (!s.map.isOccupiedAt(s.map.linear(g))) continue;
+        ++occupied;
+        EXPECT_NEAR(s.map.voxelCenter(g).x(), 5.05, 1e-9);
+      }
+  EXPECT_GT(occupied, 1000);
+}
+
+// With the shipped early ray stop, a static view leaves a few voxels in front of the wall
+// unobserved (rays merge into earlier rays); they must stay a small minority.
+TEST(OccupancyMap, EarlyRayStopKeepsNearlyAllFreeSpace) {
+  WallScene s(test::shippedPerceptionStruct().occupancy_map);
+  s.frames(5);
+  int free = 0, total = 0;
+  for (double y = -1.95; y <= 1.95; y += 0.1)
+    for (double z = 0.55; z <= 2.55; z += 0.1)
+      for (double x = 2.55; x < 5.0; x += 0.1) {
+        if (std::abs(y) + 0.15 > 0.8 * (x - 2.0) || std::abs(z - 1.55) + 0.15 > 0.6 * (x - 2.0)) continue;
+        ++total;
+        free += s.map.isFree(Vec3(x, y, z)) ? 1 : 0;
+      }
+  std::printf("free %d of %d in-view voxels in front of the wall\n", free, total);
+  EXPECT_GT(total, 1000);
+  EXPECT_GE(free, 0.8 * total);
+  EXPECT_TRUE(s.map.isOccupied(Vec3(5.05, 0, 1.55)));
+}
+
+TEST(OccupancyMap, FourHitFramesMakeAFreshVoxelOccupied) {
+  WallScene s;
+  s.frames(3);
+  EXPECT_FALSE(s.map.isOccupied(Vec3(5.05, 0, 1.55)));
+  EXPECT_FALSE(s.map.isUnknown(Vec3(5.05, 0, 1.55)));
+  s.frames(1);
+  EXPECT_TRUE(s.map.isOccupied(Vec3(5.05, 0, 1.55)));
+}
+
+TEST(OccupancyMap, InflationByRobotSize) {
+  WallScene s;
+  s.frames(5);
+  // 0.5 x 0.5 x 0.3 m robot: ceil(0.25 / 0.1) = 3 voxels in x.
+  EXPECT_TRUE(s.map.isInflatedOccupied(Vec3(4.75, 0, 1.55)));
+  EXPECT_FALSE(s.map.isInflatedOccupied(Vec3(4.65, 0, 1.55)));
+  EXPECT_TRUE(s.map.isInflatedOccupiedLine(Vec3(3.0, 0, 1.55), Vec3(6.0, 0, 1.55)));
+  EXPECT_FALSE(s.map.isInflatedOccupiedLine(Vec3(3.0, -1, 1.55), Vec3(4.5, 1, 1.55)));
+  // Outside the map: occupied, not unknown; unknown space is free for planning.
+  EXPECT_TRUE(s.map.isInflatedOccupied(Vec3(-5, 0, 1)));
+  EXPECT_FALSE(s.map.isUnknown(Vec3(-5, 0, 1)));
+  EXPECT_TRUE(s.map.isUnknown(Vec3(10, 0, 1)));
+  EXPECT_FALSE(s.map.isInflatedOccupied(Vec3(10, 0, 1)));
+}
+
+TEST(OccupancyMap, ClearingAnOccupiedVoxelUpdatesInflation) {
+  WallScene s;
+  s.frames(5);
+  // Remove the whole wall layer: no inflation may remain.
+  Index3 lo, hi;
+  ASSERT_TRUE(s.map.indexRange(Vec3(5.0, -6, 0), Vec3(5.1, 6, 3), lo, hi));
+  for (int z = lo.z(); z <= hi.z(); ++z)
+    for (int y = lo.y(); y <= hi.y(); ++y)
+      for (int x = lo.x(); x <= hi.x(); ++x) s.map.clearVoxel(s.map.linear(Index3(x, y, z)));
+  EXPECT_FALSE(s.map.isOccupied(Vec3(5.05, 0, 1.55)));
+  EXPECT_TRUE(s.map.isFree(Vec3(5.05, 0, 1.55)));
+  EXPECT_FALSE(s.map.isInflatedOccupied(Vec3(4.85, 0, 1.55)));
+}
+
+TEST(OccupancyMap, InvalidPixelsAreFreeRaysUpToTheRaycastLength) {
+  OccupancyMap map(test::shippedPerceptionStruct().occupancy_map, test::testWorld());
+  const DepthFrame f = test::renderDepth({}, test::levelCameraPose(Vec3(2.0, 0.0, 1.55), 0.0), 0.0);
+  map.integrateDepthFrame(f);
+  EXPECT_TRUE(map.isFree(Vec3(6.85, 0.0, 1.55)));    // 4.85 m away
+  EXPECT_TRUE(map.isUnknown(Vec3(7.25, 0.0, 1.55)));  // beyond 5 m
+  EXPECT_FALSE(map.isOccupied(Vec3(6.95, 0.0, 1.55)));
+  EXPECT_TRUE(map.isUnknown(Vec3(0.5, 0.0, 1.55)));   // behind the camera
+}
+
+TEST(OccupancyMap, ObstacleThatMovesAwayIsClearedByRays) {
+  WallScene s;
+  s.boxes = {makeBox(Vec3(4.05, -0.5, 0), Vec3(4.5, 0.5, 3)), makeBox(Vec3(5.05, -6, 0), Vec3(5.5, 6, 3))};
+  s.frames(6);
+  EXPECT_TRUE(s.map.isOccupied(Vec3(4.05, 0, 1.55)));
+  s.boxes = {makeBox(Vec3(5.05, -6, 0), Vec3(5.5, 6, 3))};
+  s.frames(4);
+  EXPECT_FALSE(s.map.isOccupied(Vec3(4.05, 0, 1.55)));
+  EXPECT_TRUE(s.map.isOccupied(Vec3(5.05, 0, 1.55)));
+}
+
+}  // namespace
+}  // namespace vigo

@@ -1,0 +1,126 @@
+// The iterative re-guide optimizer (Alg. 1) on synthetic problems: a wall of pillars, a
+// person walking across the path (receding horizon vs circle only), and a blocked problem.
+#include <gtest/gtest.h>
+
+#include "grid_map.h"
+#include "planning/reguide_optimizer.h"
+#include "planning/vigo_planner.h"
+
+namespace vigo {
+namespace {
+
+using testing::GridMap;
+
+struct Pillar {
+  Vec2 c;
+  double r;
+};
+
+VigoPlannerConfig defaultConfig() { return VigoPlannerConfig{}; }
+
+ControlPoints initial(const Vec3& from, const Vec3& to, const VigoPlannerConfig& cfg) {
+  BsplineState s;
+  s.position = from;
+  const auto c = initialControlPoints(s, to, cfg);
+  EXPECT_TRUE(c.has_value());
+  return *c;
+}
+
+double minClearance(const BsplineTrajectory& traj, const std::vector<Pillar>& pillars) {
+  double best = 1e9;
+  for (int k = 0; k <= 2000; ++k) {
+    const Vec3 p = traj.position(traj.duration() * k / 2000);
+    for (const Pillar& q : pillars) best = std::min(best, (p.head<2>() - q.c).norm() - q.r);
+  }
+  return best;
+}
+
+TEST(ReguideOptimizer, ThroughAWallOfPillarsCollisionFreeWithClearance) {
+  const double inflation = 0.3;
+  GridMap map(Vec3(-2, -6, 0), Vec3(16, 12, 3), 0.1, inflation);
+  std::vector<Pillar> pillars;
+  // A staggered double row across the straight line, gaps of 1.5 m between surfaces.
+  for (int k = -4; k <= 4; ++k) pillars.push_back({Vec2(4.0, 0.1 + 1.8 * k), 0.3});
+  for (int k = -4; k <= 4; ++k) pillars.push_back({Vec2(5.5, 1.0 + 1.8 * k), 0.3});
+  for (const Pillar& p : pillars) map.addCylinder(p.c, p.r, 0.0, 3.0);
+
+  const VigoPlannerConfig cfg = defaultConfig();
+  const ControlPoints init = initial(Vec3(0, 0, 1), Vec3(7, 0, 1), cfg);
+  const BsplineTrajectory straight(init, cfg.knot_interval_s);
+  ASSERT_TRUE(TrajectoryChecks::staticCollision(straight, map, 0.05, 0.0, nullptr));
+
+  const ReguideOptimizer opt(cfg.optimizer);
+  const ReguideResult r = opt.optimize(init, cfg.knot_interval_s, map, {});
+  ASSERT_TRUE(r.success) << r.failure;
+  EXPECT_FALSE(r.guides.empty());
+  for (int k = 0; k <= 3000; ++k)
+    ASSERT_FALSE(map.isInflatedOccupied(r.trajectory.position(r.trajectory.duration() * k / 3000)));
+  // Free of the inflated map means the robot keeps at least the inflation from the surfaces.
+  EXPECT_GT(minClearance(r.trajectory, pillars), inflation - 0.1);
+  EXPECT_LE(r.trajectory.maxSpeed(0.01), cfg.v_max_mps * 1.01);
+  EXPECT_LE(r.trajectory.maxAccelerationNorm(0.01), cfg.a_max_mps2 * 1.01);
+  // Ends where it was asked to, at rest.
+  EXPECT_LT((r.trajectory.position(r.trajectory.duration()) - Vec3(7, 0, 1)).norm(), 1e-9);
+  EXPECT_LT((r.trajectory.position(0) - Vec3(0, 0, 1)).norm(), 1e-9);
+}
+
+double maxConePenetration(const BsplineTrajectory& traj, const RecedingHorizonField& field) {
+  double worst = -1e9;
+  for (int k = 0; k <= 1000; ++k)
+    worst = std::max(worst, field.penetration(0, traj.position(traj.duration() * k / 1000), nullptr));
+  return worst;
+}
+
+TEST(ReguideOptimizer, PersonWalkingAcrossBendsAwayFromThePredictedCone) {
+  GridMap map(Vec3(-2, -6, 0), Vec3(16, 12, 3), 0.1, 0.3);  // empty
+  DynamicObstacle person;
+  person.id = 3;
+  person.position = Vec3(4.0, -1.5, 0.9);
+  person.velocity = Vec3(0.0, 1.0, 0.0);
+  person.size = Vec3(0.5, 0.5, 1.8);
+
+  VigoPlannerConfig rh = defaultConfig();
+  VigoPlannerConfig circle = defaultConfig();
+  circle.optimizer.field.use_prediction = false;
+  circle.optimizer.dynamic_check = DynamicCheckMode::kCurrent;
+  const ControlPoints init = initial(Vec3(0, 0, 1), Vec3(8, 0, 1), rh);
+
+  const ReguideResult with_rh = ReguideOptimizer(rh.optimizer).optimize(init, rh.knot_interval_s, map, {person});
+  const ReguideResult only_circle =
+      ReguideOptimizer(circle.optimizer).optimize(init, circle.knot_interval_s, map, {person});
+  ASSERT_TRUE(with_rh.success) << with_rh.failure;
+  ASSERT_TRUE(only_circle.success) << only_circle.failure;
+
+  // Judge both against the receding-horizon region (the predicted cone).
+  const RecedingHorizonField cone({person}, rh.optimizer.field);
+  const RecedingHorizonField now({person}, circle.optimizer.field);
+  const double pen_rh = maxConePenetration(with_rh.trajectory, cone);
+  const double pen_circle = maxConePenetration(only_circle.trajectory, cone);
+  EXPECT_GT(pen_circle, 0.2) << "the circle-only trajectory should cut through the cone";
+  // The cubic penalty is soft: a small residual depth remains, far below the circle-only one.
+  EXPECT_LT(pen_rh, 0.15) << "the RH trajectory should keep out of the cone";
+  EXPECT_LT(pen_rh, 0.6 * pen_circle) << pen_rh << " vs " << pen_circle;
+  // Both keep out of the current circle.
+  EXPECT_LT(maxConePenetration(with_rh.trajectory, now), 0.1);
+  EXPECT_LT(maxConePenetration(only_circle.trajectory, now), 0.1);
+  // The RH trajectory bends away from the predicted positions where it crosses their line.
+  double y_at_4 = 0.0;
+  for (int k = 0; k <= 1000; ++k) {
+    const Vec3 p = with_rh.trajectory.position(with_rh.trajectory.duration() * k / 1000);
+    if (std::abs(p.x() - 4.0) < 0.02) y_at_4 = p.y();
+  }
+  EXPECT_GT(std::abs(y_at_4), 0.25);
+}
+
+TEST(ReguideOptimizer, BlockedProblemFailsWithAReason) {
+  GridMap map(Vec3(-2, -6, 0), Vec3(16, 12, 3), 0.1, 0.3);
+  map.addBox(Box3{Vec3(4, 0, 1.5), Vec3(0.4, 12.0, 3.0)});  // wall across the whole map
+  VigoPlannerConfig cfg = defaultConfig();
+  const ControlPoints init = initial(Vec3(0, 0, 1), Vec3(7, 0, 1), cfg);
+  const ReguideResult r = ReguideOptimizer(cfg.optimizer).optimize(init, cfg.knot_interval_s, map, {});
+  EXPECT_FALSE(r.success);
+  EXPECT_FALSE(r.failure.empty());
+}
+
+}  // namespace
+}  // namespace vigo

@@ -1,0 +1,207 @@
+// ViGO navigation end to end on synthetic maps with an ideal kinematic loop, and its config.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/rng.h"
+#include "grid_map.h"
+#include "planning/vigo_planner.h"
+
+namespace vigo {
+namespace {
+
+using testing::GridMap;
+
+// The planner section of the method file configs/vigo.yaml.
+ConfigNode vigoYaml() { return loadConfigFile(std::string(VIGO_SOURCE_DIR) + "/configs/vigo.yaml").at("planner"); }
+
+struct Pillar {
+  Vec2 c;
+  double r;
+};
+
+// Seeded pillar field between x = 3 and x = 12, none on the start or the goal.
+std::vector<Pillar> pillarField(std::uint64_t seed, int count) {
+  Rng rng(seed);
+  std::vector<Pillar> out;
+  for (int tries = 0; tries < 2000 && static_cast<int>(out.size()) < count; ++tries) {
+    const Pillar p{Vec2(rng.uniform(3.0, 12.0), rng.uniform(-3.5, 3.5)), rng.uniform(0.15, 0.35)};
+    bool ok = true;
+    for (const Pillar& q : out) ok = ok && (p.c - q.c).norm() > p.r + q.r + 1.3;
+    if (ok) out.push_back(p);
+  }
+  return out;
+}
+
+struct Outcome {
+  bool reached{false};
+  bool entered_inflation{false};
+  double min_person_distance{1e9};
+  double max_yaw_step{0.0};
+  std::vector<Vec3> flown;
+  int replans{0};
+  int failures{0};
+};
+
+// Ideal kinematic loop: tick at 100 Hz, then put the vehicle on the setpoint (hold if none).
+Outcome fly(Planner& planner, const GridMap& map, const Vec3& start, const Vec3& goal,
+            const std::vector<DynamicObstacle>& people, double time_limit_s) {
+  Outcome out;
+  VehicleState state;
+  state.position = start;
+  planner.reset(state, goal);
+  double last_yaw = 0.0;
+  bool have_yaw = false;
+  const int steps = static_cast<int>(time_limit_s / 0.01);
+  for (int k = 0; k <= steps; ++k) {
+    const double t = 0.01 * k;
+    state.time_s = t;
+    PlannerInput in;
+    in.time_s = t;
+    in.state = state;
+    in.map = &map;
+    in.goal = goal;
+    for (DynamicObstacle o : people) {
+      o.position += o.velocity * t;
+      in.obstacles.push_back(o);
+      out.min_person_distance = std::min(out.min_person_distance, (state.position - o.position).head<2>().norm());
+    }
+    planner.tick(in);
+    const auto sp = planner.setpoint(t + 0.01);
+    if (sp) {
+      state.position = sp->position;
+      state.velocity = sp->velocity;
+      state.acceleration = sp->acceleration;
+      state.attitude = Quat(Eigen::AngleAxisd(sp->yaw, Vec3::UnitZ()));
+      if (have_yaw) out.max_yaw_step = std::max(out.max_yaw_step, std::abs(std::remainder(sp->yaw - last_yaw, 2 * M_PI)));
+      last_yaw = sp->yaw;
+      have_yaw = true;
+    } else {
+      state.velocity.setZero();
+      state.acceleration.setZero();
+    }
+    out.flown.push_back(state.position);
+    out.entered_inflation = out.entered_inflation || map.isInflatedOccupied(state.position);
+    if ((state.position - goal).norm() < 0.2) {
+      out.reached = true;
+      break;
+    }
+  }
+  out.replans = planner.stats().replans;
+  out.failures = planner.stats().failures;
+  return out;
+}
+
+GridMap forestMap(const std::vector<Pillar>& pillars) {
+  GridMap map(Vec3(-3, -6, 0), Vec3(22, 12, 3), 0.1, 0.3);
+  for (const Pillar& p : pillars) map.addCylinder(p.c, p.r, 0.0, 3.0);
+  return map;
+}
+
+TEST(VigoPlanner, ReachesAGoal15mAwayThroughPillars) {
+  const auto planner = makeVigoPlanner(vigoYaml());
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const GridMap map = forestMap(pillarField(seed, 18));
+    const Outcome o = fly(*planner, map, Vec3(0, 0, 1), Vec3(15, 0, 1), {}, 40.0);
+    EXPECT_TRUE(o.reached) << "seed " << seed << ": " << planner->lastFailure() << " at "
+                           << o.flown.back().transpose() << " replans " << o.replans
+                           << " failures " << o.failures;
+    EXPECT_FALSE(o.entered_inflation) << "seed " << seed;
+    EXPECT_GT(o.replans, 50);
+    // Yaw is rate-limited (1.5 rad/s -> 0.015 rad per 10 ms tick, plus interpolation slack).
+    EXPECT_LT(o.max_yaw_step, 0.02);
+  }
+}
+
+TEST(VigoPlanner, AvoidsAPersonWalkingAcross) {
+  const auto planner = makeVigoPlanner(vigoYaml());
+  const GridMap map = forestMap({});
+  DynamicObstacle person;
+  person.id = 1;
+  person.position = Vec3(5.0, -3.0, 0.9);
+  person.velocity = Vec3(0.0, 1.0, 0.0);
+  person.size = Vec3(0.5, 0.5, 1.8);
+  const Outcome o = fly(*planner, map, Vec3(0, 0, 1), Vec3(10, 0, 1), {person}, 30.0);
+  EXPECT_TRUE(o.reached) << planner->lastFailure();
+  // Person half-diagonal 0.35 m plus the vehicle's 0.25 m.
+  EXPECT_GT(o.min_person_distance, 0.6);
+}
+
+TEST(VigoPlanner, IsDeterministic) {
+  const GridMap map = forestMap(pillarField(7, 18));
+  const auto a = makeVigoPlanner(vigoYaml());
+  const auto b = makeVigoPlanner(vigoYaml());
+  const Outcome oa = fly(*a, map, Vec3(0, 0, 1), Vec3(15, 0, 1), {}, 20.0);
+  const Outcome ob = fly(*b, map, Vec3(0, 0, 1), Vec3(15, 0, 1), {}, 20.0);
+  ASSERT_EQ(oa.flown.size(), ob.flown.size());
+  for (std::size_t i = 0; i < oa.flown.size(); ++i) ASSERT_EQ(oa.flown[i], ob.flown[i]) << i;
+}
+
+TEST(VigoPlanner, HoldsWhenNoTrajectoryIsPossible) {
+  GridMap map(Vec3(-3, -6, 0), Vec3(22, 12, 3), 0.1, 0.3);
+  map.addBox(Box3{Vec3(3, 0, 1.5), Vec3(0.4, 12.0, 3.0)});  // wall across the whole map
+  VigoPlanner planner(VigoPlannerConfig::fromConfig(vigoYaml()));
+  VehicleState s;
+  s.position = Vec3(0, 0, 1);
+  planner.reset(s, Vec3(8, 0, 1));
+  PlannerInput in;
+  in.state = s;
+  in.map = &map;
+  in.goal = Vec3(8, 0, 1);
+  planner.tick(in);
+  EXPECT_FALSE(planner.setpoint(0.0).has_value());
+  EXPECT_EQ(planner.stats().failures, 1);
+  EXPECT_FALSE(planner.lastFailure().empty());
+  // Tries again once per replanning period, not at every tick.
+  for (int k = 1; k <= 20; ++k) {
+    in.time_s = 0.01 * k;
+    planner.tick(in);
+  }
+  EXPECT_EQ(planner.stats().replans, 3);
+}
+
+TEST(VigoPlannerConfig, ShippedConfigParses) {
+  const VigoPlannerConfig c = VigoPlannerConfig::fromConfig(vigoYaml());
+  EXPECT_DOUBLE_EQ(c.v_max_mps, 1.5);
+  EXPECT_DOUBLE_EQ(c.a_max_mps2, 2.0);
+  EXPECT_DOUBLE_EQ(c.replan_period_s, 0.1);
+  EXPECT_DOUBLE_EQ(c.max_path_length_m, 7.0);
+  EXPECT_DOUBLE_EQ(c.optimizer.inflate_factor, 1.5);
+  EXPECT_EQ(c.optimizer.lbfgs_memory, 16);
+  EXPECT_TRUE(c.optimizer.dynamic_enabled);
+  EXPECT_TRUE(c.optimizer.field.use_prediction);
+}
+
+TEST(VigoPlannerConfig, AblationSwitches) {
+  const ConfigNode no_rh = parseConfigText(
+      "type: vigo\ndynamic_cost:\n  use_prediction: false\n  check: current\n", "no_rh.yaml");
+  const VigoPlannerConfig a = VigoPlannerConfig::fromConfig(no_rh);
+  EXPECT_FALSE(a.optimizer.field.use_prediction);
+  EXPECT_EQ(a.optimizer.dynamic_check, DynamicCheckMode::kCurrent);
+  const ConfigNode no_vision = parseConfigText("type: vigo\ndynamic_cost:\n  enabled: false\n", "nv.yaml");
+  EXPECT_FALSE(VigoPlannerConfig::fromConfig(no_vision).optimizer.dynamic_enabled);
+}
+
+TEST(VigoPlannerConfig, UnknownKeysAndBadValuesThrow) {
+  EXPECT_THROW(VigoPlannerConfig::fromConfig(parseConfigText("type: vigo\nbogus: 1\n", "a.yaml")),
+               ConfigError);
+  EXPECT_THROW(VigoPlannerConfig::fromConfig(
+                   parseConfigText("optimizer:\n  weight_smoth: 1.0\n", "b.yaml")),
+               ConfigError);
+  EXPECT_THROW(VigoPlannerConfig::fromConfig(parseConfigText("guide_points:\n  max_nodez: 5\n", "c.yaml")),
+               ConfigError);
+  EXPECT_THROW(VigoPlannerConfig::fromConfig(parseConfigText("dynamic_cost:\n  check: sometimes\n", "d.yaml")),
+               ConfigError);
+  EXPECT_THROW(VigoPlannerConfig::fromConfig(parseConfigText("limits:\n  v_max: -1\n", "e.yaml")),
+               ConfigError);
+  try {
+    VigoPlannerConfig::fromConfig(parseConfigText("navigation:\n  replan_period_s: 0.1\n  typo: 2\n", "f.yaml"));
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "navigation.typo");
+    EXPECT_EQ(e.line(), 3);
+  }
+}
+
+}  // namespace
+}  // namespace vigo
