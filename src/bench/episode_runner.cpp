@@ -96,6 +96,7 @@ EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string&
   std::vector<double> plan_ms;
 
   bool finished = false;
+  bool frame_fresh = false;  // a frame was rendered since the last planner tick
   for (long k = 0; k <= steps_total && !finished; ++k) {
     const double t = k * dt;
     state = world.vehicleState();
@@ -104,6 +105,7 @@ EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string&
     // Depth frame -> perception (30 Hz).
     if (t + 1e-9 >= next_frame * frame_period) {
       ++next_frame;
+      frame_fresh = true;
       auto t0 = Clock::now();
       world.updateKinematics();
       camera.render(&frame);
@@ -134,6 +136,8 @@ EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string&
       planner->tick(pin);
       const double ms = msSince(t0);
       result.timings.planning_ms += ms;
+      if (options.on_view && frame_fresh) options.on_view(frame, world, *perception, *planner);
+      frame_fresh = false;
 
       digest.add(t);
       digest.add(state.position);

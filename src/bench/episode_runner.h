@@ -11,6 +11,7 @@
 #include "bench/method_registry.h"
 #include "core/depth_image.h"
 #include "sim/scenario.h"
+#include "sim/world.h"
 
 namespace vigo {
 
@@ -36,6 +37,10 @@ struct EpisodeOptions {
   // Called after perception has processed each frame (e.g. to evaluate tracking against the
   // ground truth in `input.true_moving_obstacles`); nullptr = none.
   std::function<void(const PerceptionInput& input, const Perception& perception)> on_perception;
+  // Called once per depth frame after the planner has ticked at that time, with everything a
+  // picture of the episode needs (videos); nullptr = none.
+  std::function<void(const DepthFrame& frame, World& world, const Perception& perception,
+                     const Planner& planner)> on_view;
 };
 
 class EpisodeRunner {

@@ -30,8 +30,9 @@ MethodSpec loadMethod(const std::string& name, const std::string& configs_dir) {
     }
     if (!seen.insert(current).second) throw ConfigError(p.string(), 0, "base", "cycle of base methods");
     ConfigNode n = loadConfigFile(p.string());
-    if (!n.has("planner"))
-      throw ConfigError(p.string(), 0, "planner", "'" + current + "' is not a method: it has no 'planner' section");
+    if (!n.has("planner") && !n.has("base"))
+      throw ConfigError(p.string(), 0, "planner",
+                        "'" + current + "' is not a method: it has neither a 'planner' section nor a 'base'");
     n.expectKeys({"base", "description", "planner", "perception"});
     chain.push_back(n);
     if (!n.has("base")) break;
