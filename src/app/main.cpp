@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   vigo::app::addTableCommand(app, &runners["table"]);
   vigo::app::addMergeCommand(app, &runners["merge"]);
   vigo::app::addTrackEvalCommand(app, &runners["track-eval"]);
+  vigo::app::addSweepCommand(app, &runners["sweep"]);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

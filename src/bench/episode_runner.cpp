@@ -44,6 +44,12 @@ std::string TrajectoryDigest::hex() const {
 EpisodeRunner::EpisodeRunner(const SuiteSpec& suite, std::string configs_dir)
     : suite_(suite), configs_dir_(std::move(configs_dir)) {}
 
+MethodSpec EpisodeRunner::method(const std::string& name) const {
+  MethodSpec m = loadMethod(name, configs_dir_);
+  if (override_.IsDefined() && override_.IsMap()) m.resolved = mergeYaml(m.resolved, override_);
+  return m;
+}
+
 EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string& method_name, int run,
                                  int goal, const EpisodeOptions& options) const {
   const auto wall0 = Clock::now();
@@ -53,7 +59,7 @@ EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string&
                       "goal " + std::to_string(goal) + " out of range (1.." +
                           std::to_string(env.numTrajectories()) + ")");
   if (run < 0) throw ConfigError(suite_.file, 0, "runs", "run must be >= 0");
-  const MethodSpec method = loadMethod(method_name, configs_dir_);
+  const MethodSpec method = this->method(method_name);
   const EpisodeSpec& ep = suite_.episode;
 
   EpisodeResult result;

@@ -50,11 +50,16 @@ class EpisodeRunner {
   EpisodeResult run(const std::string& env, const std::string& method, int run, int goal,
                     const EpisodeOptions& options = {}) const;
   const SuiteSpec& suite() const { return suite_; }
+  // Keys merged into every method's resolved configuration (parameter sweeps), e.g.
+  // {planner: {dynamic_cost: {prediction_horizon_s: 1.0}}}.
+  void setMethodOverride(const YAML::Node& override_node) { override_ = YAML::Clone(override_node); }
+  MethodSpec method(const std::string& name) const;
   const std::string& configsDir() const { return configs_dir_; }
 
  private:
   const SuiteSpec& suite_;
   std::string configs_dir_;
+  YAML::Node override_;
 };
 
 // Digest of a flown trajectory: FNV-1a 64 over the odometry samples and the outcome.

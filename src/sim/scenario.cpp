@@ -180,6 +180,24 @@ void generateForest(EnvironmentSpec& env) {
 
 }  // namespace
 
+void setForestDensity(EnvironmentSpec& env, double density_per_m2) {
+  if (!env.forest.enabled) return;
+  std::vector<StaticShape> kept;
+  for (const auto& s : env.shapes)
+    if (s.name.rfind("tree_", 0) != 0) kept.push_back(s);
+  env.shapes = kept;
+  env.forest.density_per_m2 = density_per_m2;
+  generateForest(env);
+}
+
+void setObstacleSpeed(EnvironmentSpec& env, double speed_mps) {
+  for (auto& m : env.moving) m.speed_min = m.speed_max = speed_mps;
+}
+
+void setObstacleCount(EnvironmentSpec& env, int count) {
+  if (count >= 0 && static_cast<std::size_t>(count) < env.moving.size()) env.moving.resize(static_cast<std::size_t>(count));
+}
+
 EnvironmentSpec parseEnvironment(const ConfigNode& root) {
   root.expectKeys({"name", "description", "bounds", "flight_height", "start", "goals", "static",
                    "forest", "moving", "wall_height"});

@@ -98,6 +98,11 @@ SuiteSpec loadSuite(const std::string& path);
 EnvironmentSpec loadEnvironment(const std::string& path);
 EnvironmentSpec parseEnvironment(const ConfigNode& root);
 
+// Variations of an environment for parameter sweeps (applied after loading).
+void setForestDensity(EnvironmentSpec& env, double density_per_m2);  // regenerates the forest
+void setObstacleSpeed(EnvironmentSpec& env, double speed_mps);      // every moving obstacle
+void setObstacleCount(EnvironmentSpec& env, int count);             // keep the first `count`
+
 // The moving obstacles of one run: patterns instantiated with speeds and phases drawn from
 // the run seed.
 struct MovingObstacle {

@@ -162,3 +162,34 @@ TEST(BenchCli, CheckAgainstABaseline) {
   EXPECT_EQ(r.code, 4) << r.out;
   EXPECT_NE(r.out.find("straight"), std::string::npos) << r.out;
 }
+
+TEST(BenchCli, SweepWritesOneTablePerValue) {
+  const std::string out = dir() + "/sweep";
+  fs::remove_all(out);
+  CmdResult r = sh("sweep " + std::string(VIGO_SOURCE_DIR) + "/tests/data/sweep_speed.yaml --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("obstacle_speed = 0.5"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("obstacle_speed = 1.5"), std::string::npos) << r.out;
+  const std::string json = bytes(out + "/test_speed.json");
+  EXPECT_NE(json.find("\"parameter\": \"obstacle_speed\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"value\": 1.5"), std::string::npos) << json;
+  // Different speeds are different experiments: the people are elsewhere.
+  const auto a = vigo::ResultStore::openReadOnly(out + "/test_speed_0.sqlite").episodes(false);
+  const auto b = vigo::ResultStore::openReadOnly(out + "/test_speed_1.sqlite").episodes(false);
+  ASSERT_EQ(a.size(), 2u);
+  ASSERT_EQ(b.size(), 2u);
+  EXPECT_NE(a[0].min_clearance_dynamic_m, b[0].min_clearance_dynamic_m);
+  // A config key sweep changes the method's behaviour.
+  r = sh("sweep " + std::string(VIGO_SOURCE_DIR) + "/tests/data/sweep_config.yaml --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto slow = vigo::ResultStore::openReadOnly(out + "/test_config_0.sqlite").episodes(false);
+  const auto fast = vigo::ResultStore::openReadOnly(out + "/test_config_1.sqlite").episodes(false);
+  ASSERT_EQ(slow.size(), fast.size());
+  EXPECT_GT(slow.back().flight_time_s, fast.back().flight_time_s);
+  // A bad sweep file names its key.
+  const std::string bad = dir() + "/bad_sweep.yaml";
+  std::ofstream(bad) << "name: x\nsuite: " << kTiny << "\nparameter: wind\nvalues: [1]\n";
+  r = sh("sweep " + bad + " --out " + out);
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("parameter"), std::string::npos) << r.out;
+}
