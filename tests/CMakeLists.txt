@@ -1,5 +1,8 @@
 include(GoogleTest)
 
+# Under the sanitizers, ignore what the Mesa driver keeps for the life of the process.
+set(VIGO_TEST_ENV "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+
 # vigo_add_test(NAME SOURCES a.cpp b.cpp LIBS lib1 lib2 [LABELS l1 l2])
 # One GoogleTest executable per call; its tests are registered with ctest individually.
 # Label "long" marks runs that CI executes only in their reduced form.
@@ -12,7 +15,8 @@ function(vigo_add_test name)
   if(NOT T_LABELS)
     set(T_LABELS unit)
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "${VIGO_TEST_ENV}"
+                       DISCOVERY_TIMEOUT 120)
 endfunction()
 
 add_subdirectory(core)

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <mutex>
 #include <stdexcept>
@@ -28,11 +29,18 @@ OsMesaContext& osmesa() {
   return c;
 }
 
+void destroyContext() {
+  OsMesaContext& c = osmesa();
+  if (c.ctx) OSMesaDestroyContext(c.ctx);
+  c.ctx = nullptr;
+}
+
 void ensureContext(int width, int height) {
   OsMesaContext& c = osmesa();
   if (!c.ctx) {
     c.ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
     if (!c.ctx) throw MujocoError("OSMesaCreateContextExt failed: no off-screen OpenGL context");
+    std::atexit(destroyContext);
   }
   if (width > c.width || height > c.height) {
     c.width = std::max(width, c.width);

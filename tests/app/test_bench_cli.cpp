@@ -94,7 +94,17 @@ TEST(BenchCli, KilledRunResumesToTheSameTable) {
           "-q", "--jobs", "1", "--db", killed.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // Kill it once some (not all) episodes are stored: poll the database (bounded wait).
+  for (int i = 0; i < 600; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    std::size_t stored = 0;
+    try {
+      if (fs::exists(killed)) stored = vigo::ResultStore::openReadOnly(killed).episodeCount();
+    } catch (const std::exception&) {
+      // busy or not yet initialised: try again
+    }
+    if (stored >= 2) break;
+  }
   kill(pid, SIGKILL);
   int status = 0;
   waitpid(pid, &status, 0);
