@@ -5,7 +5,9 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
+#include "bench/episode_map.h"
 #include "bench/episode_runner.h"
+#include "bench/episode_video.h"
 #include "sensors/depth_camera.h"
 #include "sim/scenario.h"
 
@@ -16,7 +18,7 @@ namespace fs = std::filesystem;
 void addEpisodeCommand(CLI::App& app, Runner* run) {
   auto* cmd = app.add_subcommand("episode", "Fly one trajectory (goal G-1 -> goal G of run R) and print its outcome as JSON");
   struct Opts {
-    std::string suite, env, method{"straight"}, dump, configs;
+    std::string suite, env, method{"vigo"}, dump, configs, video, map;
     int goal{1}, run{0};
   };
   auto o = std::make_shared<Opts>();
@@ -27,6 +29,8 @@ void addEpisodeCommand(CLI::App& app, Runner* run) {
   cmd->add_option("--method", o->method, "Method name: configs/<name>.yaml")->capture_default_str();
   cmd->add_option("--configs", o->configs, "Directory of method configs (default: configs/ beside scenarios/)");
   cmd->add_option("--dump", o->dump, "Write depth frames (16-bit PNG, mm) and the flown trajectory (CSV) to this directory");
+  cmd->add_option("--video", o->video, "Write an MP4 of the episode: chase view beside the depth image with boxes, tracks, cones, trajectory and guide points");
+  cmd->add_option("--map", o->map, "Write a top-down PNG of the episode: obstacles, people's paths, trajectory coloured by speed, goals, outcome");
   *run = [=] {
     const SuiteSpec s = loadSuite(o->suite);
     EpisodeRunner runner(s, configsDirFor(o->suite, o->configs));
@@ -42,7 +46,22 @@ void addEpisodeCommand(CLI::App& app, Runner* run) {
         writeDepthPng(f, name.str());
       };
     }
+    VideoStyle vs;
+    vs.title = o->env + " | " + o->method + " | run " + std::to_string(o->run) + " | goal " + std::to_string(o->goal);
+    EpisodeVideoWriter video(vs);
+    if (!o->video.empty()) {
+      video.open(o->video);
+      opts.on_view = video.onView();
+    }
+    if (!o->map.empty()) opts.trace = &trace;
     const EpisodeResult r = runner.run(o->env, o->method, o->run, o->goal, opts);
+    video.close();
+    if (!o->map.empty()) {
+      const EnvironmentSpec& env = s.environment(o->env);
+      const auto movers = instantiateMovingObstacles(env, runSeed(s.seed, o->env, o->run), env.goals[o->goal - 1],
+                                                     s.episode.start_clearance_m, s.episode.time_limit_s);
+      writeEpisodeMap(env, movers, trace, r, o->map);
+    }
     if (!o->dump.empty()) {
       std::ofstream csv(o->dump + "/trajectory.csv");
       csv << "t,x,y,z,vx,vy,vz,yaw,sx,sy,sz,holding\n" << std::setprecision(9);

@@ -4,3 +4,4 @@ add_library(vigo_bench ${VIGO_BENCH_SOURCES})
 target_link_libraries(vigo_bench PUBLIC vigo_planning SQLite::SQLite3 nlohmann_json::nlohmann_json PRIVATE vigo_warnings)
 target_compile_definitions(vigo_bench PRIVATE VIGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                           VIGO_CODE_VERSION="${VIGO_CODE_VERSION}")
+target_link_libraries(vigo_bench PUBLIC opencv_imgproc opencv_videoio)
