@@ -27,6 +27,13 @@ planner:
     yaw_step_s: 0.02
     yaw_min_speed_mps: 0.2
     trajectory_sample_step_s: 0.05
+    # Ours, not in the paper (see vigo_planner.h): on failure, escape out of the predicted
+    # cones instead of holding in a person's way.
+    escape_directions: 12
+    escape_distance_m: 1.5
+    escape_attempts: 3
+    obstacle_memory_s: 0.0        # coasting of obstacles that left the view (measured: worse)
+    yaw_to_goal: false            # true: face the goal as the released code (measured: worse)
 
   optimizer:
     weight_control: 100.0

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 namespace vigo {
 
@@ -20,7 +21,9 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
     nav.expectKeys({"replan_period_s", "max_path_length_m", "flight_height_m", "cruise_speed_mps",
                     "profile_acceleration_mps2", "knot_interval_s", "min_path_samples",
                     "min_plan_distance_m", "max_tracking_error_m", "yaw_rate_max_radps",
-                    "yaw_step_s", "yaw_min_speed_mps", "trajectory_sample_step_s"});
+                    "yaw_step_s", "yaw_min_speed_mps", "trajectory_sample_step_s",
+                    "escape_directions", "escape_distance_m", "escape_attempts",
+                    "obstacle_memory_s", "yaw_to_goal"});
     c.replan_period_s = nav.getPositive("replan_period_s", c.replan_period_s);
     c.max_path_length_m = nav.getPositive("max_path_length_m", c.max_path_length_m);
     c.flight_height_m = nav.getDouble("flight_height_m", c.flight_height_m);
@@ -34,6 +37,11 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
     c.yaw_step_s = nav.getInRange("yaw_step_s", 0.001, 1.0, c.yaw_step_s);
     c.yaw_min_speed_mps = nav.getNonNegative("yaw_min_speed_mps", c.yaw_min_speed_mps);
     c.trajectory_sample_step_s = nav.getInRange("trajectory_sample_step_s", 0.001, 1.0, c.trajectory_sample_step_s);
+    c.escape_directions = nav.getIntInRange("escape_directions", 0, 64, c.escape_directions);
+    c.escape_distance_m = nav.getPositive("escape_distance_m", c.escape_distance_m);
+    c.escape_attempts = nav.getIntInRange("escape_attempts", 0, 64, c.escape_attempts);
+    c.obstacle_memory_s = nav.getNonNegative("obstacle_memory_s", c.obstacle_memory_s);
+    c.yaw_to_goal = nav.getBool("yaw_to_goal", c.yaw_to_goal);
   }
   c.optimizer = ReguideConfig::fromConfig(node.child("optimizer"), node.child("dynamic_cost"),
                                           node.child("guide_points"), c.v_max_mps, c.a_max_mps2);
@@ -114,6 +122,7 @@ void VigoPlanner::reset(const VehicleState& start, const Vec3& goal) {
   first_plan_ = true;
   trajectory_.reset();
   yaw_profile_.clear();
+  memory_.clear();
 }
 
 bool VigoPlanner::currentTrajectoryCollides(const PlannerInput& input) const {
@@ -125,10 +134,32 @@ bool VigoPlanner::currentTrajectoryCollides(const PlannerInput& input) const {
          TrajectoryChecks::dynamicCollision(*trajectory_, input.obstacles, config_.optimizer, tau);
 }
 
-void VigoPlanner::tick(const PlannerInput& input) {
-  if (input.map == nullptr) {
+void VigoPlanner::tick(const PlannerInput& raw_input) {
+  if (raw_input.map == nullptr) {
     last_failure_ = "no map";
     return;
+  }
+  // Obstacle memory: refresh what is seen, coast what was seen recently and is not seen now.
+  PlannerInput input = raw_input;
+  if (config_.obstacle_memory_s > 0.0) {
+    for (const DynamicObstacle& o : raw_input.obstacles) {
+      auto it = std::find_if(memory_.begin(), memory_.end(),
+                             [&](const Remembered& r) { return r.obstacle.id == o.id; });
+      if (it == memory_.end()) {
+        memory_.push_back(Remembered{o, raw_input.time_s});
+      } else {
+        *it = Remembered{o, raw_input.time_s};
+      }
+    }
+    std::erase_if(memory_, [&](const Remembered& r) {
+      return raw_input.time_s - r.seen_s > config_.obstacle_memory_s;
+    });
+    for (const Remembered& r : memory_) {
+      if (r.seen_s >= raw_input.time_s) continue;  // seen now
+      DynamicObstacle o = r.obstacle;
+      o.position.head<2>() += (raw_input.time_s - r.seen_s) * o.velocity.head<2>();
+      input.obstacles.push_back(o);
+    }
   }
   bool replan = input.time_s >= next_replan_s_;
   if (!replan && trajectory_ && currentTrajectoryCollides(input)) replan = true;
@@ -227,11 +258,70 @@ void VigoPlanner::plan(const PlannerInput& input) {
   last_plan_.solver_iterations = result.solver_iterations;
   last_plan_.guides = result.guides;
   if (!result.success) {
+    // Deviation from the paper (documented in the header): holding position in front of an
+    // approaching person is a collision waiting to happen, so before giving up try to move
+    // out of the predicted cones. The escape trajectory is optimised and checked exactly like
+    // any other (same costs, same static and dynamic collision checks); the call still counts
+    // as a planner failure.
+    const bool keep_previous = trajectory_ && !currentTrajectoryCollides(input);
+    if (const auto esc = keep_previous ? std::nullopt : escape(start, map, input.obstacles)) {
+      setTrajectory(*esc, now, start_yaw);
+      stats_.failures += 1;
+      last_failure_ = result.failure + " (escaping)";
+      const double ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start).count();
+      stats_.plan_wall_ms.push_back(ms);
+      last_plan_.wall_ms = ms;
+      first_plan_ = false;
+      return;
+    }
     finish(false, result.failure);
     return;
   }
   setTrajectory(result.trajectory, now, start_yaw);
   finish(true, "");
+}
+
+std::optional<BsplineTrajectory> VigoPlanner::escape(const BsplineState& start, const StaticMapView& map,
+                                                     const std::vector<DynamicObstacle>& obstacles) const {
+  if (!config_.optimizer.dynamic_enabled || obstacles.empty() || config_.escape_directions <= 0 ||
+      config_.escape_attempts <= 0)
+    return std::nullopt;
+  // Predicted clearance of a straight move start -> candidate at the cruise speed against the
+  // obstacles' linear predictions over the prediction horizon (time-aligned).
+  const double horizon = config_.optimizer.field.prediction_horizon_s;
+  auto clearance = [&](const Vec3& to) {
+    const double len = (to - start.position).norm();
+    double worst = std::numeric_limits<double>::infinity();
+    for (int k = 0; k <= 20; ++k) {
+      const double t = horizon * k / 20.0;
+      const double s = std::min(len, config_.cruise_speed_mps * t);
+      const Vec3 p = len > 1e-9 ? Vec3(start.position + (to - start.position) * (s / len)) : start.position;
+      for (const DynamicObstacle& o : obstacles) {
+        const Vec2 c = o.position.head<2>() + t * o.velocity.head<2>();
+        worst = std::min(worst, (p.head<2>() - c).norm() - 0.5 * o.size.head<2>().norm());
+      }
+    }
+    return worst;
+  };
+  std::vector<std::pair<double, Vec3>> candidates;
+  for (int k = 0; k < config_.escape_directions; ++k) {
+    const double a = 2.0 * M_PI * k / config_.escape_directions;
+    Vec3 to = start.position + config_.escape_distance_m * Vec3(std::cos(a), std::sin(a), 0.0);
+    if (!config_.optimizer.plan_in_z) to.z() = config_.flight_height_m;
+    if (map.isInflatedOccupied(to)) continue;
+    candidates.emplace_back(clearance(to), to);
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  const int attempts = std::min<int>(config_.escape_attempts, static_cast<int>(candidates.size()));
+  for (int k = 0; k < attempts; ++k) {
+    const auto initial = initialControlPoints(start, candidates[static_cast<std::size_t>(k)].second, config_);
+    if (!initial) continue;
+    const ReguideResult r = optimizer_.optimize(*initial, config_.knot_interval_s, map, obstacles);
+    if (r.success) return r.trajectory;
+  }
+  return std::nullopt;
 }
 
 void VigoPlanner::setTrajectory(const BsplineTrajectory& traj, double start_s, double start_yaw) {
@@ -247,8 +337,11 @@ void VigoPlanner::setTrajectory(const BsplineTrajectory& traj, double start_s, d
   const double max_delta = config_.yaw_rate_max_radps * step;
   for (int k = 1; k < n; ++k) {
     const Vec3 v = traj.velocity(k * step);
+    const Vec3 to_goal = goal_ - traj.position(k * step);
+    const bool far = to_goal.head<2>().norm() > 1.0;  // near the goal: face the travel direction
+    const Vec3 dir = config_.yaw_to_goal && far ? to_goal : v;
     if (v.head<2>().norm() > config_.yaw_min_speed_mps) {
-      const double diff = wrapAngle(std::atan2(v.y(), v.x()) - yaw);
+      const double diff = wrapAngle(std::atan2(dir.y(), dir.x()) - yaw);
       yaw = wrapAngle(yaw + std::clamp(diff, -max_delta, max_delta));
     }
     yaw_profile_[static_cast<std::size_t>(k)] = yaw;

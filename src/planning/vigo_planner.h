@@ -4,7 +4,9 @@
 // iterative re-guide optimizer against the static map (guide points) and the moving
 // obstacles (receding-horizon distance field). Replans at once when the current trajectory
 // is found in collision; on failure keeps the previous trajectory while it is collision-free,
-// else reports no setpoint (the loop holds) and tries again every period.
+// else tries an escape (local goals away from the predicted cones; ours, not in the paper:
+// the released code holds, and holding in front of an approaching person collides), else
+// reports no setpoint (the loop holds) and tries again every period.
 #pragma once
 
 #include <memory>
@@ -37,6 +39,21 @@ struct VigoPlannerConfig {
   double yaw_step_s{0.02};
   double yaw_min_speed_mps{0.2};       // below: keep the heading
   double trajectory_sample_step_s{0.05};  // currentTrajectory() spacing
+  // Escape on failure (ours, not in the paper; see VigoPlanner::escape): when the re-guide
+  // optimizer fails while a moving obstacle is near, try local goals this far away in
+  // escape_directions directions, best predicted clearance first, at most escape_attempts
+  // optimizer calls. 0 directions: off (hold position as the released code does).
+  int escape_directions{12};
+  double escape_distance_m{1.5};
+  int escape_attempts{3};
+  // Obstacle memory (ours, not in the paper): a moving obstacle that left the camera's view
+  // stays in the planner's obstacle list for this long, at its last estimate moved by its
+  // last velocity (a constant-velocity track coasting without measurements). 0: off.
+  double obstacle_memory_s{0.0};
+  // Heading: toward the direction of travel (false) or toward the episode goal (true, as the
+  // authors' navigation does: "yaw fixed to the goal direction", reference notes 6.1), so
+  // that the camera keeps looking at the region the drone must cross while it detours.
+  bool yaw_to_goal{false};
   ReguideConfig optimizer;
   static VigoPlannerConfig fromConfig(const ConfigNode& node);
 };
@@ -70,6 +87,8 @@ class VigoPlanner : public Planner {
  private:
   void plan(const PlannerInput& input);
   bool currentTrajectoryCollides(const PlannerInput& input) const;
+  std::optional<BsplineTrajectory> escape(const BsplineState& start, const StaticMapView& map,
+                                          const std::vector<DynamicObstacle>& obstacles) const;
   void setTrajectory(const BsplineTrajectory& traj, double start_s, double start_yaw);
   double yawAt(double time_s) const;
 
@@ -85,6 +104,11 @@ class VigoPlanner : public Planner {
   std::optional<BsplineTrajectory> trajectory_;
   double trajectory_start_s_{0.0};
   std::vector<double> yaw_profile_;  // yaw every yaw_step_s from trajectory_start_s_
+  struct Remembered {
+    DynamicObstacle obstacle;
+    double seen_s{0.0};
+  };
+  std::vector<Remembered> memory_;  // last estimate of every obstacle id seen
 };
 
 // The initial trajectory of one planning call: a straight path from the start state to the

@@ -160,6 +160,28 @@ TEST(VigoPlanner, HoldsWhenNoTrajectoryIsPossible) {
   EXPECT_EQ(planner.stats().replans, 3);
 }
 
+// The goal is walled off (no regular plan exists) and a person walks straight at the drone:
+// instead of holding in its way, the planner escapes out of the predicted cone.
+TEST(VigoPlanner, EscapesAPersonWalkingAtItWhenPlanningFails) {
+  GridMap map(Vec3(-6, -6, 0), Vec3(22, 12, 3), 0.1, 0.3);
+  map.addBox(Box3{Vec3(3, 0, 1.5), Vec3(0.4, 12.0, 3.0)});  // wall across the whole map
+  DynamicObstacle person;
+  person.id = 1;
+  person.position = Vec3(-5.0, 0.0, 0.9);
+  person.velocity = Vec3(1.0, 0.0, 0.0);
+  person.size = Vec3(0.5, 0.5, 1.8);
+  VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoYaml());
+  VigoPlanner escaping(cfg);
+  const Outcome o = fly(escaping, map, Vec3(0, 0, 1), Vec3(8, 0, 1), {person}, 6.0);
+  EXPECT_FALSE(o.reached);
+  EXPECT_GT(o.min_person_distance, 0.45);
+  EXPECT_GT(o.failures, 0);
+  cfg.escape_directions = 0;  // the released code's behaviour: hold, and be walked into
+  VigoPlanner holding(cfg);
+  const Outcome h = fly(holding, map, Vec3(0, 0, 1), Vec3(8, 0, 1), {person}, 6.0);
+  EXPECT_LT(h.min_person_distance, 0.2);
+}
+
 TEST(VigoPlannerConfig, ShippedConfigParses) {
   const VigoPlannerConfig c = VigoPlannerConfig::fromConfig(vigoYaml());
   EXPECT_DOUBLE_EQ(c.v_max_mps, 1.5);
