@@ -33,6 +33,7 @@ udepth_detector:
   blur_sigma: 10
   depth_continuity_px: 15    # num_check
   far_depth_factor: 1.3
+  ground_height_m: 0.2       # ours: pixels seeing the floor stay out of the u-depth map
 
 map_depth_fusion:
   raw_box_width_limit_upper_m: 1.3
@@ -41,6 +42,7 @@ map_depth_fusion:
   inflate_coefficient: 1.15  # map_refinement_inflate_coefficient (code default; yaml key mismatch)
   map_refine_floor_m: 0.2
   square_footprint: max      # ours; released code: mean (see map_depth_fusion.h)
+  voxels: observed           # ours; released code: map (occupied or ever cleaned; keeps the trail)
 
 tracker:
   timestep_s: 0.033          # only when frame times give no positive step
@@ -50,6 +52,7 @@ tracker:
   kf_e_q: 0.002
   kf_e_r: 0.3
   avg_velocity_history_size: 10
+  velocity_window: 1         # released: one-frame difference (ours: n-frame slope; measured worse)
   history_size: 20           # now_history_size
   box_history_size: 50       # pre_history_clean_size
   max_missed_frames: 2       # ours; released code: 0
@@ -63,6 +66,7 @@ dynamic_filter:
   vote_history_size: 20
   dynamic_thresh: 16
   static_thresh: 4
+  min_votes_dynamic: 20      # ours; released: 1 (confirmed ~6 frames after birth, velocity unconverged)
   size_ratio_lower: 0.2
   size_ratio_upper: 0.7
   fused_box_width_limit_lower_m: 0.4

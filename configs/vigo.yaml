@@ -17,8 +17,8 @@ planner:
     replan_period_s: 0.1          # 10 Hz of simulated time (plus at once on collision)
     max_path_length_m: 7.0        # local goal at most this far along the way to the goal
     flight_height_m: 1.0
-    cruise_speed_mps: 1.2         # speed of the straight initial path
-    profile_acceleration_mps2: 1.0
+    cruise_speed_mps: 1.4         # speed of the straight initial path (near v_max)
+    profile_acceleration_mps2: 1.8  # speeds up from the current velocity at ~a_max
     knot_interval_s: 0.2          # B-spline knot interval (control points ~0.25 m apart)
     min_path_samples: 5
     min_plan_distance_m: 0.05     # at the goal and at rest: hover
@@ -54,6 +54,7 @@ planner:
     feasibility_check_step_s: 0.05
     time_refine_iterations: 1     # re-solves at the scaled knot interval (start re-anchored)
     time_refine_tolerance: 0.05
+    control_limit_ratio: 0.95     # C_control on |V|, |A| beyond 0.95 v_max / a_max (convex hull)
 
   dynamic_cost:
     enabled: true                 # false: "ViGO w/o vision"

@@ -8,7 +8,7 @@ DynamicObstacleFilterConfig DynamicObstacleFilterConfig::fromConfig(const Config
   DynamicObstacleFilterConfig c;
   if (!node.valid()) return c;
   node.expectKeys({"velocity_threshold_mps", "continuity_thresh", "continuity_filter_history_size",
-                   "continuity_filter_interval", "vote_history_size", "dynamic_thresh", "static_thresh",
+                   "continuity_filter_interval", "vote_history_size", "dynamic_thresh", "static_thresh", "min_votes_dynamic",
                    "size_ratio_lower", "size_ratio_upper", "fused_box_width_limit_lower_m",
                    "fused_box_width_limit_upper_m", "height_limit_lower_m", "height_limit_upper_m",
                    "lowest_point_limit_m"});
@@ -22,6 +22,7 @@ DynamicObstacleFilterConfig DynamicObstacleFilterConfig::fromConfig(const Config
   c.vote_history_size = node.getIntInRange("vote_history_size", 1, 10000, c.vote_history_size);
   c.dynamic_thresh = node.getIntInRange("dynamic_thresh", 0, c.vote_history_size, c.dynamic_thresh);
   c.static_thresh = node.getIntInRange("static_thresh", 0, c.vote_history_size, c.static_thresh);
+  c.min_votes_dynamic = node.getIntInRange("min_votes_dynamic", 1, c.vote_history_size, c.min_votes_dynamic);
   c.size_ratio_lower = node.getNonNegative("size_ratio_lower", c.size_ratio_lower);
   c.size_ratio_upper = node.getNonNegative("size_ratio_upper", c.size_ratio_upper);
   c.fused_box_width_limit_lower_m = node.getNonNegative("fused_box_width_limit_lower_m", c.fused_box_width_limit_lower_m);
@@ -73,7 +74,8 @@ void DynamicObstacleFilter::classify(double mean_speed_mps, const std::deque<Vec
   const int sum = std::accumulate(s.votes.begin(), s.votes.end(), 0);
   if (static_cast<int>(s.votes.size()) == cfg_.vote_history_size && sum == cfg_.vote_history_size)
     s.force_dynamic = true;
-  if (s.force_dynamic || sum >= cfg_.dynamic_thresh) s.dynamic = true;
+  if (!s.force_dynamic && static_cast<int>(s.votes.size()) < cfg_.min_votes_dynamic) s.dynamic = false;
+  else if (s.force_dynamic || sum >= cfg_.dynamic_thresh) s.dynamic = true;
   else if (sum <= cfg_.static_thresh) s.dynamic = false;
   else s.dynamic = vote;
 }

@@ -20,6 +20,11 @@ struct DynamicObstacleFilterConfig {
   int vote_history_size{20};
   int dynamic_thresh{16};
   int static_thresh{4};
+  // Ours: a track is not called dynamic before it has this many votes. The released vote
+  // takes the latest vote while the history is short, so a track is confirmed ~6 frames
+  // after birth, while its velocity (a new track starts at rest, and the filter and the
+  // 10-frame mean take ~0.5 s to converge) is still a fraction of the true one.
+  int min_votes_dynamic{1};
   // Person-shape test (metres).
   double size_ratio_lower{0.2};  // width / height and length / height
   double size_ratio_upper{0.7};

@@ -9,7 +9,7 @@ DynamicObstacleTrackerConfig DynamicObstacleTrackerConfig::fromConfig(const Conf
   DynamicObstacleTrackerConfig c;
   if (!node.valid()) return c;
   node.expectKeys({"timestep_s", "overlap_threshold", "match_distance_m", "kf_e_p", "kf_e_q", "kf_e_r",
-                   "avg_velocity_history_size", "history_size", "box_history_size", "max_missed_frames",
+                   "avg_velocity_history_size", "velocity_window", "history_size", "box_history_size", "max_missed_frames",
                    "ground_thickness_m"});
   c.timestep_s = node.getPositive("timestep_s", c.timestep_s);
   c.overlap_threshold = node.getInRange("overlap_threshold", 0.0, 1.0, c.overlap_threshold);
@@ -18,7 +18,9 @@ DynamicObstacleTrackerConfig DynamicObstacleTrackerConfig::fromConfig(const Conf
   c.kf_e_q = node.getPositive("kf_e_q", c.kf_e_q);
   c.kf_e_r = node.getPositive("kf_e_r", c.kf_e_r);
   c.avg_velocity_history_size = node.getIntInRange("avg_velocity_history_size", 1, 10000, c.avg_velocity_history_size);
+  c.velocity_window = node.getIntInRange("velocity_window", 1, 1000, c.velocity_window);
   c.history_size = node.getIntInRange("history_size", 1, 10000, c.history_size);
+  if (c.velocity_window > c.history_size + 1) node.fail("velocity_window must not exceed history_size + 1");
   c.box_history_size = node.getIntInRange("box_history_size", 1, 100000, c.box_history_size);
   c.max_missed_frames = node.getIntInRange("max_missed_frames", 0, 1000, c.max_missed_frames);
   c.ground_thickness_m = node.getDouble("ground_thickness_m", c.ground_thickness_m);
@@ -43,9 +45,32 @@ bool DynamicObstacleTracker::associates(const Box3& a, const Box3& b) const {
          overlap / area_b > cfg_.overlap_threshold;
 }
 
-void DynamicObstacleTracker::push(Track& t, const Box3& measured) {
+// Least-squares slope of the last `window - 1` stored centres and the new one, against time.
+static Vec2 windowVelocity(const Track& t, const Vec2& c, double time_s, int window) {
+  const int n_old = std::min<int>(window - 1, static_cast<int>(t.centers.size()));
+  const int first = static_cast<int>(t.centers.size()) - n_old;
+  double st = time_s, stt = time_s * time_s;
+  Vec2 sp = c, stp = time_s * c;
+  for (int i = first; i < static_cast<int>(t.centers.size()); ++i) {
+    const double ti = t.center_times[i];
+    st += ti;
+    stt += ti * ti;
+    sp += t.centers[i];
+    stp += ti * t.centers[i];
+  }
+  const double n = n_old + 1.0;
+  const double den = n * stt - st * st;
+  if (n < 2.0 || den <= 1e-12) return Vec2::Zero();
+  return (n * stp - st * sp) / den;
+}
+
+void DynamicObstacleTracker::push(Track& t, const Box3& measured, double time_s) {
   t.centers.push_back(measured.center.head<2>());
-  while (static_cast<int>(t.centers.size()) > cfg_.history_size) t.centers.pop_front();
+  t.center_times.push_back(time_s);
+  while (static_cast<int>(t.centers.size()) > cfg_.history_size) {
+    t.centers.pop_front();
+    t.center_times.pop_front();
+  }
   t.velocities.push_back(t.kf.state().tail<2>());
   while (static_cast<int>(t.velocities.size()) > cfg_.avg_velocity_history_size) t.velocities.pop_front();
   Vec2 sum = Vec2::Zero();
@@ -91,15 +116,19 @@ void DynamicObstacleTracker::update(const std::vector<Box3>& boxes, double time_
       continue;
     }
     const Box3& m = boxes[bi];
-    // Velocity observation: displacement from the previous filtered position over dt.
+    // Velocity observation: displacement from the previous filtered position over dt
+    // (released), or the slope of the recent measured centres.
+    Vec2 vel((m.center.x() - prev.x()) / dt, (m.center.y() - prev.y()) / dt);
+    if (cfg_.velocity_window > 1 && !t.centers.empty())
+      vel = windowVelocity(t, m.center.head<2>(), time_s, cfg_.velocity_window);
     ConstantVelocityKalmanFilter::Vec4 z;
-    z << m.center.x(), m.center.y(), (m.center.x() - prev.x()) / dt, (m.center.y() - prev.y()) / dt;
+    z << m.center.x(), m.center.y(), vel.x(), vel.y();
     t.kf.update(z);
     t.box = m;
     t.box.center.head<2>() = t.kf.state().head<2>();
     t.missed = 0;
     ++t.age;
-    push(t, m);
+    push(t, m, time_s);
     filter_.classify(t.mean_velocity.norm(), t.centers, t.box, t.vote);
     kept.push_back(std::move(t));
   }
@@ -113,7 +142,7 @@ void DynamicObstacleTracker::update(const std::vector<Box3>& boxes, double time_
     t.kf.init(s, cfg_.kf_e_p, cfg_.kf_e_q, cfg_.kf_e_r);
     t.box = boxes[bi];
     t.age = 1;
-    push(t, boxes[bi]);
+    push(t, boxes[bi], time_s);
     kept.push_back(std::move(t));
   }
   tracks_ = std::move(kept);

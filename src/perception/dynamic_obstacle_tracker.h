@@ -22,6 +22,12 @@ struct DynamicObstacleTrackerConfig {
   double kf_e_q{0.002};
   double kf_e_r{0.3};
   int avg_velocity_history_size{10};  // reported velocity = mean of the last n filter velocities
+  // Velocity observation for the filter. 1 (released code): one-frame difference between the
+  // measured centre and the previous filtered position. n > 1 (ours): least-squares slope of
+  // the last n measured centres against their frame times. A fused footprint is quantised
+  // to map voxels (0.1 m), so a one-frame difference at 30 Hz jumps by ~1.5 m/s; the slope
+  // over n frames has ~n^1.5 less noise and lags by (n - 1) / 2 frames.
+  int velocity_window{1};
   int history_size{20};               // centre history (continuity filter)
   int box_history_size{50};           // box history (region cleaning)
   // Frames a track survives without a detection (predicted meanwhile). The released code
@@ -37,6 +43,7 @@ struct Track {
   ConstantVelocityKalmanFilter kf;
   Box3 box;                      // filtered centre (x, y); measured z and size
   std::deque<Vec2> centers;      // measured centres, oldest first
+  std::deque<double> center_times;  // their frame times
   std::deque<Vec2> velocities;   // filter velocities, oldest first
   std::deque<Box3> box_history;  // boxes, oldest first
   Vec2 mean_velocity{Vec2::Zero()};
@@ -61,7 +68,7 @@ class DynamicObstacleTracker {
 
  private:
   bool associates(const Box3& track_box, const Box3& box) const;
-  void push(Track& t, const Box3& measured);
+  void push(Track& t, const Box3& measured, double time_s);
 
   DynamicObstacleTrackerConfig cfg_;
   DynamicObstacleFilter filter_;

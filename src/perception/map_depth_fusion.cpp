@@ -8,7 +8,7 @@ MapDepthFusionConfig MapDepthFusionConfig::fromConfig(const ConfigNode& node) {
   MapDepthFusionConfig c;
   if (!node.valid()) return c;
   node.expectKeys({"raw_box_width_limit_upper_m", "raw_box_height_limit_upper_m", "raw_box_height_clamp_m",
-                   "inflate_coefficient", "map_refine_floor_m", "square_footprint"});
+                   "inflate_coefficient", "map_refine_floor_m", "square_footprint", "voxels"});
   c.raw_box_width_limit_upper_m = node.getPositive("raw_box_width_limit_upper_m", c.raw_box_width_limit_upper_m);
   c.raw_box_height_limit_upper_m = node.getPositive("raw_box_height_limit_upper_m", c.raw_box_height_limit_upper_m);
   c.raw_box_height_clamp_m = node.getPositive("raw_box_height_clamp_m", c.raw_box_height_clamp_m);
@@ -19,6 +19,12 @@ MapDepthFusionConfig MapDepthFusionConfig::fromConfig(const ConfigNode& node) {
     if (s == "max") c.square_footprint_max = true;
     else if (s == "mean") c.square_footprint_max = false;
     else node.at("square_footprint").fail("expected 'mean' or 'max', got '" + s + "'");
+  }
+  if (node.has("voxels")) {
+    const std::string s = node.getString("voxels");
+    if (s == "observed") c.observed_voxels_only = true;
+    else if (s == "map") c.observed_voxels_only = false;
+    else node.at("voxels").fail("expected 'map' or 'observed', got '" + s + "'");
   }
   return c;
 }
@@ -51,6 +57,7 @@ std::vector<FusedObstacle> MapDepthFusion::refine(const std::vector<RegionPropos
         for (int x = lo.x(); x <= hi.x(); ++x) {
           const Index3 g(x, y, z);
           const int li = map.linear(g);
+          if (cfg_.observed_voxels_only && !map.hitInLastFrame(li)) continue;
           if (!map.isOccupiedAt(li) && !(cleaner != nullptr && cleaner->wasCleaned(li))) continue;
           const Vec3 c = map.voxelCenter(g);
           x0 = std::min(x0, c.x() - half_res);

@@ -24,6 +24,13 @@ struct MapDepthFusionConfig {
   // extent along the view is underestimated; "max" is the better footprint for people, and
   // the hull is grown away from the camera to that square.
   bool square_footprint_max{true};
+  // Which voxels give the footprint. "map" (released code): every occupied voxel and every
+  // voxel the dynamic cleaning ever freed. Both remember the past: a moving person's trail
+  // (occupied voxels not yet seen through, and the cleaned ones forever) stretches the hull
+  // behind the person, so the box lags and grows along the walking direction. "observed"
+  // (ours): the same voxels, but only those the current depth frame hits, i.e. the map's
+  // voxels where the depth image shows something now.
+  bool observed_voxels_only{true};
 
   static MapDepthFusionConfig fromConfig(const ConfigNode& node);
 };

@@ -66,6 +66,7 @@ OccupancyMap::OccupancyMap(const OccupancyMapConfig& config, const Box3& world_b
   const std::size_t n = static_cast<std::size_t>(dims_.x()) * dims_.y() * dims_.z();
   log_odds_.assign(n, unknown_log_);
   inflation_count_.assign(n, 0);
+  hit_frame_.assign(n, 0);
 
   // Rays never leave a cube of half side raycast_max_length around the camera.
   const int r = static_cast<int>(std::ceil(cfg_.raycast_max_length_m / res_)) + 2;
@@ -236,6 +237,7 @@ void OccupancyMap::integrateDepthFrame(const DepthFrame& frame) {
   ++frame_id_;
   if (frame_id_ >= (1u << 31)) {  // wrapped: reset stamps so none can collide
     for (auto& v : scratch_) v = ScratchVoxel{};
+    std::fill(hit_frame_.begin(), hit_frame_.end(), 0u);
     frame_id_ = 1;
   }
   for (int k = 0; k < 3; ++k) {
@@ -314,7 +316,9 @@ void OccupancyMap::applyUpdates(const Vec3& camera_pos) {
     float& l = log_odds_[wi];
     const bool was_occupied = l >= occ_log_;
     if (l < min_log_) l = min_log_;  // unknown starts from the free clamp
-    l = std::clamp(l + (sv.hits >= sv.misses ? hit_log_ : miss_log_), min_log_, max_log_);
+    const bool hit = sv.hits > 0 && sv.hits >= sv.misses;
+    if (hit) hit_frame_[wi] = frame_id_;
+    l = std::clamp(l + (hit ? hit_log_ : miss_log_), min_log_, max_log_);
     const bool occupied = l >= occ_log_;
     // Incremental inflation: only voxels whose occupancy flipped touch their neighbourhood.
     if (occupied != was_occupied) {

@@ -69,6 +69,9 @@ class OccupancyMap : public StaticMapView {
   bool isOccupiedAt(int linear_index) const { return log_odds_[linear_index] >= occ_log_; }
   // Set an occupied voxel to the minimum log-odds (free); returns true if it was occupied.
   bool clearVoxel(int linear_index);
+  // True if the last integrated depth frame had an end point in this voxel (its update this
+  // frame was a hit): what the current depth image shows, without the map's memory.
+  bool hitInLastFrame(int linear_index) const { return hit_frame_[linear_index] == frame_id_; }
   // Voxel index range [lo, hi] (inclusive) covering a world box, clipped to the map; false if
   // the box misses the map.
   bool indexRange(const Vec3& box_min, const Vec3& box_max, Index3& lo, Index3& hi) const;
@@ -101,6 +104,7 @@ class OccupancyMap : public StaticMapView {
 
   std::vector<float> log_odds_;
   std::vector<std::uint16_t> inflation_count_;  // occupied voxels within the robot box
+  std::vector<std::uint32_t> hit_frame_;        // frame id of the last hit update (0 = none)
 
   Index3 scratch_dims_;
   Index3 scratch_origin_;  // world voxel index of scratch (0,0,0) this frame

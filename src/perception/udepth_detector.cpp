@@ -14,7 +14,8 @@ UDepthDetectorConfig UDepthDetectorConfig::fromConfig(const ConfigNode& node) {
   if (!node.valid()) return c;
   node.expectKeys({"row_downsample", "column_downsample", "min_dist_m", "max_dist_m", "threshold_point",
                    "threshold_line", "min_length_line", "min_box_area", "blur_kernel_cols",
-                   "blur_kernel_bins", "blur_sigma", "depth_continuity_px", "far_depth_factor"});
+                   "blur_kernel_bins", "blur_sigma", "depth_continuity_px", "far_depth_factor",
+                   "ground_height_m"});
   c.row_downsample = node.getIntInRange("row_downsample", 1, 64, c.row_downsample);
   c.column_downsample = node.getIntInRange("column_downsample", 1, 16, c.column_downsample);
   c.min_dist_m = node.getNonNegative("min_dist_m", c.min_dist_m);
@@ -29,6 +30,7 @@ UDepthDetectorConfig UDepthDetectorConfig::fromConfig(const ConfigNode& node) {
   if (c.blur_kernel_cols % 2 == 0) node.at("blur_kernel_cols").fail("expected an odd kernel size");
   if (c.blur_kernel_bins % 2 == 0) node.at("blur_kernel_bins").fail("expected an odd kernel size");
   c.blur_sigma = node.getPositive("blur_sigma", c.blur_sigma);
+  c.ground_height_m = node.getDouble("ground_height_m", c.ground_height_m);
   c.depth_continuity_px = node.getIntInRange("depth_continuity_px", 0, 1000, c.depth_continuity_px);
   c.far_depth_factor = node.getInRange("far_depth_factor", 1.0, 10.0, c.far_depth_factor);
   return c;
@@ -42,11 +44,20 @@ void UDepthDetector::buildUMap(const DepthFrame& frame) {
   umap_.assign(static_cast<std::size_t>(bins_) * cols_, 0.0f);
   const float lo = static_cast<float>(cfg_.min_dist_m), hi = static_cast<float>(cfg_.max_dist_m);
   const float inv_bw = static_cast<float>(1.0 / bin_width_m_);
+  // World height of a pixel's point: z = d * (a_u + b_v) + t_z, separable per column and row.
+  const Mat3& r = frame.world_T_camera.linear();
+  const float tz = static_cast<float>(frame.world_T_camera.translation().z());
+  const float ground = static_cast<float>(cfg_.ground_height_m);
+  std::vector<float> a_u(static_cast<std::size_t>(cols_));
+  for (int c = 0; c < cols_; ++c)
+    a_u[static_cast<std::size_t>(c)] = static_cast<float>(r(2, 0) * (c * cfg_.column_downsample - in.cx) / in.fx);
   for (int v = 0; v < in.height; ++v) {
     const float* row = &frame.depth_m[static_cast<std::size_t>(v) * in.width];
+    const float b_v = static_cast<float>(r(2, 1) * (v - in.cy) / in.fy + r(2, 2));
     for (int c = 0; c < cols_; ++c) {
       const float d = row[c * cfg_.column_downsample];
       if (!(d > lo && d < hi)) continue;
+      if (d * (a_u[static_cast<std::size_t>(c)] + b_v) + tz < ground) continue;  // floor
       const int b = std::min(bins_ - 1, static_cast<int>((d - lo) * inv_bw));
       float& cell = umap_[static_cast<std::size_t>(b) * cols_ + c];
       cell = std::min(255.0f, cell + 1.0f);  // the released map is 8-bit and saturates

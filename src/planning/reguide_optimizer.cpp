@@ -19,7 +19,7 @@ ReguideConfig ReguideConfig::fromConfig(const ConfigNode& optimizer, const Confi
                   "lbfgs_max_iterations", "lbfgs_epsilon", "lbfgs_past", "lbfgs_delta",
                   "lbfgs_max_linesearch", "static_safe_distance_m", "plan_in_z",
                   "static_check_step_fraction", "feasibility_check_step_s",
-                  "time_refine_iterations", "time_refine_tolerance"});
+                  "time_refine_iterations", "time_refine_tolerance", "control_limit_ratio"});
     c.weight_control = o.getNonNegative("weight_control", c.weight_control);
     c.weight_smooth = o.getNonNegative("weight_smooth", c.weight_smooth);
     c.weight_static = o.getPositive("weight_static", c.weight_static);
@@ -38,6 +38,7 @@ ReguideConfig ReguideConfig::fromConfig(const ConfigNode& optimizer, const Confi
         o.getInRange("static_check_step_fraction", 0.05, 1.0, c.static_check_step_fraction);
     c.time_refine_iterations = o.getIntInRange("time_refine_iterations", 0, 10, c.time_refine_iterations);
     c.time_refine_tolerance = o.getNonNegative("time_refine_tolerance", c.time_refine_tolerance);
+    c.control_limit_ratio = o.getInRange("control_limit_ratio", 0.5, 1.0, c.control_limit_ratio);
     c.feasibility_check_step_s =
         o.getInRange("feasibility_check_step_s", 0.001, 1.0, c.feasibility_check_step_s);
   }
@@ -125,13 +126,46 @@ bool TrajectoryChecks::dynamicCollision(const BsplineTrajectory& traj,
 
 namespace {
 
+// C_control on the norms (paper Sec. III-C penalises V and A beyond the limits): quadratic
+// hinge of |V_i| beyond v_lim and |A_i| beyond a_lim, normalised by the limits; adds the
+// gradient with respect to the control points to *grad.
+double normControlLimitCost(const ControlPoints& p, double dt, double v_lim, double a_lim,
+                            ControlPoints* grad) {
+  const Eigen::Index n = p.cols();
+  if (n < 3 || !(dt > 0.0) || !(v_lim > 0.0) || !(a_lim > 0.0)) return 0.0;
+  const double inv_dt = 1.0 / dt, inv_dt2 = inv_dt * inv_dt;
+  double cost = 0.0;
+  for (Eigen::Index i = 0; i + 1 < n; ++i) {
+    const Vec3 v = (p.col(i + 1) - p.col(i)) * inv_dt;
+    const double s = v.norm();
+    if (s <= v_lim) continue;
+    const double e = s - v_lim;
+    cost += e * e / (v_lim * v_lim);
+    const Vec3 dv = (2.0 * e / (v_lim * v_lim * s)) * v;  // d cost / d V_i
+    grad->col(i + 1) += dv * inv_dt;
+    grad->col(i) -= dv * inv_dt;
+  }
+  for (Eigen::Index i = 0; i + 2 < n; ++i) {
+    const Vec3 a = (p.col(i + 2) - 2.0 * p.col(i + 1) + p.col(i)) * inv_dt2;
+    const double s = a.norm();
+    if (s <= a_lim) continue;
+    const double e = s - a_lim;
+    cost += e * e / (a_lim * a_lim);
+    const Vec3 da = (2.0 * e / (a_lim * a_lim * s)) * a;
+    grad->col(i + 2) += da * inv_dt2;
+    grad->col(i + 1) -= 2.0 * da * inv_dt2;
+    grad->col(i) += da * inv_dt2;
+  }
+  return cost;
+}
+
 // Everything the L-BFGS callback needs; x holds the displacement of the free control
 // points from their values at the start of the solve.
 struct Objective {
   const ReguideConfig* config{nullptr};
   double dt{0.1};
   int first{3}, last{0}, dims{2};
-  double w_static{0.0}, w_dynamic{0.0};
+  double w_control{0.0}, w_static{0.0}, w_dynamic{0.0};
   ControlPoints base;
   ControlPoints points;
   ControlPoints grad;
@@ -150,9 +184,10 @@ struct Objective {
     grad.setZero(3, points.cols());
     ControlPoints tmp = ControlPoints::Zero(3, points.cols());
     double cost = 0.0;
-    cost += config->weight_control *
-            controlLimitCost(points, dt, config->v_max_mps, config->a_max_mps2, &tmp);
-    grad += config->weight_control * tmp;
+    cost += w_control * normControlLimitCost(points, dt,
+                                             config->control_limit_ratio * config->v_max_mps,
+                                             config->control_limit_ratio * config->a_max_mps2, &tmp);
+    grad += w_control * tmp;
     tmp.setZero();
     cost += config->weight_smooth * smoothnessCost(points, dt, &tmp);
     grad += config->weight_smooth * tmp;
@@ -231,6 +266,7 @@ ReguideResult ReguideOptimizer::optimize(const ControlPoints& initial, double dt
   obj.first = 3;
   obj.last = n - 4;
   obj.dims = config_.plan_in_z ? 3 : 2;
+  obj.w_control = config_.weight_control;
   obj.w_static = config_.weight_static;
   obj.w_dynamic = config_.weight_dynamic;
   obj.guides = &result.guides;

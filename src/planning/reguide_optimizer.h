@@ -54,6 +54,12 @@ struct ReguideConfig {
   double dynamic_check_step_s{0.05};
   // Static check: spline samples at most this far apart (fraction of the map resolution).
   double static_check_step_fraction{0.5};
+  // C_control penalises the norm of every velocity / acceleration control point beyond this
+  // fraction of v_max / a_max. By the convex hull property of B-splines the speed and the
+  // acceleration of the curve then stay within the limits at the nominal knot interval, so
+  // the time scaling below is only a fallback for the residual of the soft penalty (the
+  // per-axis penalty let diagonal flight reach sqrt(2) v_max and forced a blanket slow-down).
+  double control_limit_ratio{0.95};
   // Sampling step of the speed/acceleration check that sets the uniform time scaling.
   double feasibility_check_step_s{0.05};
   // Re-solves at the scaled knot interval while the scaling exceeds 1 + tolerance.

@@ -29,8 +29,8 @@ struct VigoPlannerConfig {
   double replan_period_s{0.1};
   double max_path_length_m{7.0};
   double flight_height_m{1.0};
-  double cruise_speed_mps{1.2};         // speed of the initial straight path
-  double profile_acceleration_mps2{1.0};  // its speed-up / slow-down
+  double cruise_speed_mps{1.2};         // speed of the initial straight path (vigo.yaml: 1.4)
+  double profile_acceleration_mps2{1.0};  // its speed-up / slow-down (vigo.yaml: 1.8)
   double knot_interval_s{0.2};
   int min_path_samples{5};
   double min_plan_distance_m{0.05};    // closer than this to the goal at rest: hover

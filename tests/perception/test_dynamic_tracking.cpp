@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <deque>
 #include <cstdio>
 
 #include "test_support.h"
@@ -114,3 +116,25 @@ TEST(DynamicTracking, StaticPillarsFromMovingDroneAreNeverDynamic) {
 
 }  // namespace
 }  // namespace vigo
+
+// min_votes_dynamic: a track that votes "moving" from its first frame is not confirmed before
+// it has that many votes; with 1 (released) it is confirmed once its votes exceed static_thresh.
+TEST(DynamicTracking, MinVotesDelaysConfirmation) {
+  for (const int min_votes : {1, 20}) {
+    vigo::DynamicObstacleFilterConfig fc;
+    fc.min_votes_dynamic = min_votes;
+    const vigo::DynamicObstacleFilter filter(fc);
+    vigo::Box3 box;
+    box.center = vigo::Vec3(0.0, 0.0, 0.9);
+    box.size = vigo::Vec3(0.5, 0.5, 1.8);
+    std::deque<vigo::Vec2> centers;
+    vigo::DynamicVoteState state;
+    int first_dynamic = -1;
+    for (int k = 0; k < 30; ++k) {
+      centers.push_back(vigo::Vec2(0.04 * k, 0.0));
+      filter.classify(1.2, centers, box, state);
+      if (state.dynamic && first_dynamic < 0) first_dynamic = k + 1;
+    }
+    EXPECT_EQ(first_dynamic, std::max(min_votes, fc.static_thresh + 1));  // sum <= static_thresh: static
+  }
+}

@@ -2,6 +2,8 @@
 // person walking across the path (receding horizon vs circle only), and a blocked problem.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "grid_map.h"
 #include "planning/reguide_optimizer.h"
 #include "planning/vigo_planner.h"
@@ -110,6 +112,30 @@ TEST(ReguideOptimizer, PersonWalkingAcrossBendsAwayFromThePredictedCone) {
     if (std::abs(p.x() - 4.0) < 0.02) y_at_4 = p.y();
   }
   EXPECT_GT(std::abs(y_at_4), 0.25);
+}
+
+// C_control keeps the limits at the nominal knot interval: a diagonal path at the cruise
+// speed (per-axis components below v_max, norm not) and a start moving across the path need
+// no blanket slow-down, and the result is within the limits.
+TEST(ReguideOptimizer, ControlCostKeepsTheLimitsWithoutSlowingDown) {
+  const VigoPlannerConfig cfg = defaultConfig();
+  GridMap map(Vec3(-10, -10, 0), Vec3(20, 20, 3), 0.1, 0.3);
+  const ReguideOptimizer opt(cfg.optimizer);
+  BsplineState s;
+  s.position = Vec3(0, 0, 1);
+  for (const Vec3& v0 : {Vec3(1.0, 1.0, 0.0), Vec3(0.0, 1.4, 0.0)}) {
+    s.velocity = v0;
+    const auto init = initialControlPoints(s, Vec3(5, 5, 1), cfg);
+    ASSERT_TRUE(init.has_value());
+    const ReguideResult r = opt.optimize(*init, cfg.knot_interval_s, map, {});
+    ASSERT_TRUE(r.success) << r.failure;
+    std::printf("v0 %.1f %.1f: time scale %.3f, peak speed %.3f, peak acc %.3f\n", v0.x(), v0.y(),
+                r.time_scale, r.trajectory.maxSpeed(0.01), r.trajectory.maxAccelerationNorm(0.01));
+    EXPECT_LT(r.time_scale, 1.1);
+    EXPECT_LE(r.trajectory.maxSpeed(0.01), cfg.v_max_mps * 1.01);
+    EXPECT_LE(r.trajectory.maxAccelerationNorm(0.01), cfg.a_max_mps2 * 1.01);
+    EXPECT_LT((r.trajectory.velocity(0.0) - v0).norm(), 1e-6);  // starts from the start state
+  }
 }
 
 TEST(ReguideOptimizer, BlockedProblemFailsWithAReason) {

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <utility>
 
 #include "core/rng.h"
 #include "grid_map.h"
@@ -125,6 +127,39 @@ TEST(VigoPlanner, AvoidsAPersonWalkingAcross) {
   EXPECT_TRUE(o.reached) << planner->lastFailure();
   // Person half-diagonal 0.35 m plus the vehicle's 0.25 m.
   EXPECT_GT(o.min_person_distance, 0.6);
+}
+
+// Free space, ideal vehicle: the drone must get up to speed at once and fly near the cruise
+// speed (slow flights keep it in people's crossing lanes), within the shared limits. Along an
+// axis and diagonally (the limits hold on the norm, not per axis).
+TEST(VigoPlanner, FliesNearCruiseSpeedInFreeSpaceWithinTheLimits) {
+  const auto planner = makeVigoPlanner(vigoYaml());
+  const VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoYaml());
+  const GridMap map = forestMap({});
+  const double d = 10.0 / std::sqrt(2.0);
+  for (const auto& [start, goal] : {std::pair{Vec3(0, 0, 1), Vec3(10, 0, 1)},
+                                    std::pair{Vec3(0, -5, 1), Vec3(d, d - 5, 1)}}) {
+    const Outcome o = fly(*planner, map, start, goal, {}, 30.0);
+    ASSERT_TRUE(o.reached) << planner->lastFailure();
+    const double flight_s = 0.01 * static_cast<double>(o.flown.size());
+    double v_peak = 0.0, a_peak = 0.0, t_1mps = -1.0;
+    std::vector<Vec3> v;
+    for (std::size_t i = 1; i < o.flown.size(); ++i) v.push_back((o.flown[i] - o.flown[i - 1]) / 0.01);
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      v_peak = std::max(v_peak, v[i].norm());
+      if (t_1mps < 0.0 && v[i].norm() >= 1.0) t_1mps = 0.01 * static_cast<double>(i + 1);
+      // Acceleration over 0.1 s windows (finite differences of positions are noisy at 10 ms).
+      if (i >= 10) a_peak = std::max(a_peak, (v[i] - v[i - 10]).norm() / 0.1);
+    }
+    std::printf("to %.2f %.2f: flight %.2f s, 1 m/s after %.2f s, peak speed %.3f m/s, peak acc %.3f m/s^2\n",
+                goal.x(), goal.y(), flight_s, t_1mps, v_peak, a_peak);
+    // 10 m at 1.5 m/s is 6.7 s; speeding up and slowing down at a_max adds ~0.75 s.
+    EXPECT_LT(flight_s, 9.0);
+    EXPECT_GT(t_1mps, 0.0);
+    EXPECT_LT(t_1mps, 1.2);
+    EXPECT_LE(v_peak, cfg.v_max_mps * 1.02);
+    EXPECT_LE(a_peak, cfg.a_max_mps2 * 1.05);
+  }
 }
 
 TEST(VigoPlanner, IsDeterministic) {
