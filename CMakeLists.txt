@@ -34,17 +34,14 @@ find_package(nlohmann_json 3 REQUIRED)
 add_library(vigo_warnings INTERFACE)
 target_compile_options(vigo_warnings INTERFACE -Wall -Wextra)
 
-# Code version recorded with every benchmark experiment: project version + git commit.
-set(VIGO_CODE_VERSION ${PROJECT_VERSION})
-find_package(Git QUIET)
-if(GIT_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/.git)
-  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD
-                  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-                  OUTPUT_VARIABLE VIGO_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-  if(VIGO_GIT_HASH)
-    set(VIGO_CODE_VERSION "${PROJECT_VERSION}+${VIGO_GIT_HASH}")
-  endif()
-endif()
+# Code version recorded with every benchmark experiment: project version + git commit
+# (+dirty), regenerated at every build so that it never goes stale.
+set(VIGO_GENERATED_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_custom_target(vigo_code_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          -DOUT=${VIGO_GENERATED_DIR}/vigo_code_version.h -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/code_version.cmake
+  BYPRODUCTS ${VIGO_GENERATED_DIR}/vigo_code_version.h
+  COMMENT "code version")
 
 # Where the shipped data lives, so that tests and the CLI find scenarios/ and configs/.
 set(VIGO_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})

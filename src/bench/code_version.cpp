@@ -1,13 +1,9 @@
 #include "bench/code_version.h"
 
+#include "vigo_code_version.h"  // generated at build time
+
 namespace vigo {
 
-std::string codeVersion() {
-#ifdef VIGO_CODE_VERSION
-  return VIGO_CODE_VERSION;
-#else
-  return "unknown";
-#endif
-}
+std::string codeVersion() { return VIGO_CODE_VERSION; }
 
 }  // namespace vigo
