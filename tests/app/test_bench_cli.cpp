@@ -37,7 +37,7 @@ CmdResult sh(const std::string& args) {
 }
 
 std::string dir() {
-  const fs::path d = fs::temp_directory_path() / "vigo_bench_cli";
+  const fs::path d = fs::temp_directory_path() / ("vigo_bench_cli_" + std::to_string(getpid()));  // per process: concurrent runs never share files
   fs::create_directories(d);
   return d.string();
 }

@@ -1,6 +1,8 @@
 // End-to-end tests of the `vigo` program: determinism across processes and clear errors.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -44,7 +46,7 @@ std::string readFile(const std::string& path) {
 }
 
 std::string tmp(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / "vigo_cli_tests";
+  const auto d = std::filesystem::temp_directory_path() / ("vigo_cli_tests_" + std::to_string(getpid()));
   std::filesystem::create_directories(d);
   return (d / name).string();
 }

@@ -1,6 +1,8 @@
 // Scenario parsing: the shipped suites load; every kind of bad input gets its error.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -15,7 +17,7 @@ const std::string kRoot = VIGO_SOURCE_DIR;
 std::string writeSuite(const std::string& test, const std::string& env_text,
                        const std::string& suite_extra = "") {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("vigo_scn_" + test);
+  const fs::path dir = fs::temp_directory_path() / ("vigo_scn_" + test + "_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "env.yaml") << env_text;
