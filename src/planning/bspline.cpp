@@ -66,6 +66,18 @@ Vec3 BsplineTrajectory::acceleration(double t) const {
          (dt_ * dt_);
 }
 
+BsplineState BsplineTrajectory::trackedState(double t) const {
+  if (t >= duration()) return BsplineState{position(duration()), Vec3::Zero(), Vec3::Zero()};
+  return state(t);
+}
+
+std::vector<Vec3> BsplineTrajectory::sampledPositions(double step) const {
+  std::vector<Vec3> out;
+  const int n = std::clamp(static_cast<int>(std::ceil(duration() / step)), 1, 100000);
+  for (int k = 0; k <= n; ++k) out.push_back(position(duration() * k / n));
+  return out;
+}
+
 BsplineState BsplineTrajectory::state(double t) const {
   return BsplineState{position(t), velocity(t), acceleration(t)};
 }

@@ -54,6 +54,11 @@ class BsplineTrajectory {
   Vec3 velocity(double t) const;
   Vec3 acceleration(double t) const;
   BsplineState state(double t) const;
+  // What a vehicle tracks at time t: the state inside the span, the final position at rest
+  // after its end.
+  BsplineState trackedState(double t) const;
+  // Positions at about `step` seconds apart, end points included (pictures, debugging).
+  std::vector<Vec3> sampledPositions(double step) const;
 
   // Control points of the derivative splines (paper Sec. III-B): N-1, N-2 and N-3 columns.
   ControlPoints velocityControlPoints() const;

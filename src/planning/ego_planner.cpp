@@ -403,16 +403,11 @@ std::optional<Setpoint> EgoPlanner::setpoint(double time_s) const {
     return sp;
   }
   if (!trajectory_) return std::nullopt;
-  const double tau = std::max(0.0, time_s - trajectory_start_s_);
-  if (tau >= trajectory_->duration()) {
-    // After the end: hold the final position.
-    sp.position = trajectory_->position(trajectory_->duration());
-  } else {
-    const BsplineState s = trajectory_->state(tau);
-    sp.position = s.position;
-    sp.velocity = s.velocity;
-    sp.acceleration = s.acceleration;
-  }
+  // After the end the tracked state holds the final position.
+  const BsplineState s = trajectory_->trackedState(std::max(0.0, time_s - trajectory_start_s_));
+  sp.position = s.position;
+  sp.velocity = s.velocity;
+  sp.acceleration = s.acceleration;
   sp.yaw = yawAt(time_s);
   return sp;
 }
@@ -424,10 +419,7 @@ std::vector<Vec3> EgoPlanner::currentTrajectory() const {
     return out;
   }
   if (!trajectory_) return out;
-  const double step = config_.trajectory_sample_step_s;
-  const int n = std::clamp(static_cast<int>(std::ceil(trajectory_->duration() / step)), 1, 100000);
-  for (int k = 0; k <= n; ++k) out.push_back(trajectory_->position(trajectory_->duration() * k / n));
-  return out;
+  return trajectory_->sampledPositions(config_.trajectory_sample_step_s);
 }
 
 std::unique_ptr<Planner> makeEgoPlanner(const ConfigNode& planner_cfg) {

@@ -359,16 +359,11 @@ double VigoPlanner::yawAt(double time_s) const {
 
 std::optional<Setpoint> VigoPlanner::setpoint(double time_s) const {
   if (!trajectory_) return std::nullopt;
-  const double tau = std::max(0.0, time_s - trajectory_start_s_);
+  const BsplineState s = trajectory_->trackedState(std::max(0.0, time_s - trajectory_start_s_));
   Setpoint sp;
-  if (tau >= trajectory_->duration()) {
-    sp.position = trajectory_->position(trajectory_->duration());
-  } else {
-    const BsplineState s = trajectory_->state(tau);
-    sp.position = s.position;
-    sp.velocity = s.velocity;
-    sp.acceleration = s.acceleration;
-  }
+  sp.position = s.position;
+  sp.velocity = s.velocity;
+  sp.acceleration = s.acceleration;
   sp.yaw = yawAt(time_s);
   return sp;
 }
@@ -376,10 +371,7 @@ std::optional<Setpoint> VigoPlanner::setpoint(double time_s) const {
 std::vector<Vec3> VigoPlanner::currentTrajectory() const {
   std::vector<Vec3> out;
   if (!trajectory_) return out;
-  const double step = config_.trajectory_sample_step_s;
-  const int n = std::clamp(static_cast<int>(std::ceil(trajectory_->duration() / step)), 1, 100000);
-  for (int k = 0; k <= n; ++k) out.push_back(trajectory_->position(trajectory_->duration() * k / n));
-  return out;
+  return trajectory_->sampledPositions(config_.trajectory_sample_step_s);
 }
 
 std::unique_ptr<Planner> makeVigoPlanner(const ConfigNode& cfg) {
