@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   vigo::app::addMergeCommand(app, &runners["merge"]);
   vigo::app::addTrackEvalCommand(app, &runners["track-eval"]);
   vigo::app::addSweepCommand(app, &runners["sweep"]);
+  vigo::app::addRecordProblemsCommand(app, &runners["record-problems"]);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

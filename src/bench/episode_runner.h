@@ -41,6 +41,9 @@ struct EpisodeOptions {
   // picture of the episode needs (videos); nullptr = none.
   std::function<void(const DepthFrame& frame, World& world, const Perception& perception,
                      const Planner& planner)> on_view;
+  // Called after every planner tick with what the planner was given (e.g. to record the
+  // planning problems of an episode); nullptr = none.
+  std::function<void(const PlannerInput& input, const Planner& planner)> on_planner_tick;
 };
 
 class EpisodeRunner {

@@ -160,38 +160,43 @@ void EgoPlanner::changeState(EgoFsmState s) {
   state_ = s;
 }
 
-void EgoPlanner::localTarget(const Vec3& start, Vec3* target, Vec3* velocity) {
-  const Vec3 span = goal_ - reference_start_;
+double egoLocalTarget(const Vec3& reference_start, const Vec3& goal, double progress, const Vec3& from,
+                      const EgoPlannerConfig& config, Vec3* target, Vec3* velocity) {
+  const Vec3 span = goal - reference_start;
   const double length = span.norm();
-  *target = goal_;
+  *target = goal;
   *velocity = Vec3::Zero();
   if (length > 1e-6) {
     // Walk forward along the reference from the last progress point; the first point at
     // least planning_horizon from the start is the target (released getLocalTarget).
     const Vec3 dir = span / length;
-    const double step = config_.planning_horizon / 20.0;
-    double best_s = last_progress_m_, best_d = std::numeric_limits<double>::infinity();
+    const double step = config.planning_horizon / 20.0;
+    double best_s = progress, best_d = std::numeric_limits<double>::infinity();
     const int max_steps = static_cast<int>(std::ceil(length / step)) + 1;
     for (int k = 0; k <= max_steps; ++k) {
-      const double s = last_progress_m_ + k * step;
+      const double s = progress + k * step;
       if (s > length) break;
-      const Vec3 p = reference_start_ + dir * s;
-      const double d = (p - start).norm();
+      const Vec3 p = reference_start + dir * s;
+      const double d = (p - from).norm();
       if (d < best_d) {
         best_d = d;
         best_s = s;
       }
-      if (d >= config_.planning_horizon) {
+      if (d >= config.planning_horizon) {
         *target = p;
-        *velocity = dir * config_.max_vel;  // cruise speed along the straight reference
-        last_progress_m_ = best_s;
+        *velocity = dir * config.max_vel;  // cruise speed along the straight reference
+        progress = best_s;
         break;
       }
     }
   }
   // Zero target velocity within braking distance of the goal.
-  if ((*target - goal_).norm() < config_.max_vel * config_.max_vel / (2.0 * config_.max_acc))
-    *velocity = Vec3::Zero();
+  if ((*target - goal).norm() < config.max_vel * config.max_vel / (2.0 * config.max_acc)) *velocity = Vec3::Zero();
+  return progress;
+}
+
+void EgoPlanner::localTarget(const Vec3& start, Vec3* target, Vec3* velocity) {
+  last_progress_m_ = egoLocalTarget(reference_start_, goal_, last_progress_m_, start, config_, target, velocity);
 }
 
 bool EgoPlanner::callReboundReplan(const BsplineState& start, EgoInitMode mode, double now,

@@ -150,6 +150,13 @@ class EgoPlanner : public Planner {
   Vec3 stop_position_{Vec3::Zero()};
 };
 
+// EGO's local target (released getLocalTarget): walking from `progress` metres along the
+// straight reference from `reference_start` to `goal`, the first point at least
+// planning_horizon from `from`, with the cruise velocity along the reference (zero within
+// braking distance of the goal). Returns the new progress.
+double egoLocalTarget(const Vec3& reference_start, const Vec3& goal, double progress, const Vec3& from,
+                      const EgoPlannerConfig& config, Vec3* target, Vec3* velocity);
+
 std::unique_ptr<Planner> makeEgoPlanner(const ConfigNode& planner_cfg);
 
 }  // namespace vigo

@@ -195,6 +195,8 @@ void VigoPlanner::plan(const PlannerInput& input) {
     start.velocity.z() = 0.0;
     start.acceleration.z() = 0.0;
   }
+  last_plan_.start = start;
+  last_plan_.start_yaw = start_yaw;
 
   // Local goal: on the straight way to the episode goal, within the planning horizon, moved
   // back toward the start while it is inside an inflated obstacle.

@@ -65,6 +65,8 @@ struct VigoPlanDiagnostics {
   int solver_iterations{0};
   double wall_ms{0.0};
   Vec3 local_goal{Vec3::Zero()};
+  BsplineState start;     // the state the call planned from (trajectory or odometry)
+  double start_yaw{0.0};
   std::vector<GuidePair> guides;
 };
 

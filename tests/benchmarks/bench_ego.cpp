@@ -2,7 +2,10 @@
 // rebound optimization, refine) on synthetic planning problems with fixed seeds: random
 // pillar fields and a corridor with pillars, a 7.5 m local target at cruise speed. Reports
 // the median and 99th percentile wall time per plan as counters (EGO-Planner reports
-// 0.81 ms per plan, Table III of its paper).
+// 0.81 ms per plan, Table III of its paper). With --problems=FILE (written by
+// `vigo record-problems`) also on the recorded planning problems that bench_planning times
+// ViGO on: one reboundReplan from each recorded start state toward EGO's own local target.
+//   build/tests/benchmarks/bench_ego --problems=FILE --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -10,6 +13,8 @@
 #include <vector>
 
 #include "../planning/grid_map.h"
+#include "bench/problem_recorder.h"
+#include "recorded_problems.h"
 #include "core/rng.h"
 #include "planning/ego_planner.h"
 
@@ -66,8 +71,12 @@ Problem corridor(std::uint64_t seed) {
   return p;
 }
 
+EgoPlannerConfig egoConfig() {
+  return EgoPlannerConfig::fromConfig(loadConfigFile(std::string(VIGO_SOURCE_DIR) + "/configs/ego.yaml").at("planner"));
+}
+
 void runProblems(benchmark::State& state, const std::vector<Problem>& problems) {
-  const EgoPlannerConfig cfg;
+  const EgoPlannerConfig cfg = egoConfig();
   const EgoPlannerManager manager(cfg);
   std::vector<double> ms;
   int successes = 0, plans = 0;
@@ -82,12 +91,7 @@ void runProblems(benchmark::State& state, const std::vector<Problem>& problems) 
       ++plans;
     }
   }
-  std::sort(ms.begin(), ms.end());
-  auto quantile = [&](double q) {
-    return ms.empty() ? 0.0 : ms[std::min(ms.size() - 1, static_cast<std::size_t>(q * (ms.size() - 1) + 0.5))];
-  };
-  state.counters["median_ms"] = quantile(0.5);
-  state.counters["p99_ms"] = quantile(0.99);
+  benchtools::reportTimes(state, ms);
   state.counters["success"] = plans > 0 ? static_cast<double>(successes) / plans : 0.0;
   state.counters["plans"] = plans;
 }
@@ -106,7 +110,40 @@ void BM_EgoReplanCorridor(benchmark::State& state) {
 }
 BENCHMARK(BM_EgoReplanCorridor)->Unit(benchmark::kMillisecond)->Iterations(5);
 
+void recordedReplan(benchmark::State& state, const ProblemSet* set) {
+  const EgoPlannerConfig cfg = egoConfig();
+  std::vector<double> ms;
+  int successes = 0, plans = 0;
+  for (auto _ : state) {
+    for (const RecordedProblem& p : set->problems) {
+      const ReplayResult r = replayEgo(p, cfg);
+      benchmark::DoNotOptimize(r.success);
+      ms.push_back(r.wall_ms);
+      successes += r.success ? 1 : 0;
+      ++plans;
+    }
+  }
+  benchtools::reportTimes(state, ms);
+  state.counters["success"] = plans > 0 ? static_cast<double>(successes) / plans : 0.0;
+  state.counters["plans"] = plans;
+  state.counters["problems"] = static_cast<double>(set->problems.size());
+}
+
 }  // namespace
 }  // namespace vigo
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  const std::string path = vigo::benchtools::takeProblemsArgument(&argc, argv);
+  static vigo::ProblemSet set;
+  if (!path.empty()) {
+    set = vigo::benchtools::loadProblemsOrExit(path);
+    benchmark::RegisterBenchmark("BM_EgoReplanRecorded", vigo::recordedReplan, &set)
+        ->Iterations(3)
+        ->Unit(benchmark::kMillisecond);
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

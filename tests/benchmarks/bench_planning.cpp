@@ -1,6 +1,10 @@
-// Replanning cost of the ViGO planner on a fixed set of synthetic planning problems
-// (pillar fields and corridors, 0-3 moving obstacles, fixed seeds). Reports the median and
-// p99 wall time per replan and the mean number of re-guide iterations as counters.
+// Replanning cost of the ViGO planner. With --problems=FILE (written by `vigo record-problems`,
+// e.g. from run 0 of the paper suite) on those recorded planning calls: every problem replayed
+// by a fresh planner; the counters report the median and p99 wall time per replan, the mean
+// number of re-guide iterations, the success rate and the share of replays whose outcome and
+// trajectory match the episode's. Always also on a fixed synthetic set (pillar fields and
+// corridors, 0-3 moving obstacles, fixed seeds).
+//   build/tests/benchmarks/bench_planning --problems=FILE --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -8,6 +12,8 @@
 #include <vector>
 
 #include "../planning/grid_map.h"
+#include "bench/problem_recorder.h"
+#include "recorded_problems.h"
 #include "core/rng.h"
 #include "planning/vigo_planner.h"
 
@@ -87,9 +93,35 @@ const std::vector<Problem>& problems() {
   return set;
 }
 
-void BM_VigoReplan(benchmark::State& state) {
-  const ConfigNode cfg = loadConfigFile(std::string(VIGO_SOURCE_DIR) + "/configs/vigo.yaml").at("planner");
-  const VigoPlannerConfig config = VigoPlannerConfig::fromConfig(cfg);
+VigoPlannerConfig vigoConfig() {
+  return VigoPlannerConfig::fromConfig(loadConfigFile(std::string(VIGO_SOURCE_DIR) + "/configs/vigo.yaml").at("planner"));
+}
+
+void recordedReplan(benchmark::State& state, const ProblemSet* set) {
+  const VigoPlannerConfig config = vigoConfig();
+  std::vector<double> ms;
+  double reguides = 0.0;
+  int successes = 0, agree = 0, plans = 0;
+  for (auto _ : state) {
+    for (const RecordedProblem& p : set->problems) {
+      const ReplayResult r = replayVigo(p, config);
+      benchmark::DoNotOptimize(r.success);
+      ms.push_back(r.wall_ms);
+      reguides += r.reguide_iterations;
+      successes += r.success ? 1 : 0;
+      agree += (r.success == p.recorded_success && (!r.success || r.control_points == p.recorded_control_points)) ? 1 : 0;
+      ++plans;
+    }
+  }
+  benchtools::reportTimes(state, ms);
+  state.counters["mean_reguide_iters"] = plans > 0 ? reguides / plans : 0.0;
+  state.counters["success_rate"] = plans > 0 ? static_cast<double>(successes) / plans : 0.0;
+  state.counters["same_as_episode"] = plans > 0 ? static_cast<double>(agree) / plans : 0.0;
+  state.counters["problems"] = static_cast<double>(set->problems.size());
+}
+
+void BM_VigoReplanSynthetic(benchmark::State& state) {
+  const VigoPlannerConfig config = vigoConfig();
   const auto& set = problems();
   std::vector<double> ms;
   double reguides = 0.0;
@@ -111,21 +143,28 @@ void BM_VigoReplan(benchmark::State& state) {
     reguides += planner.lastPlan().reguide_iterations;
     successes += planner.lastPlan().success ? 1 : 0;
   }
-  if (ms.empty()) return;
-  std::sort(ms.begin(), ms.end());
-  const auto at = [&](double q) {
-    return ms[std::min(ms.size() - 1, static_cast<std::size_t>(q * static_cast<double>(ms.size() - 1) + 0.5))];
-  };
-  state.counters["median_ms"] = at(0.5);
-  state.counters["p99_ms"] = at(0.99);
-  state.counters["max_ms"] = ms.back();
+  benchtools::reportTimes(state, ms);
   state.counters["mean_reguide_iters"] = reguides / static_cast<double>(ms.size());
   state.counters["success_rate"] = static_cast<double>(successes) / static_cast<double>(ms.size());
   state.counters["problems"] = static_cast<double>(set.size());
 }
-BENCHMARK(BM_VigoReplan)->Iterations(400)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VigoReplanSynthetic)->Iterations(400)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace vigo
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  const std::string path = vigo::benchtools::takeProblemsArgument(&argc, argv);
+  static vigo::ProblemSet set;
+  if (!path.empty()) {
+    set = vigo::benchtools::loadProblemsOrExit(path);
+    benchmark::RegisterBenchmark("BM_VigoReplanRecorded", vigo::recordedReplan, &set)
+        ->Iterations(3)
+        ->Unit(benchmark::kMillisecond);
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

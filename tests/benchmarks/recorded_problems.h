@@ -1,0 +1,59 @@
+// Shared by the replanning benchmarks: the --problems=FILE argument (a file written by
+// `vigo record-problems`), and the percentiles reported as counters.
+#pragma once
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "planning/planning_problem.h"
+
+namespace vigo::benchtools {
+
+// Removes --problems=FILE from argv (Google Benchmark rejects unknown flags) and returns FILE,
+// or "" when absent.
+inline std::string takeProblemsArgument(int* argc, char** argv) {
+  std::string path;
+  int out = 1;
+  for (int i = 1; i < *argc; ++i) {
+    constexpr const char* kFlag = "--problems=";
+    if (std::strncmp(argv[i], kFlag, std::strlen(kFlag)) == 0) {
+      path = argv[i] + std::strlen(kFlag);
+    } else {
+      argv[out++] = argv[i];
+    }
+  }
+  *argc = out;
+  return path;
+}
+
+// Loads the problem file; on a bad file prints the error and exits 2 (bad input).
+inline ProblemSet loadProblemsOrExit(const std::string& path) {
+  try {
+    ProblemSet set = readProblemSet(path);
+    std::cerr << path << ": " << set.problems.size() << " recorded planning problems (" << set.description << ")\n";
+    return set;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    std::exit(2);
+  }
+}
+
+// Nearest-rank quantile of an unsorted sample.
+inline double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5))];
+}
+
+inline void reportTimes(benchmark::State& state, const std::vector<double>& ms) {
+  state.counters["median_ms"] = quantile(ms, 0.5);
+  state.counters["p99_ms"] = quantile(ms, 0.99);
+  state.counters["max_ms"] = ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end());
+}
+
+}  // namespace vigo::benchtools
