@@ -34,6 +34,10 @@ planner:
     escape_attempts: 3
     obstacle_memory_s: 0.0        # coasting of obstacles that left the view (measured: worse)
     yaw_to_goal: false            # true: face the goal as the released code (measured: worse)
+    # Ours (see vigo_planner.h): when the straight initial path ends in static collision,
+    # plan once more from an A* path to the local goal (released ICRA-era code: RRT + min-snap).
+    fallback_path: astar          # astar | none
+    fallback_clearance_m: 0.3     # room the fallback path keeps from the inflation, if it can
 
   optimizer:
     weight_control: 100.0

@@ -18,12 +18,13 @@ void addRecordProblemsCommand(CLI::App& app, Runner* run) {
       "The same suite, method and code give the same file, byte for byte");
   struct Opts {
     std::string suite, out, env, method{"vigo"}, configs;
-    int runs{1}, every{10};
+    int runs{1}, every{10}, goal{0};
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("suite", o->suite, "Suite YAML file")->required();
   cmd->add_option("--out", o->out, "Problem file to write (replaced only when complete)")->required();
   cmd->add_option("--env", o->env, "Only this environment (default: all)");
+  cmd->add_option("--goal", o->goal, "Only this goal index G (flight G-1 -> G; default: every goal)")->check(CLI::PositiveNumber);
   cmd->add_option("--runs", o->runs, "Runs per environment (0 .. N-1)")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--every", o->every, "Keep every k-th planning call of each episode (10 Hz replanning: 10 = once a second)")
       ->check(CLI::PositiveNumber)->capture_default_str();
@@ -36,6 +37,7 @@ void addRecordProblemsCommand(CLI::App& app, Runner* run) {
     opt.method = o->method;
     opt.runs = o->runs;
     opt.every = o->every;
+    opt.goal = o->goal;
     if (!o->env.empty()) opt.envs = {suite.environment(o->env).name};
     const ProblemSet set = recordProblems(runner, opt, [](int done, int total) {
       std::cerr << "\rrecord-problems: episode " << done << "/" << total << std::flush;

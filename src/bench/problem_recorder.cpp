@@ -15,7 +15,13 @@ ProblemSet recordProblems(const EpisodeRunner& runner, const RecordOptions& opti
   if (envs.empty())
     for (const auto& e : suite.environments) envs.push_back(e.name);
   int total = 0;
-  for (const auto& name : envs) total += options.runs * suite.environment(name).numTrajectories();
+  for (const auto& name : envs) {
+    const int goals = suite.environment(name).numTrajectories();
+    if (options.goal > goals)
+      throw std::invalid_argument("record: environment '" + name + "' has goals 1.." + std::to_string(goals) +
+                                  ", not " + std::to_string(options.goal));
+    total += options.runs * (options.goal > 0 ? 1 : goals);
+  }
 
   // The method must fly ViGO's planner on an occupancy map, without obstacle memory (the
   // remembered obstacles it adds are not part of what the loop gives it).
@@ -41,6 +47,7 @@ ProblemSet recordProblems(const EpisodeRunner& runner, const RecordOptions& opti
     const EnvironmentSpec& env = suite.environment(name);
     for (int run = 0; run < options.runs; ++run) {
       for (int goal = 1; goal <= env.numTrajectories(); ++goal) {
+        if (options.goal > 0 && goal != options.goal) continue;
         int seen_replans = 0;
         int calls = 0;
         EpisodeOptions eo;

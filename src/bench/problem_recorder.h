@@ -17,6 +17,7 @@ struct RecordOptions {
   std::string method{"vigo"};     // a method whose planner is ViGO (type: vigo)
   std::vector<std::string> envs;  // empty = all of the suite's
   int runs{1};                    // runs 0 .. runs-1
+  int goal{0};                    // only this goal index (0 = every goal)
   int every{10};                  // keep every k-th planning call of an episode (first included)
 };
 

@@ -224,5 +224,15 @@ std::vector<Vec3> shortcutPath(const std::vector<Vec3>& path, const StaticMapVie
   return out;
 }
 
-}  // namespace vigo
+bool ClearanceMapView::isInflatedOccupied(const Vec3& p) const {
+  if (base_.isInflatedOccupied(p)) return true;
+  const double d = clearance_ * M_SQRT1_2;
+  static constexpr int kDirs[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
+  for (const auto& k : kDirs) {
+    const double s = (k[0] != 0 && k[1] != 0) ? d : clearance_;
+    if (base_.isInflatedOccupied(p + Vec3(k[0] * s, k[1] * s, 0.0))) return true;
+  }
+  return false;
+}
 
+}  // namespace vigo

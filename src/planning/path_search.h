@@ -45,6 +45,24 @@ class OccupancyAstar {
   AstarConfig config_;
 };
 
+// A map view that adds a horizontal clearance to the inflated occupancy: a point counts as
+// inflated-occupied when the base map is inflated-occupied at it or at one of 8 points
+// `clearance` away around it in the horizontal plane. A path searched and shortcut on it keeps
+// about that much room from the inflated obstacles, so that the B-spline fitted to it does
+// not cut into them at the corners.
+class ClearanceMapView : public StaticMapView {
+ public:
+  ClearanceMapView(const StaticMapView& base, double clearance_m) : base_(base), clearance_(clearance_m) {}
+  double resolution() const override { return base_.resolution(); }
+  bool isInflatedOccupied(const Vec3& p) const override;
+  bool isOccupied(const Vec3& p) const override { return base_.isOccupied(p); }
+  bool isUnknown(const Vec3& p) const override { return base_.isUnknown(p); }
+
+ private:
+  const StaticMapView& base_;
+  double clearance_;
+};
+
 // Greedy line-of-sight shortcut of a path on the inflated map: keeps the first point, then
 // always the farthest following point that is still visible from the last kept one.
 std::vector<Vec3> shortcutPath(const std::vector<Vec3>& path, const StaticMapView& map);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "planning/path_search.h"
+
 namespace vigo {
 
 VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
@@ -23,7 +25,7 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
                     "min_plan_distance_m", "max_tracking_error_m", "yaw_rate_max_radps",
                     "yaw_step_s", "yaw_min_speed_mps", "trajectory_sample_step_s",
                     "escape_directions", "escape_distance_m", "escape_attempts",
-                    "obstacle_memory_s", "yaw_to_goal"});
+                    "obstacle_memory_s", "yaw_to_goal", "fallback_path", "fallback_clearance_m"});
     c.replan_period_s = nav.getPositive("replan_period_s", c.replan_period_s);
     c.max_path_length_m = nav.getPositive("max_path_length_m", c.max_path_length_m);
     c.flight_height_m = nav.getDouble("flight_height_m", c.flight_height_m);
@@ -42,6 +44,10 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
     c.escape_attempts = nav.getIntInRange("escape_attempts", 0, 64, c.escape_attempts);
     c.obstacle_memory_s = nav.getNonNegative("obstacle_memory_s", c.obstacle_memory_s);
     c.yaw_to_goal = nav.getBool("yaw_to_goal", c.yaw_to_goal);
+    const std::string fallback = nav.getString("fallback_path", c.fallback_astar ? "astar" : "none");
+    if (fallback != "astar" && fallback != "none") nav.at("fallback_path").fail("expected 'astar' or 'none', got '" + fallback + "'");
+    c.fallback_astar = fallback == "astar";
+    c.fallback_clearance_m = nav.getNonNegative("fallback_clearance_m", c.fallback_clearance_m);
   }
   c.optimizer = ReguideConfig::fromConfig(node.child("optimizer"), node.child("dynamic_cost"),
                                           node.child("guide_points"), c.v_max_mps, c.a_max_mps2);
@@ -54,15 +60,23 @@ namespace {
 
 double wrapAngle(double a) { return std::remainder(a, 2.0 * M_PI); }
 
-// Samples dt apart along the straight segment a -> b with a speed profile that starts at v0,
-// speeds up to the cruise speed and comes to rest at b (bounded number of samples).
-std::vector<Vec3> straightPathSamples(const Vec3& a, const Vec3& b, double v0, double cruise,
-                                      double acc, double dt, int min_samples) {
-  const double len = (b - a).norm();
+// Samples dt apart along the polyline `path` with a speed profile that starts at v0, speeds
+// up to the cruise speed and comes to rest at its end (bounded number of samples).
+std::vector<Vec3> pathSamples(const std::vector<Vec3>& path, double v0, double cruise, double acc, double dt,
+                              int min_samples) {
+  std::vector<double> arc(path.size(), 0.0);  // arc length at each vertex
+  for (std::size_t i = 1; i < path.size(); ++i) arc[i] = arc[i - 1] + (path[i] - path[i - 1]).norm();
+  const double len = arc.back();
+  std::size_t seg = 1;
+  auto at = [&](double s) {  // s is non-decreasing over the calls
+    while (seg + 1 < path.size() && arc[seg] < s) ++seg;
+    const double l = arc[seg] - arc[seg - 1];
+    const double u = l > 1e-12 ? std::clamp((s - arc[seg - 1]) / l, 0.0, 1.0) : 1.0;
+    return Vec3(path[seg - 1] + (path[seg] - path[seg - 1]) * u);
+  };
   std::vector<Vec3> out;
-  out.push_back(a);
+  out.push_back(path.front());
   if (len > 1e-9) {
-    const Vec3 e = (b - a) / len;
     const int max_samples = 10 * static_cast<int>(std::ceil(len / (cruise * dt))) + 100;
     double s = 0.0, v = std::max(0.0, v0);
     for (int k = 0; k < max_samples && len - s > 1e-6; ++k) {
@@ -70,14 +84,18 @@ std::vector<Vec3> straightPathSamples(const Vec3& a, const Vec3& b, double v0, d
       v_next = std::min(v_next, std::sqrt(2.0 * acc * (len - s)));
       s = std::min(len, s + 0.5 * (v + v_next) * dt);
       v = v_next;
-      out.push_back(a + e * s);
+      out.push_back(at(s));
     }
-    if ((out.back() - b).norm() > 1e-6) out.push_back(b);
+    if ((out.back() - path.back()).norm() > 1e-6) out.push_back(path.back());
   }
   // A short path still needs free control points between the fixed ends.
   if (static_cast<int>(out.size()) < min_samples) {
+    const Vec3 a = path.front(), b = path.back();
     out.clear();
-    for (int k = 0; k < min_samples; ++k) out.push_back(a + (b - a) * (static_cast<double>(k) / (min_samples - 1)));
+    seg = 1;
+    for (int k = 0; k < min_samples; ++k) {
+      out.push_back(len > 1e-9 ? at(len * k / (min_samples - 1)) : Vec3(a + (b - a) * (static_cast<double>(k) / (min_samples - 1))));
+    }
   }
   return out;
 }
@@ -86,12 +104,18 @@ std::vector<Vec3> straightPathSamples(const Vec3& a, const Vec3& b, double v0, d
 
 std::optional<ControlPoints> initialControlPoints(const BsplineState& start, const Vec3& goal,
                                                   const VigoPlannerConfig& config) {
+  return initialControlPoints(start, std::vector<Vec3>{start.position, goal}, config);
+}
+
+std::optional<ControlPoints> initialControlPoints(const BsplineState& start, const std::vector<Vec3>& path,
+                                                  const VigoPlannerConfig& config) {
+  if (path.size() < 2) return std::nullopt;
   const double dt = config.knot_interval_s;
-  const double dist = (goal - start.position).norm();
-  const Vec3 dir = (goal - start.position) / std::max(dist, 1e-9);
-  const std::vector<Vec3> samples =
-      straightPathSamples(start.position, goal, start.velocity.dot(dir), config.cruise_speed_mps,
-                          config.profile_acceleration_mps2, dt, config.min_path_samples);
+  const Vec3 goal = path.back();
+  const Vec3 first = path[1] - path[0];
+  const Vec3 dir = first / std::max(first.norm(), 1e-9);
+  const std::vector<Vec3> samples = pathSamples(path, start.velocity.dot(dir), config.cruise_speed_mps,
+                                                config.profile_acceleration_mps2, dt, config.min_path_samples);
   BsplineBoundary boundary;
   boundary.start_velocity = start.velocity;
   boundary.start_acceleration = start.acceleration;
@@ -255,9 +279,37 @@ void VigoPlanner::plan(const PlannerInput& input) {
   }
   const ControlPoints& ctrl = *initial;
 
-  const ReguideResult result = optimizer_.optimize(ctrl, dt, map, input.obstacles);
-  last_plan_.reguide_iterations = result.reguide_iterations;
-  last_plan_.solver_iterations = result.solver_iterations;
+  ReguideResult result = optimizer_.optimize(ctrl, dt, map, input.obstacles);
+  int reguide_iterations = result.reguide_iterations, solver_iterations = result.solver_iterations;
+  if (!result.success && result.static_collision && config_.fallback_astar) {
+    // Fallback path (see fallback_astar in the header): the straight initial path could not
+    // be bent around the static obstacles; start once more from an A* path to the local goal.
+    // The path keeps fallback_clearance_m from the inflated obstacles where it can (a path
+    // along the inflation boundary is cut at the corners by the fitted B-spline).
+    const OccupancyAstar astar(config_.optimizer.guide.astar);
+    const ClearanceMapView roomy(map, config_.fallback_clearance_m);
+    AstarResult path = astar.search(start.position, local_goal, roomy);
+    std::vector<Vec3> way = path.ok ? shortcutPath(path.path, roomy) : std::vector<Vec3>{};
+    if (!path.ok) {
+      path = astar.search(start.position, local_goal, map);
+      if (path.ok) way = shortcutPath(path.path, map);
+    }
+    const auto alt = path.ok ? initialControlPoints(start, way, config_) : std::nullopt;
+    if (alt) {
+      ReguideResult second = optimizer_.optimize(*alt, dt, map, input.obstacles);
+      reguide_iterations += second.reguide_iterations;
+      solver_iterations += second.solver_iterations;
+      if (second.success) {
+        result = std::move(second);
+      } else {
+        result.failure += "; from the A* path: " + second.failure;
+      }
+    } else {
+      result.failure += path.ok ? "; fit of the A* path failed" : "; no A* path to the local goal: " + path.failure;
+    }
+  }
+  last_plan_.reguide_iterations = reguide_iterations;
+  last_plan_.solver_iterations = solver_iterations;
   last_plan_.guides = result.guides;
   if (!result.success) {
     // Deviation from the paper (documented in the header): holding position in front of an

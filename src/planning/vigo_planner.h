@@ -54,6 +54,14 @@ struct VigoPlannerConfig {
   // authors' navigation does: "yaw fixed to the goal direction", reference notes 6.1), so
   // that the camera keeps looking at the region the drone must cross while it detours.
   bool yaw_to_goal{false};
+  // Fallback path: when the optimizer cannot bend the straight initial path around the
+  // static obstacles (the re-guide loop ends in static collision), plan once more from an
+  // A* path (shortcut) to the local goal. The released ICRA-era code falls back to an RRT
+  // path with a min-snap polynomial (only without moving obstacles); ours uses the same
+  // bounded, deterministic A* as the guide points, with or without moving obstacles.
+  // Without it a long wall across the way (the hall's shelves) freezes the drone.
+  bool fallback_astar{true};
+  double fallback_clearance_m{0.3};  // room the fallback path keeps from the inflation (if it can)
   ReguideConfig optimizer;
   static VigoPlannerConfig fromConfig(const ConfigNode& node);
 };
@@ -118,6 +126,9 @@ class VigoPlanner : public Planner {
 // the first three control points set exactly from the start state and the last three at the
 // goal (at rest). nullopt if the fit fails.
 std::optional<ControlPoints> initialControlPoints(const BsplineState& start, const Vec3& goal,
+                                                  const VigoPlannerConfig& config);
+// The same along a polyline from the start position to the goal (the fallback path).
+std::optional<ControlPoints> initialControlPoints(const BsplineState& start, const std::vector<Vec3>& path,
                                                   const VigoPlannerConfig& config);
 
 std::unique_ptr<Planner> makeVigoPlanner(const ConfigNode& cfg);

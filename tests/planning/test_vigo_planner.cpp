@@ -195,6 +195,27 @@ TEST(VigoPlanner, HoldsWhenNoTrajectoryIsPossible) {
   EXPECT_EQ(planner.stats().replans, 3);
 }
 
+// A 6 m shelf lies across the way, close in front of the start (the hall's goal 2): the
+// straight initial path cannot be bent around its end by the guide points alone, the A*
+// fallback path can. Without the fallback the drone never gets past the shelf.
+TEST(VigoPlanner, FallbackPathGetsAroundALongShelf) {
+  GridMap map(Vec3(-3, -8, 0), Vec3(16, 14, 3), 0.1, 0.3);
+  map.addBox(Box3{Vec3(5, -1.5, 1.5), Vec3(6.0, 0.6, 3.0)});
+  const Vec3 start(7, -3.5, 1), goal(3, 2, 1);
+  VigoPlannerConfig with = VigoPlannerConfig::fromConfig(vigoYaml());
+  ASSERT_TRUE(with.fallback_astar);
+  VigoPlanner planner(with);
+  const Outcome out = fly(planner, map, start, goal, {}, 25.0);
+  EXPECT_TRUE(out.reached) << planner.lastFailure();
+  EXPECT_FALSE(out.entered_inflation);
+  VigoPlannerConfig without = with;
+  without.fallback_astar = false;
+  VigoPlanner plain(without);
+  const Outcome stuck = fly(plain, map, start, goal, {}, 25.0);
+  EXPECT_FALSE(stuck.reached);
+  EXPECT_GT(stuck.failures, out.failures);
+}
+
 // The goal is walled off (no regular plan exists) and a person walks straight at the drone:
 // instead of holding in its way, the planner escapes out of the predicted cone.
 TEST(VigoPlanner, EscapesAPersonWalkingAtItWhenPlanningFails) {
