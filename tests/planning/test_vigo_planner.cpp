@@ -272,6 +272,10 @@ TEST(VigoPlannerConfig, UnknownKeysAndBadValuesThrow) {
                ConfigError);
   EXPECT_THROW(VigoPlannerConfig::fromConfig(parseConfigText("limits:\n  v_max: -1\n", "e.yaml")),
                ConfigError);
+  EXPECT_THROW(VigoPlannerConfig::fromConfig(parseConfigText("navigation:\n  fallback_path: rrt\n", "g.yaml")),
+               ConfigError);
+  EXPECT_FALSE(VigoPlannerConfig::fromConfig(parseConfigText("navigation:\n  fallback_path: none\n", "h.yaml"))
+                   .fallback_astar);
   try {
     VigoPlannerConfig::fromConfig(parseConfigText("navigation:\n  replan_period_s: 0.1\n  typo: 2\n", "f.yaml"));
     FAIL() << "expected ConfigError";
