@@ -51,6 +51,9 @@ inline double quantile(std::vector<double> v, double q) {
 }
 
 inline void reportTimes(benchmark::State& state, const std::vector<double>& ms) {
+  double sum = 0.0;
+  for (double v : ms) sum += v;
+  state.counters["mean_ms"] = ms.empty() ? 0.0 : sum / static_cast<double>(ms.size());  // EGO-Planner reports means
   state.counters["median_ms"] = quantile(ms, 0.5);
   state.counters["p99_ms"] = quantile(ms, 0.99);
   state.counters["max_ms"] = ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end());
