@@ -133,17 +133,5 @@ void recordedReplan(benchmark::State& state, const ProblemSet* set) {
 }  // namespace vigo
 
 int main(int argc, char** argv) {
-  const std::string path = vigo::benchtools::takeProblemsArgument(&argc, argv);
-  static vigo::ProblemSet set;
-  if (!path.empty()) {
-    set = vigo::benchtools::loadProblemsOrExit(path);
-    benchmark::RegisterBenchmark("BM_EgoReplanRecorded", vigo::recordedReplan, &set)
-        ->Iterations(3)
-        ->Unit(benchmark::kMillisecond);
-  }
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return vigo::benchtools::recordedBenchmarkMain(argc, argv, "BM_EgoReplanRecorded", vigo::recordedReplan);
 }

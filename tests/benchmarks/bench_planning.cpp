@@ -154,17 +154,5 @@ BENCHMARK(BM_VigoReplanSynthetic)->Iterations(400)->Unit(benchmark::kMillisecond
 }  // namespace vigo
 
 int main(int argc, char** argv) {
-  const std::string path = vigo::benchtools::takeProblemsArgument(&argc, argv);
-  static vigo::ProblemSet set;
-  if (!path.empty()) {
-    set = vigo::benchtools::loadProblemsOrExit(path);
-    benchmark::RegisterBenchmark("BM_VigoReplanRecorded", vigo::recordedReplan, &set)
-        ->Iterations(3)
-        ->Unit(benchmark::kMillisecond);
-  }
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return vigo::benchtools::recordedBenchmarkMain(argc, argv, "BM_VigoReplanRecorded", vigo::recordedReplan);
 }

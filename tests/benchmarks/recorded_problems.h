@@ -59,4 +59,21 @@ inline void reportTimes(benchmark::State& state, const std::vector<double>& ms) 
   state.counters["max_ms"] = ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end());
 }
 
+// The main() of a replanning benchmark: with --problems=FILE, registers `name` running `run` on
+// the loaded problems (3 passes per repetition), then runs the benchmarks as Google Benchmark does.
+inline int recordedBenchmarkMain(int argc, char** argv, const char* name,
+                                 void (*run)(benchmark::State&, const ProblemSet*)) {
+  const std::string path = takeProblemsArgument(&argc, argv);
+  static ProblemSet set;
+  if (!path.empty()) {
+    set = loadProblemsOrExit(path);
+    benchmark::RegisterBenchmark(name, run, &set)->Iterations(3)->Unit(benchmark::kMillisecond);
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
+
 }  // namespace vigo::benchtools
