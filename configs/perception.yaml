@@ -43,6 +43,8 @@ map_depth_fusion:
   map_refine_floor_m: 0.2
   square_footprint: max      # ours; released code: mean (see map_depth_fusion.h)
   voxels: observed           # ours; released code: map (occupied or ever cleaned; keeps the trail)
+  split_components: true     # ours; released: one box per proposal, too-wide ones dropped (see map_depth_fusion.h)
+  component_gap_voxels: 1    # ours; footprint cells with up to this many empty cells between them connect
 
 tracker:
   timestep_s: 0.033          # only when frame times give no positive step
@@ -53,6 +55,9 @@ tracker:
   kf_e_r: 0.3
   avg_velocity_history_size: 10
   velocity_window: 1         # released: one-frame difference (ours: n-frame slope; measured worse)
+  turn_window: 6             # ours; released: none (0). Velocity-consistency gate: when the slope of the last
+  turn_gate_mps: 1.2         #   6 measured centres differs from the reported velocity by > 1.2 m/s for
+  turn_frames: 3             #   3 frames in a row (a turn), the velocity restarts from that slope
   history_size: 20           # now_history_size
   box_history_size: 50       # pre_history_clean_size
   max_missed_frames: 2       # ours; released code: 0
@@ -66,7 +71,11 @@ dynamic_filter:
   vote_history_size: 20
   dynamic_thresh: 16
   static_thresh: 4
-  min_votes_dynamic: 20      # ours; released: 1 (confirmed ~6 frames after birth, velocity unconverged)
+  min_votes_dynamic: 20      # ours; released: 1 (confirmed ~6 frames after birth, velocity unconverged);
+                             #   measured: 10 or 15 raise recall but triple the false dynamic tracks
+  edge_consistency_thresh: 0.5  # ours; released: none (0). Both footprint edges must share the motion
+  edge_consistency_frames: 10   # ours; over this many frames (below tracker.history_size) ...
+  edge_consistency_min_frames: 3  # ours; ... or fewer while the track is young, but at least this many
   size_ratio_lower: 0.2
   size_ratio_upper: 0.7
   fused_box_width_limit_lower_m: 0.4

@@ -1,5 +1,6 @@
 #include "perception/dynamic_obstacle_filter.h"
 
+#include <algorithm>
 #include <numeric>
 
 namespace vigo {
@@ -8,8 +9,10 @@ DynamicObstacleFilterConfig DynamicObstacleFilterConfig::fromConfig(const Config
   DynamicObstacleFilterConfig c;
   if (!node.valid()) return c;
   node.expectKeys({"velocity_threshold_mps", "continuity_thresh", "continuity_filter_history_size",
-                   "continuity_filter_interval", "vote_history_size", "dynamic_thresh", "static_thresh", "min_votes_dynamic",
-                   "size_ratio_lower", "size_ratio_upper", "fused_box_width_limit_lower_m",
+                   "continuity_filter_interval", "vote_history_size", "dynamic_thresh",
+                   "static_thresh", "min_votes_dynamic", "edge_consistency_thresh",
+                   "edge_consistency_frames", "edge_consistency_min_frames", "size_ratio_lower",
+                   "size_ratio_upper", "fused_box_width_limit_lower_m",
                    "fused_box_width_limit_upper_m", "height_limit_lower_m", "height_limit_upper_m",
                    "lowest_point_limit_m"});
   c.velocity_threshold_mps = node.getNonNegative("velocity_threshold_mps", c.velocity_threshold_mps);
@@ -23,6 +26,12 @@ DynamicObstacleFilterConfig DynamicObstacleFilterConfig::fromConfig(const Config
   c.dynamic_thresh = node.getIntInRange("dynamic_thresh", 0, c.vote_history_size, c.dynamic_thresh);
   c.static_thresh = node.getIntInRange("static_thresh", 0, c.vote_history_size, c.static_thresh);
   c.min_votes_dynamic = node.getIntInRange("min_votes_dynamic", 1, c.vote_history_size, c.min_votes_dynamic);
+  c.edge_consistency_thresh =
+      node.getInRange("edge_consistency_thresh", 0.0, 1.0, c.edge_consistency_thresh);
+  c.edge_consistency_frames =
+      node.getIntInRange("edge_consistency_frames", 1, 10000, c.edge_consistency_frames);
+  c.edge_consistency_min_frames = node.getIntInRange(
+      "edge_consistency_min_frames", 1, c.edge_consistency_frames, c.edge_consistency_min_frames);
   c.size_ratio_lower = node.getNonNegative("size_ratio_lower", c.size_ratio_lower);
   c.size_ratio_upper = node.getNonNegative("size_ratio_upper", c.size_ratio_upper);
   c.fused_box_width_limit_lower_m = node.getNonNegative("fused_box_width_limit_lower_m", c.fused_box_width_limit_lower_m);
@@ -64,11 +73,29 @@ bool DynamicObstacleFilter::isPersonShaped(const Box3& box) const {
   return box.center.z() - 0.5 * h <= cfg_.lowest_point_limit_m;
 }
 
+double DynamicObstacleFilter::edgeConsistency(const std::deque<Box3>& boxes) const {
+  const int k = std::min(cfg_.edge_consistency_frames, static_cast<int>(boxes.size()) - 1);
+  if (k < cfg_.edge_consistency_min_frames) return 1.0;
+  const Box3& a = boxes[boxes.size() - 1 - static_cast<std::size_t>(k)];
+  const Box3& b = boxes.back();
+  Vec2 shared = Vec2::Zero(), centre = Vec2::Zero();
+  for (int i = 0; i < 2; ++i) {
+    const double d_lo = b.min()[i] - a.min()[i], d_hi = b.max()[i] - a.max()[i];
+    centre[i] = 0.5 * (d_lo + d_hi);
+    if (d_lo * d_hi > 0.0) shared[i] = d_lo > 0.0 ? std::min(d_lo, d_hi) : std::max(d_lo, d_hi);
+  }
+  const double c = centre.norm();
+  return c > 1e-9 ? std::min(1.0, shared.norm() / c) : 0.0;
+}
+
 void DynamicObstacleFilter::classify(double mean_speed_mps, const std::deque<Vec2>& centers,
-                                     const Box3& box, DynamicVoteState& s) const {
+                                     const Box3& box, DynamicVoteState& s,
+                                     const std::deque<Box3>* measured_boxes) const {
+  const bool edges_ok = cfg_.edge_consistency_thresh <= 0.0 || measured_boxes == nullptr ||
+                        edgeConsistency(*measured_boxes) >= cfg_.edge_consistency_thresh;
   const bool vote = s.force_dynamic || (mean_speed_mps > cfg_.velocity_threshold_mps &&
                                         continuity(centers) >= cfg_.continuity_thresh &&
-                                        isPersonShaped(box));
+                                        isPersonShaped(box) && edges_ok);
   s.votes.push_back(vote ? 1 : 0);
   while (static_cast<int>(s.votes.size()) > cfg_.vote_history_size) s.votes.pop_front();
   const int sum = std::accumulate(s.votes.begin(), s.votes.end(), 0);

@@ -25,6 +25,17 @@ struct DynamicObstacleFilterConfig {
   // after birth, while its velocity (a new track starts at rest, and the filter and the
   // 10-frame mean take ~0.5 s to converge) is still a fraction of the true one.
   int min_votes_dynamic{1};
+  // Ours: the edge-consistency gate. A box that grows or shrinks at one side (a static object
+  // coming into view, the visible part of a long shelf or wall sliding with the camera, the
+  // square footprint growing away from the camera) has a moving centre but one fixed edge; a
+  // moving object moves both edges. Per horizontal axis, the motion both edges share (same
+  // sign: the smaller displacement; else none) between the newest measured box and the one
+  // edge_consistency_frames before it (fewer while the track is young, but at least
+  // edge_consistency_min_frames; a younger track passes), as a fraction of the centre's
+  // motion, must reach edge_consistency_thresh for a "dynamic" vote. 0 disables (released).
+  double edge_consistency_thresh{0.0};
+  int edge_consistency_frames{10};
+  int edge_consistency_min_frames{3};
   // Person-shape test (metres).
   double size_ratio_lower{0.2};  // width / height and length / height
   double size_ratio_upper{0.7};
@@ -52,9 +63,13 @@ class DynamicObstacleFilter {
   // first); returns the threshold itself while the history is short (passes, as released).
   double continuity(const std::deque<Vec2>& centers) const;
   bool isPersonShaped(const Box3& box) const;
-  // One frame: first-layer vote, then the vote over the recent history.
+  // Shared edge motion / centre motion over the measured boxes (oldest first), in [0, 1];
+  // 1 while fewer than edge_consistency_min_frames + 1 boxes are stored.
+  double edgeConsistency(const std::deque<Box3>& measured_boxes) const;
+  // One frame: first-layer vote, then the vote over the recent history. `measured_boxes`
+  // (the track's measured boxes, oldest first) feeds the edge-consistency gate; null skips it.
   void classify(double mean_speed_mps, const std::deque<Vec2>& centers, const Box3& box,
-                DynamicVoteState& state) const;
+                DynamicVoteState& state, const std::deque<Box3>* measured_boxes = nullptr) const;
 
   const DynamicObstacleFilterConfig& config() const { return cfg_; }
 

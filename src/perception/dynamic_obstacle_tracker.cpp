@@ -8,9 +8,10 @@ namespace vigo {
 DynamicObstacleTrackerConfig DynamicObstacleTrackerConfig::fromConfig(const ConfigNode& node) {
   DynamicObstacleTrackerConfig c;
   if (!node.valid()) return c;
-  node.expectKeys({"timestep_s", "overlap_threshold", "match_distance_m", "kf_e_p", "kf_e_q", "kf_e_r",
-                   "avg_velocity_history_size", "velocity_window", "history_size", "box_history_size", "max_missed_frames",
-                   "ground_thickness_m"});
+  node.expectKeys({"timestep_s", "overlap_threshold", "match_distance_m", "kf_e_p", "kf_e_q",
+                   "kf_e_r", "avg_velocity_history_size", "velocity_window", "turn_window",
+                   "turn_gate_mps", "turn_frames", "history_size", "box_history_size",
+                   "max_missed_frames", "ground_thickness_m"});
   c.timestep_s = node.getPositive("timestep_s", c.timestep_s);
   c.overlap_threshold = node.getInRange("overlap_threshold", 0.0, 1.0, c.overlap_threshold);
   c.match_distance_m = node.getNonNegative("match_distance_m", c.match_distance_m);
@@ -20,6 +21,10 @@ DynamicObstacleTrackerConfig DynamicObstacleTrackerConfig::fromConfig(const Conf
   c.avg_velocity_history_size = node.getIntInRange("avg_velocity_history_size", 1, 10000, c.avg_velocity_history_size);
   c.velocity_window = node.getIntInRange("velocity_window", 1, 1000, c.velocity_window);
   c.history_size = node.getIntInRange("history_size", 1, 10000, c.history_size);
+  c.turn_window = node.getIntInRange("turn_window", 0, c.history_size, c.turn_window);
+  if (c.turn_window == 1) node.at("turn_window").fail("expected 0 (off) or at least 2");
+  c.turn_gate_mps = node.getPositive("turn_gate_mps", c.turn_gate_mps);
+  c.turn_frames = node.getIntInRange("turn_frames", 1, 10000, c.turn_frames);
   if (c.velocity_window > c.history_size + 1) node.fail("velocity_window must not exceed history_size + 1");
   c.box_history_size = node.getIntInRange("box_history_size", 1, 100000, c.box_history_size);
   c.max_missed_frames = node.getIntInRange("max_missed_frames", 0, 1000, c.max_missed_frames);
@@ -43,6 +48,27 @@ bool DynamicObstacleTracker::associates(const Box3& a, const Box3& b) const {
   const double area_a = a.size.x() * a.size.y(), area_b = b.size.x() * b.size.y();
   return area_a > 0.0 && area_b > 0.0 && overlap / area_a > cfg_.overlap_threshold &&
          overlap / area_b > cfg_.overlap_threshold;
+}
+
+// Least-squares slope of the last `last` stored centres against their times (zero if
+// degenerate).
+static Vec2 recentSlope(const Track& t, int last) {
+  const int size = static_cast<int>(t.centers.size());
+  const int first = std::max(0, size - last);
+  const int n = size - first;
+  double st = 0.0, stt = 0.0;
+  Vec2 sp = Vec2::Zero(), stp = Vec2::Zero();
+  for (int i = first; i < size; ++i) {
+    const double ti =
+        t.center_times[i] - t.center_times[first];  // relative times: better conditioned
+    st += ti;
+    stt += ti * ti;
+    sp += t.centers[i];
+    stp += ti * t.centers[i];
+  }
+  const double den = n * stt - st * st;
+  if (n < 2 || den <= 1e-12) return Vec2::Zero();
+  return (n * stp - st * sp) / den;
 }
 
 // Least-squares slope of the last `window - 1` stored centres and the new one, against time.
@@ -76,6 +102,9 @@ void DynamicObstacleTracker::push(Track& t, const Box3& measured, double time_s)
   Vec2 sum = Vec2::Zero();
   for (const Vec2& v : t.velocities) sum += v;
   t.mean_velocity = sum / static_cast<double>(t.velocities.size());
+  t.measured_boxes.push_back(measured);
+  while (static_cast<int>(t.measured_boxes.size()) > cfg_.history_size)
+    t.measured_boxes.pop_front();
   t.box_history.push_back(t.box);
   while (static_cast<int>(t.box_history.size()) > cfg_.box_history_size) t.box_history.pop_front();
 }
@@ -129,7 +158,18 @@ void DynamicObstacleTracker::update(const std::vector<Box3>& boxes, double time_
     t.missed = 0;
     ++t.age;
     push(t, m, time_s);
-    filter_.classify(t.mean_velocity.norm(), t.centers, t.box, t.vote);
+    // Velocity-consistency gate: a turn restarts the velocity from the recent slope.
+    if (cfg_.turn_window >= 2 && t.age >= cfg_.turn_window) {
+      const Vec2 recent = recentSlope(t, cfg_.turn_window);
+      t.turn_count = (recent - t.mean_velocity).norm() > cfg_.turn_gate_mps ? t.turn_count + 1 : 0;
+      if (t.turn_count >= cfg_.turn_frames) {
+        t.kf.setVelocity(recent.x(), recent.y());
+        for (Vec2& v : t.velocities) v = recent;
+        t.mean_velocity = recent;
+        t.turn_count = 0;
+      }
+    }
+    filter_.classify(t.mean_velocity.norm(), t.centers, t.box, t.vote, &t.measured_boxes);
     kept.push_back(std::move(t));
   }
   // Track birth: new tracks start at rest.

@@ -28,6 +28,15 @@ struct DynamicObstacleTrackerConfig {
   // to map voxels (0.1 m), so a one-frame difference at 30 Hz jumps by ~1.5 m/s; the slope
   // over n frames has ~n^1.5 less noise and lags by (n - 1) / 2 frames.
   int velocity_window{1};
+  // Ours: the velocity-consistency gate (turns). The people turn and reverse at once; the
+  // filtered velocity and its 10-frame mean then lag by ~0.5 s (in the paper suite about 40%
+  // of the velocity error was in the half second after a true velocity change). When the
+  // least-squares slope of the last turn_window measured centres differs from the reported
+  // velocity by more than turn_gate_mps for turn_frames frames in a row, the filter velocity
+  // and the velocity history restart from that slope. turn_window 0: off (released).
+  int turn_window{0};
+  double turn_gate_mps{1.2};
+  int turn_frames{3};
   int history_size{20};               // centre history (continuity filter)
   int box_history_size{50};           // box history (region cleaning)
   // Frames a track survives without a detection (predicted meanwhile). The released code
@@ -46,8 +55,10 @@ struct Track {
   std::deque<double> center_times;  // their frame times
   std::deque<Vec2> velocities;   // filter velocities, oldest first
   std::deque<Box3> box_history;  // boxes, oldest first
+  std::deque<Box3> measured_boxes;  // measured (fused) boxes, oldest first, history_size long
   Vec2 mean_velocity{Vec2::Zero()};
   DynamicVoteState vote;
+  int turn_count{0};  // consecutive frames whose recent slope disagrees with the velocity
   int age{0};     // frames with a detection
   int missed{0};  // consecutive frames without one
 };

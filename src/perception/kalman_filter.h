@@ -15,6 +15,11 @@ class ConstantVelocityKalmanFilter {
   void init(const Vec4& state, double e_p, double e_q, double e_r);
   void predict(double dt);
   void update(const Vec4& measurement);
+  // Replace the velocity part of the state (a restart after a turn), covariance unchanged.
+  void setVelocity(double vx, double vy) {
+    x_(2) = vx;
+    x_(3) = vy;
+  }
 
   const Vec4& state() const { return x_; }
   const Mat4& covariance() const { return p_; }

@@ -1,14 +1,16 @@
 #include "perception/map_depth_fusion.h"
 
 #include <algorithm>
+#include <cstdint>
 
 namespace vigo {
 
 MapDepthFusionConfig MapDepthFusionConfig::fromConfig(const ConfigNode& node) {
   MapDepthFusionConfig c;
   if (!node.valid()) return c;
-  node.expectKeys({"raw_box_width_limit_upper_m", "raw_box_height_limit_upper_m", "raw_box_height_clamp_m",
-                   "inflate_coefficient", "map_refine_floor_m", "square_footprint", "voxels"});
+  node.expectKeys({"raw_box_width_limit_upper_m", "raw_box_height_limit_upper_m",
+                   "raw_box_height_clamp_m", "inflate_coefficient", "map_refine_floor_m",
+                   "square_footprint", "voxels", "split_components", "component_gap_voxels"});
   c.raw_box_width_limit_upper_m = node.getPositive("raw_box_width_limit_upper_m", c.raw_box_width_limit_upper_m);
   c.raw_box_height_limit_upper_m = node.getPositive("raw_box_height_limit_upper_m", c.raw_box_height_limit_upper_m);
   c.raw_box_height_clamp_m = node.getPositive("raw_box_height_clamp_m", c.raw_box_height_clamp_m);
@@ -20,6 +22,9 @@ MapDepthFusionConfig MapDepthFusionConfig::fromConfig(const ConfigNode& node) {
     else if (s == "mean") c.square_footprint_max = false;
     else node.at("square_footprint").fail("expected 'mean' or 'max', got '" + s + "'");
   }
+  c.split_components = node.getBool("split_components", c.split_components);
+  c.component_gap_voxels =
+      node.getIntInRange("component_gap_voxels", 0, 100, c.component_gap_voxels);
   if (node.has("voxels")) {
     const std::string s = node.getString("voxels");
     if (s == "observed") c.observed_voxels_only = true;
@@ -29,16 +34,55 @@ MapDepthFusionConfig MapDepthFusionConfig::fromConfig(const ConfigNode& node) {
   return c;
 }
 
+namespace {
+
+// Connected components of the marked cells of a w x h grid (row-major), where two cells are
+// neighbours within Chebyshev distance `reach`. Returns one label per cell (-1: unmarked) and
+// the number of components, labelled in order of their first cell.
+int labelComponents(const std::vector<std::uint8_t>& marked, int w, int h, int reach,
+                    std::vector<int>& label) {
+  label.assign(marked.size(), -1);
+  std::vector<int> stack;
+  int n = 0;
+  for (int start = 0; start < w * h; ++start) {
+    if (!marked[start] || label[start] >= 0) continue;
+    label[start] = n;
+    stack.assign(1, start);
+    while (!stack.empty()) {
+      const int c = stack.back();
+      stack.pop_back();
+      const int cx = c % w, cy = c / w;
+      for (int y = std::max(0, cy - reach); y <= std::min(h - 1, cy + reach); ++y)
+        for (int x = std::max(0, cx - reach); x <= std::min(w - 1, cx + reach); ++x) {
+          const int i = y * w + x;
+          if (marked[i] && label[i] < 0) {
+            label[i] = n;
+            stack.push_back(i);
+          }
+        }
+    }
+    ++n;
+  }
+  return n;
+}
+
+}  // namespace
+
 std::vector<FusedObstacle> MapDepthFusion::refine(const std::vector<RegionProposal>& proposals,
                                                   const OccupancyMap& map, const DynamicRegionCleaner* cleaner,
                                                   const Vec3& camera_position) const {
   std::vector<FusedObstacle> out;
   const double half_res = 0.5 * map.resolution();
+  std::vector<std::uint8_t> marked;
+  std::vector<int> label, top;
   for (const RegionProposal& p : proposals) {
     Box3 raw = p.world_box;
+    const bool too_wide = raw.size.x() > cfg_.raw_box_width_limit_upper_m &&
+                          raw.size.y() > cfg_.raw_box_width_limit_upper_m;
     // Large planar structures (walls) are never people: drop them before touching the map.
-    if (raw.size.x() > cfg_.raw_box_width_limit_upper_m && raw.size.y() > cfg_.raw_box_width_limit_upper_m)
-      continue;
+    // With split_components they are split first (a person in front of a wall or a tree
+    // often shares its u-depth box), and the width limit applies to each part.
+    if (too_wide && !cfg_.split_components) continue;
     if (raw.size.z() > cfg_.raw_box_height_limit_upper_m) raw.size.z() = cfg_.raw_box_height_clamp_m;
 
     // Paper: the proposal is enlarged by the inflating factor (per axis). The released code
@@ -50,43 +94,106 @@ std::vector<FusedObstacle> MapDepthFusion::refine(const std::vector<RegionPropos
     Index3 lo, hi;
     if (!map.indexRange(search_min, search_max, lo, hi)) continue;
 
-    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    // The footprint columns that hold a voxel of the object (observed, and occupied or cleaned).
+    const int w = hi.x() - lo.x() + 1, h = hi.y() - lo.y() + 1;
+    marked.assign(static_cast<std::size_t>(w) * h, 0);
+    top.assign(static_cast<std::size_t>(w) * h, lo.z());  // highest voxel of each column
     bool found = false;
     for (int z = lo.z(); z <= hi.z(); ++z)
       for (int y = lo.y(); y <= hi.y(); ++y)
         for (int x = lo.x(); x <= hi.x(); ++x) {
-          const Index3 g(x, y, z);
-          const int li = map.linear(g);
+          const int li = map.linear(Index3(x, y, z));
           if (cfg_.observed_voxels_only && !map.hitInLastFrame(li)) continue;
           if (!map.isOccupiedAt(li) && !(cleaner != nullptr && cleaner->wasCleaned(li))) continue;
-          const Vec3 c = map.voxelCenter(g);
-          x0 = std::min(x0, c.x() - half_res);
-          x1 = std::max(x1, c.x() + half_res);
-          y0 = std::min(y0, c.y() - half_res);
-          y1 = std::max(y1, c.y() + half_res);
+          const std::size_t ci = static_cast<std::size_t>(y - lo.y()) * w + (x - lo.x());
+          marked[ci] = 1;
+          top[ci] = z;  // z ascends
           found = true;
         }
     if (!found) continue;
 
-    FusedObstacle f;
-    f.proposal = p;
-    const double wx = x1 - x0, wy = y1 - y0;
-    if (cfg_.square_footprint_max) {
-      // The unseen part of an object lies behind its visible surface: grow the shorter side
-      // away from the camera, so the centre does not move as other faces come into view.
-      const double w = std::max(wx, wy);
-      if (camera_position.x() <= 0.5 * (x0 + x1)) x1 = x0 + w;
-      else x0 = x1 - w;
-      if (camera_position.y() <= 0.5 * (y0 + y1)) y1 = y0 + w;
-      else y0 = y1 - w;
-      f.box.center = Vec3(0.5 * (x0 + x1), 0.5 * (y0 + y1), raw.center.z());
-      f.box.size = Vec3(w, w, raw.size.z());
-    } else {
-      const double w = 0.5 * (wx + wy);
-      f.box.center = Vec3(0.5 * (x0 + x1), 0.5 * (y0 + y1), raw.center.z());
-      f.box.size = Vec3(w, w, raw.size.z());
+    // One part (released: the whole proposal), or one per connected group of columns. A part
+    // that reaches the edge of the search region continues outside it: it is a piece of
+    // another object (a wall, the person next door), cut by the region. Such parts are
+    // dropped when the proposal has other parts, and always in a too-wide proposal (whose
+    // parts must also be within the width limit) ...
+    const int parts = cfg_.split_components
+                          ? labelComponents(marked, w, h, cfg_.component_gap_voxels + 1, label)
+                          : 1;
+    struct Part {
+      double x0{1e300}, x1{-1e300}, y0{1e300}, y1{-1e300};
+      int top_z{0}, columns{0};
+      bool cut{false};
+    };
+    std::vector<Part> hulls(static_cast<std::size_t>(parts));
+    for (Part& q : hulls) q.top_z = lo.z();
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * w + x;
+        if (!marked[i]) continue;
+        Part& q = hulls[static_cast<std::size_t>(parts > 1 ? label[i] : 0)];
+        const Vec3 c = map.voxelCenter(Index3(lo.x() + x, lo.y() + y, lo.z()));
+        q.x0 = std::min(q.x0, c.x() - half_res);
+        q.x1 = std::max(q.x1, c.x() + half_res);
+        q.y0 = std::min(q.y0, c.y() - half_res);
+        q.y1 = std::max(q.y1, c.y() + half_res);
+        q.top_z = std::max(q.top_z, top[i]);
+        ++q.columns;
+        q.cut = q.cut || x == 0 || y == 0 || x == w - 1 || y == h - 1;
+      }
+    // ... except that a proposal of normal width keeps its largest part if all are cut.
+    const bool drop_cut = cfg_.split_components && (too_wide || parts > 1);
+    int keep_cut = -1;
+    if (drop_cut && !too_wide &&
+        std::all_of(hulls.begin(), hulls.end(), [](const Part& q) { return q.cut; }))
+      keep_cut = static_cast<int>(
+          std::max_element(hulls.begin(), hulls.end(),
+                           [](const Part& a, const Part& b) { return a.columns < b.columns; }) -
+          hulls.begin());
+    for (int part = 0; part < parts; ++part) {
+      const Part& q = hulls[static_cast<std::size_t>(part)];
+      if (drop_cut && q.cut && part != keep_cut) continue;
+      double x0 = q.x0, x1 = q.x1, y0 = q.y0, y1 = q.y1;
+      const int top_z = q.top_z;
+      const double wx = x1 - x0, wy = y1 - y0;
+      if (too_wide && wx > cfg_.raw_box_width_limit_upper_m &&
+          wy > cfg_.raw_box_width_limit_upper_m)
+        continue;
+      // The vertical extent: the proposal's (clamped as released), except that with splitting
+      // each part reaches from the proposal's bottom (not below the map: the depth-continuity
+      // band often takes in floor pixels) to its own highest voxel, unclamped: a person in
+      // front of a taller wall is not the wall's height, and a part taller than a person is a
+      // structure.
+      Box3 vertical = raw;
+      if (cfg_.split_components) {
+        const double bottom = std::max(p.world_box.min().z(), map.bounds().min().z());
+        const double part_top = map.voxelCenter(Index3(lo.x(), lo.y(), top_z)).z() + half_res;
+        vertical.center.z() = 0.5 * (bottom + part_top);
+        vertical.size.z() = std::max(0.0, part_top - bottom);
+      }
+      FusedObstacle f;
+      f.proposal = p;
+      if (cfg_.square_footprint_max) {
+        // The unseen part of an object lies behind its visible surface: grow the shorter side
+        // away from the camera, so the centre does not move as other faces come into view.
+        const double sq = std::max(wx, wy);
+        if (camera_position.x() <= 0.5 * (x0 + x1))
+          x1 = x0 + sq;
+        else
+          x0 = x1 - sq;
+        if (camera_position.y() <= 0.5 * (y0 + y1))
+          y1 = y0 + sq;
+        else
+          y0 = y1 - sq;
+        f.box.center = Vec3(0.5 * (x0 + x1), 0.5 * (y0 + y1), vertical.center.z());
+        f.box.size = Vec3(sq, sq, vertical.size.z());
+      } else {
+        const double sq = 0.5 * (wx + wy);
+        f.box.center = Vec3(0.5 * (x0 + x1), 0.5 * (y0 + y1), vertical.center.z());
+        f.box.size = Vec3(sq, sq, vertical.size.z());
+      }
+      out.push_back(f);
     }
-    out.push_back(f);
   }
   return out;
 }

@@ -31,6 +31,16 @@ struct MapDepthFusionConfig {
   // (ours): the same voxels, but only those the current depth frame hits, i.e. the map's
   // voxels where the depth image shows something now.
   bool observed_voxels_only{true};
+  // Ours: split each proposal into the connected groups of its voxel columns (footprint
+  // cells with at most component_gap_voxels empty cells between them are connected) and fuse
+  // each group alone. A u-depth box often holds a person together with the wall or tree
+  // behind it (their depth bins touch in the blurred u-map); the released code then dropped
+  // the whole box (wider than the limit) or fused the pair into one box that is not
+  // person-shaped. Parts cut by the edge of the search region (pieces of walls and of other
+  // objects) are dropped; parts of a too-wide proposal must be within the width limit. Each
+  // part's height runs to its own highest voxel.
+  bool split_components{false};
+  int component_gap_voxels{1};
 
   static MapDepthFusionConfig fromConfig(const ConfigNode& node);
 };

@@ -155,74 +155,70 @@ void OccupancyMap::changeInflation(const Index3& g, int delta) {
   }
 }
 
-OccupancyMap::ScratchVoxel& OccupancyMap::touch(int si, int wi) {
-  ScratchVoxel& v = scratch_[si];
-  if ((v.stamp >> 1) != frame_id_) {
-    v.stamp = frame_id_ << 1;
-    v.hits = 0;
-    v.misses = 0;
-    touched_.emplace_back(si, wi);
-  }
-  return v;
+// A voxel's first count this frame lists it for applyUpdates, with its world index if it
+// lies inside the local update box (-1 otherwise: its counts still stop rays, but it is not
+// updated). The scratch grid is all zero between frames (applyUpdates resets what it lists).
+void OccupancyMap::listVoxel(int si, int x, int y, int z) {
+  const bool inside = x >= update_lo_.x() && x <= update_hi_.x() && y >= update_lo_.y() &&
+                      y <= update_hi_.y() && z >= update_lo_.z() && z <= update_hi_.z();
+  touched_.emplace_back(si, inside ? (z * dims_.y() + y) * dims_.x() + x : -1);
 }
 
-// Amanatides-Woo traversal from the ray end back to the camera (grid coordinates), on flat
-// scratch indices. The scratch window holds every voxel within raycast_max_length of the
-// camera, so no step can leave it.
-void OccupancyMap::castRay(const Vec3& cam_g, const Vec3& end_g, bool hit) {
-  // Both points are inside the grid (non-negative), so truncation is floor.
-  Index3 cur, target;
-  for (int k = 0; k < 3; ++k) {
-    cur[k] = std::min(static_cast<int>(end_g[k]), dims_[k] - 1);
-    target[k] = static_cast<int>(cam_g[k]);
-  }
-  const Index3 s = cur - scratch_origin_;
-  int si = s.x() * scratch_stride_[0] + s.y() * scratch_stride_[1] + s.z() * scratch_stride_[2];
-  int wi = linear(cur);
-  const int world_stride[3] = {1, dims_.x(), dims_.x() * dims_.y()};
-  {
-    ScratchVoxel& e = touch(si, wi);
-    if (hit) {
-      if (e.hits != 0xFFFF) ++e.hits;
-    } else if (e.misses != 0xFFFF) {
-      ++e.misses;
-    }
-    // Several rays ending in one voxel: count each, trace only the first.
-    if (e.stamp & 1u) return;
-    e.stamp |= 1u;
-  }
-
-  const Vec3 d = cam_g - end_g;
-  int delta[3], wdelta[3];
+// Amanatides-Woo traversal from the ray end voxel (already counted) back to the camera
+// voxel, on flat scratch indices. The scratch window holds every voxel within
+// raycast_max_length of the camera, so no step can leave it. Members are read into locals
+// once, so that the loop keeps everything in registers.
+void OccupancyMap::traverseRay(const double cam_g[3], const double end_g[3], int x, int y, int z,
+                               int si) {
+  const int target[3] = {camera_voxel_.x(), camera_voxel_.y(), camera_voxel_.z()};
+  const int cur[3] = {x, y, z};
+  int delta[3], step[3];
   double t_max[3], t_delta[3];
   for (int k = 0; k < 3; ++k) {
-    delta[k] = (target[k] > cur[k] ? 1 : -1) * scratch_stride_[k];
-    wdelta[k] = (target[k] > cur[k] ? 1 : -1) * world_stride[k];
-    if (d[k] > 0.0) {
-      t_delta[k] = 1.0 / d[k];
+    const double d = cam_g[k] - end_g[k];
+    step[k] = target[k] > cur[k] ? 1 : -1;
+    delta[k] = step[k] * scratch_stride_[k];
+    if (d > 0.0) {
+      t_delta[k] = 1.0 / d;
       t_max[k] = (cur[k] + 1.0 - end_g[k]) * t_delta[k];
-    } else if (d[k] < 0.0) {
-      t_delta[k] = -1.0 / d[k];
+    } else if (d < 0.0) {
+      t_delta[k] = -1.0 / d;
       t_max[k] = (end_g[k] - cur[k]) * t_delta[k];
     } else {
       t_delta[k] = std::numeric_limits<double>::infinity();
       t_max[k] = std::numeric_limits<double>::infinity();
     }
   }
-  int left[3] = {std::abs(target[0] - cur[0]), std::abs(target[1] - cur[1]), std::abs(target[2] - cur[2])};
+  double tx = t_max[0], ty = t_max[1], tz = t_max[2];
+  int lx = std::abs(target[0] - x), ly = std::abs(target[1] - y), lz = std::abs(target[2] - z);
   // Bounded: exactly the Manhattan distance in voxels.
-  const int n = left[0] + left[1] + left[2];
+  const int n = lx + ly + lz;
   const int stop = cfg_.raycast_stop_traversals;
+  ScratchVoxel* const scratch = scratch_.data();
   for (int i = 0; i < n; ++i) {
-    int a = (t_max[0] < t_max[1]) ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    int a = (tx < ty) ? (tx < tz ? 0 : 2) : (ty < tz ? 1 : 2);
     // Floating-point ties at corners: never step along an axis that has arrived.
-    if (left[a] == 0) a = left[0] > 0 ? 0 : (left[1] > 0 ? 1 : 2);
-    --left[a];
-    t_max[a] += t_delta[a];
-    si += delta[a];
-    wi += wdelta[a];
-    ScratchVoxel& v = touch(si, wi);
-    if (v.misses != 0xFFFF) ++v.misses;
+    if ((a == 0 && lx == 0) || (a == 1 && ly == 0) || (a == 2 && lz == 0))
+      a = lx > 0 ? 0 : (ly > 0 ? 1 : 2);
+    if (a == 0) {
+      --lx;
+      tx += t_delta[0];
+      si += delta[0];
+      x += step[0];
+    } else if (a == 1) {
+      --ly;
+      ty += t_delta[1];
+      si += delta[1];
+      y += step[1];
+    } else {
+      --lz;
+      tz += t_delta[2];
+      si += delta[2];
+      z += step[2];
+    }
+    ScratchVoxel& v = scratch[si];
+    if (v.empty()) listVoxel(si, x, y, z);
+    if (v.misses != ScratchVoxel::kMaxMisses) ++v.misses;
     if (stop > 0 && v.misses > stop) return;
   }
 }
@@ -232,17 +228,22 @@ void OccupancyMap::integrateDepthFrame(const DepthFrame& frame) {
   const Vec3 cam = frame.world_T_camera.translation();
   const Vec3 cam_g = (cam - origin_) / res_;
   for (int k = 0; k < 3; ++k)
-    if (!(cam_g[k] >= 0.0) || cam_g[k] >= dims_[k]) return;  // camera outside the map: nothing to trace
-
+    if (!(cam_g[k] >= 0.0) || cam_g[k] >= dims_[k])
+      return;  // camera outside the map: nothing to trace
   ++frame_id_;
-  if (frame_id_ >= (1u << 31)) {  // wrapped: reset stamps so none can collide
-    for (auto& v : scratch_) v = ScratchVoxel{};
+  if (frame_id_ ==
+      std::numeric_limits<std::uint32_t>::max()) {  // wrapped: reset so no stamp can collide
     std::fill(hit_frame_.begin(), hit_frame_.end(), 0u);
     frame_id_ = 1;
   }
+  // The local update box, in world voxel indices (it holds the camera, so it meets the map).
+  if (!indexRange(cam - cfg_.local_update_range_m, cam + cfg_.local_update_range_m, update_lo_,
+                  update_hi_))
+    return;
   for (int k = 0; k < 3; ++k) {
     const int c = static_cast<int>(std::floor(cam_g[k]));
     scratch_origin_[k] = std::clamp(c - scratch_dims_[k] / 2, 0, dims_[k] - scratch_dims_[k]);
+    camera_voxel_[k] = static_cast<int>(cam_g[k]);  // non-negative: truncation is floor
   }
   touched_.clear();
 
@@ -250,69 +251,105 @@ void OccupancyMap::integrateDepthFrame(const DepthFrame& frame) {
   const Mat3 rot = frame.world_T_camera.rotation();
   // Rotation columns scaled to grid units: a pixel's grid point is cam_g + z * (a*c0 + b*c1 + c2).
   const Vec3 c0 = rot.col(0) / res_, c1 = rot.col(1) / res_, c2 = rot.col(2) / res_;
-  const double max_len_g = cfg_.raycast_max_length_m / res_;
-  const double free_depth = cfg_.raycast_max_length_m + 0.1;
-  const Vec3 dims_d = dims_.cast<double>();
-  const double eps = 1e-4;
+  // The column part a*c0 of every sampled pixel's direction, once per frame.
   const int margin = cfg_.depth_filter_margin_px, skip = cfg_.depth_skip_pixel;
+  column_dirs_.clear();
+  for (int u = margin; u < in.width - margin; u += skip)
+    column_dirs_.push_back(((u - in.cx) / in.fx) * c0);
+
+  // Everything the pixel loop reads, in locals (stores into the scratch grid and the voxel
+  // list cannot then force reloads).
+  const double max_len_g = cfg_.raycast_max_length_m / res_;
+  // Below this squared length (the margin is far above rounding) a ray is surely not longer
+  // than max_len_g, so its exact length, ray.norm(), is needed only near and beyond the limit.
+  const double short_sq_g = max_len_g * max_len_g * (1.0 - 1e-9);
+  const double free_depth = cfg_.raycast_max_length_m + 0.1;
+  const double depth_min = cfg_.depth_min_m, depth_max = cfg_.depth_max_m;
+  const double eps = 1e-4;
+  const double cg[3] = {cam_g.x(), cam_g.y(), cam_g.z()};
+  const double hi_g[3] = {dims_.x() - eps, dims_.y() - eps, dims_.z() - eps};
+  const int nx1 = dims_.x() - 1, ny1 = dims_.y() - 1, nz1 = dims_.z() - 1;
+  const int s1 = scratch_stride_[1], s2 = scratch_stride_[2];
+  const int so = scratch_origin_.x() + scratch_origin_.y() * s1 + scratch_origin_.z() * s2;
+  ScratchVoxel* const scratch = scratch_.data();
+  const Vec3* const column_dirs = column_dirs_.data();
+  const int u_end = in.width - margin;
 
   for (int v = margin; v < in.height - margin; v += skip) {
     const double b = (v - in.cy) / in.fy;
     const Vec3 row_dir = b * c1 + c2;
+    const double rd[3] = {row_dir.x(), row_dir.y(), row_dir.z()};
     const float* depth_row = &frame.depth_m[static_cast<std::size_t>(v) * in.width];
-    for (int u = margin; u < in.width - margin; u += skip) {
+    int j = 0;
+    for (int u = margin; u < u_end; u += skip, ++j) {
       const double dm = depth_row[u];
       double z;
       bool hit = true;
-      if (dm <= 0.0 || dm > cfg_.depth_max_m) {
+      if (dm <= 0.0 || dm > depth_max) {
         z = free_depth;  // invalid or too far: a free ray
         hit = false;
-      } else if (dm < cfg_.depth_min_m) {
+      } else if (dm < depth_min) {
         continue;
       } else {
         z = dm;
       }
-      const double a = (u - in.cx) / in.fx;
-      Vec3 ray = z * (a * c0 + row_dir);
-      const double len = ray.norm();
-      if (len > max_len_g) {
-        ray *= max_len_g / len;
-        hit = false;
+      // Scalars, with the operations of the Eigen expressions ray = z * (a c0 + row_dir),
+      // clipped to the raycast length, end = cam + ray.
+      const Vec3& cd = column_dirs[j];
+      double r[3] = {z * (cd.x() + rd[0]), z * (cd.y() + rd[1]), z * (cd.z() + rd[2])};
+      if (r[0] * r[0] + r[1] * r[1] + r[2] * r[2] > short_sq_g) {
+        const double len = Vec3(r[0], r[1], r[2]).norm();
+        if (len > max_len_g) {
+          const double f = max_len_g / len;
+          for (double& rk : r) rk *= f;
+          hit = false;
+        }
       }
-      Vec3 end_g = cam_g + ray;
+      double end[3] = {cg[0] + r[0], cg[1] + r[1], cg[2] + r[2]};
       // Points outside the map are moved onto its boundary along the ray and count no hit.
-      double t = 1.0;
-      for (int k = 0; k < 3; ++k) {
-        if (end_g[k] < eps) t = std::min(t, (eps - cam_g[k]) / ray[k]);
-        else if (end_g[k] > dims_d[k] - eps) t = std::min(t, (dims_d[k] - eps - cam_g[k]) / ray[k]);
+      if (end[0] < eps || end[1] < eps || end[2] < eps || end[0] > hi_g[0] || end[1] > hi_g[1] ||
+          end[2] > hi_g[2]) {
+        double t = 1.0;
+        for (int k = 0; k < 3; ++k) {
+          if (end[k] < eps)
+            t = std::min(t, (eps - cg[k]) / r[k]);
+          else if (end[k] > hi_g[k])
+            t = std::min(t, (hi_g[k] - cg[k]) / r[k]);
+        }
+        if (t < 1.0) {
+          const double tc = std::max(0.0, t);
+          for (int k = 0; k < 3; ++k) end[k] = cg[k] + tc * r[k];
+          hit = false;
+        }
       }
-      if (t < 1.0) {
-        end_g = cam_g + std::max(0.0, t) * ray;
-        hit = false;
+      // The end voxel counts a hit or a miss. Both points are inside the grid (non-negative),
+      // so truncation is floor.
+      const int x = std::min(static_cast<int>(end[0]), nx1);
+      const int y = std::min(static_cast<int>(end[1]), ny1);
+      const int zi = std::min(static_cast<int>(end[2]), nz1);
+      const int si = x + y * s1 + zi * s2 - so;
+      ScratchVoxel& e = scratch[si];
+      if (e.empty()) listVoxel(si, x, y, zi);
+      if (hit) {
+        if (e.hits != ScratchVoxel::kMaxHits) ++e.hits;
+      } else if (e.misses != ScratchVoxel::kMaxMisses) {
+        ++e.misses;
       }
-      castRay(cam_g, end_g, hit);
+      // Several rays ending in one voxel: count each, trace only the first.
+      if (e.ended) continue;
+      e.ended = 1;
+      traverseRay(cg, end, x, y, zi, si);
     }
   }
-  applyUpdates(cam);
+  applyUpdates();
 }
 
-void OccupancyMap::applyUpdates(const Vec3& camera_pos) {
-  // The local update box, in world voxel indices. Rays never leave the raycast sphere, so an
-  // axis needs checking only where the box is narrower than the ray length.
-  Index3 lo, hi;
-  if (!indexRange(camera_pos - cfg_.local_update_range_m, camera_pos + cfg_.local_update_range_m, lo, hi))
-    return;
-  bool check[3];
-  for (int k = 0; k < 3; ++k) check[k] = cfg_.local_update_range_m[k] < cfg_.raycast_max_length_m + 2.0 * res_;
+void OccupancyMap::applyUpdates() {
   const int nx = dims_.x(), nxy = dims_.x() * dims_.y();
   for (const auto& [si, wi] : touched_) {
-    if (check[2] || check[1] || check[0]) {
-      const int z = wi / nxy, rem = wi - z * nxy, y = rem / nx, x = rem - y * nx;
-      if ((check[2] && (z < lo.z() || z > hi.z())) || (check[1] && (y < lo.y() || y > hi.y())) ||
-          (check[0] && (x < lo.x() || x > hi.x())))
-        continue;
-    }
-    const ScratchVoxel& sv = scratch_[si];
+    const ScratchVoxel sv = scratch_[si];
+    scratch_[si] = ScratchVoxel{};  // the scratch grid is all zero between frames
+    if (wi < 0) continue;
     float& l = log_odds_[wi];
     const bool was_occupied = l >= occ_log_;
     if (l < min_log_) l = min_log_;  // unknown starts from the free clamp

@@ -84,14 +84,21 @@ class OccupancyMap : public StaticMapView {
   // Per-frame counters live in a scratch grid around the camera (rays are at most
   // raycast_max_length long), so the world-sized arrays hold only what persists.
   struct ScratchVoxel {
-    std::uint32_t stamp{0};  // (frame id << 1) | "a ray already ended here this frame"
-    std::uint16_t hits{0};
+    // Counts saturate. 2^15 ray ends in one voxel needs voxels far larger than the pixel
+    // footprint (at 0.1 m and 0.5 m depth a voxel covers ~1500 sampled pixels).
+    static constexpr unsigned kMaxHits = 0x7FFF, kMaxMisses = 0xFFFF;
+    std::uint16_t hits : 15 {0};
+    std::uint16_t ended : 1 {0};  // a ray already ended here this frame
     std::uint16_t misses{0};
+    bool empty() const {
+      return hits == 0 && misses == 0;
+    }  // not counted this frame (a ray end counts)
   };
 
-  ScratchVoxel& touch(int scratch_index, int world_index);
-  void castRay(const Vec3& cam_g, const Vec3& end_g, bool hit);
-  void applyUpdates(const Vec3& camera_pos);
+  void listVoxel(int scratch_index, int x, int y, int z);
+  void traverseRay(const double cam_g[3], const double end_g[3], int x, int y, int z,
+                   int scratch_index);
+  void applyUpdates();
   void changeInflation(const Index3& g, int delta);
 
   OccupancyMapConfig cfg_;
@@ -110,7 +117,10 @@ class OccupancyMap : public StaticMapView {
   Index3 scratch_origin_;  // world voxel index of scratch (0,0,0) this frame
   int scratch_stride_[3]{1, 1, 1};
   std::vector<ScratchVoxel> scratch_;
-  std::vector<std::pair<int, int>> touched_;  // (scratch, world) indices counted this frame
+  std::vector<std::pair<int, int>> touched_;  // (scratch, world) indices to update this frame
+  Index3 update_lo_{Index3::Zero()}, update_hi_{Index3::Zero()};  // local update box, inclusive
+  Index3 camera_voxel_{Index3::Zero()};
+  std::vector<Vec3> column_dirs_;  // per sampled image column: (u - cx) / fx * rotation x / res
   std::uint32_t frame_id_{0};
   std::size_t last_updated_{0};
 };

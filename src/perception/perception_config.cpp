@@ -28,6 +28,10 @@ PerceptionConfig PerceptionConfig::fromConfig(const ConfigNode& node) {
   c.map_depth_fusion = MapDepthFusionConfig::fromConfig(node.child("map_depth_fusion"));
   c.tracker = DynamicObstacleTrackerConfig::fromConfig(node.child("tracker"));
   c.dynamic_filter = DynamicObstacleFilterConfig::fromConfig(node.child("dynamic_filter"));
+  // The gate compares measured boxes that the tracker keeps history_size deep.
+  if (c.dynamic_filter.edge_consistency_thresh > 0.0 &&
+      c.dynamic_filter.edge_consistency_frames >= c.tracker.history_size)
+    node.child("dynamic_filter").fail("edge_consistency_frames must be below tracker.history_size");
   c.region_cleaning = DynamicRegionCleanerConfig::fromConfig(node.child("region_cleaning"));
   c.ground_truth = GroundTruthPerceptionConfig::fromConfig(node.child("ground_truth"));
   return c;

@@ -51,15 +51,30 @@ void UDepthDetector::buildUMap(const DepthFrame& frame) {
   std::vector<float> a_u(static_cast<std::size_t>(cols_));
   for (int c = 0; c < cols_; ++c)
     a_u[static_cast<std::size_t>(c)] = static_cast<float>(r(2, 0) * (c * cfg_.column_downsample - in.cx) / in.fx);
+  // Per row, first the u-map cell of every column (-1: left out), in a branch-free loop that
+  // the compiler vectorises; then the histogram increments.
+  std::vector<int>& cell_of = cell_scratch_;
+  cell_of.resize(static_cast<std::size_t>(cols_));
+  const int step = cfg_.column_downsample, ncols = cols_;
+  const float last_bin_f = static_cast<float>(bins_ - 1);
   for (int v = 0; v < in.height; ++v) {
     const float* row = &frame.depth_m[static_cast<std::size_t>(v) * in.width];
     const float b_v = static_cast<float>(r(2, 1) * (v - in.cy) / in.fy + r(2, 2));
-    for (int c = 0; c < cols_; ++c) {
-      const float d = row[c * cfg_.column_downsample];
-      if (!(d > lo && d < hi)) continue;
-      if (d * (a_u[static_cast<std::size_t>(c)] + b_v) + tz < ground) continue;  // floor
-      const int b = std::min(bins_ - 1, static_cast<int>((d - lo) * inv_bw));
-      float& cell = umap_[static_cast<std::size_t>(b) * cols_ + c];
+    for (int c = 0; c < ncols; ++c) {
+      const float d = row[c * step];
+      // Bitwise & (no short-circuit): the same tests, without branches.
+      const bool keep =
+          (d > lo) & (d < hi) & !(d * (a_u[static_cast<std::size_t>(c)] + b_v) + tz < ground);
+      // min(last bin, trunc(x)) for a kept d (x > 0); clamped below so that any d converts.
+      const float x = (d - lo) * inv_bw;
+      const float xc = x < last_bin_f ? x : last_bin_f;
+      const int b = static_cast<int>(xc > -1.0f ? xc : -1.0f);
+      cell_of[static_cast<std::size_t>(c)] = keep ? b * ncols + c : -1;
+    }
+    for (int c = 0; c < ncols; ++c) {
+      const int i = cell_of[static_cast<std::size_t>(c)];
+      if (i < 0) continue;
+      float& cell = umap_[static_cast<std::size_t>(i)];
       cell = std::min(255.0f, cell + 1.0f);  // the released map is 8-bit and saturates
     }
   }
@@ -159,16 +174,26 @@ bool UDepthDetector::backProject(const DepthFrame& frame, const UBox& box, Regio
   // Depth continuity: a pixel in [near, far] counts only with `depth_continuity_px` in-range
   // pixels below it. The released code then ends the box at the last accepted pixel, 15 px
   // above the run's end; we take the run's end so the box reaches the object's bottom.
-  for (int c = box.col_min; c <= box.col_max; ++c) {
-    const int u = c * cfg_.column_downsample;
-    int run = 0;
-    for (int v = in.height - 1; v >= 0; --v) {
-      const float d = frame.depth_m[static_cast<std::size_t>(v) * in.width + u];
-      run = (d >= lo && d <= hi) ? run + 1 : 0;
-      if (run >= need) {
-        y_up = std::min(y_up, v);
-        y_down = std::max(y_down, v + run - 1);
-      }
+  // Rows from the bottom up, every column of the box at once (one run counter per column),
+  // so that the image is read row by row. In a row, the longest accepted run gives the
+  // lowest run end (v + run - 1), and any accepted pixel makes this row the top so far.
+  const int ncols = box.col_max - box.col_min + 1, step = cfg_.column_downsample;
+  std::vector<int>& run = run_scratch_;
+  run.assign(static_cast<std::size_t>(ncols), 0);
+  int* const runs = run.data();
+  for (int v = in.height - 1; v >= 0; --v) {
+    const float* row =
+        &frame.depth_m[static_cast<std::size_t>(v) * in.width + static_cast<std::size_t>(u_min)];
+    int longest = 0;
+    for (int i = 0; i < ncols; ++i) {
+      const float d = row[i * step];
+      const int n = ((d >= lo) & (d <= hi)) ? runs[i] + 1 : 0;
+      runs[i] = n;
+      longest = std::max(longest, n >= need ? n : 0);
+    }
+    if (longest > 0) {
+      y_up = v;
+      y_down = std::max(y_down, v + longest - 1);
     }
   }
   if (y_down < y_up) return false;

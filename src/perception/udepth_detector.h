@@ -63,6 +63,7 @@ class UDepthDetector {
   double bin_width_m_{0.0};
   std::vector<float> umap_;     // bins_ x cols_, row-major (row = depth bin)
   std::vector<float> blurred_;
+  std::vector<int> cell_scratch_, run_scratch_;  // per-column work arrays, kept between frames
 };
 
 }  // namespace vigo
