@@ -16,6 +16,7 @@ occupancy_map:
   depth_filter_margin_px: 2
   depth_skip_pixel: 2
   raycast_stop_traversals: 2   # ours; released code: 1 (first traversed voxel); 4: ~99% exact, ~45% slower; 0: exact
+  cycle_skip_offset: true      # ours; released: false. The skip grid moves 1 px per frame (no ghosts under a still camera)
   local_update_range_m: [5.0, 5.0, 3.0]   # half extents around the camera (ICRA era)
   robot_size_m: [0.5, 0.5, 0.3]           # inflation: ceil(half size / resolution) voxels
 

@@ -28,7 +28,7 @@ OccupancyMapConfig OccupancyMapConfig::fromConfig(const ConfigNode& node) {
   if (!node.valid()) return c;
   node.expectKeys({"resolution_m", "p_hit", "p_miss", "p_min", "p_max", "p_occ", "depth_min_m",
                    "depth_max_m", "raycast_max_length_m", "depth_filter_margin_px",
-                   "depth_skip_pixel", "raycast_stop_traversals", "local_update_range_m", "robot_size_m"});
+                   "depth_skip_pixel", "raycast_stop_traversals", "cycle_skip_offset", "local_update_range_m", "robot_size_m"});
   c.resolution_m = node.getPositive("resolution_m", c.resolution_m);
   c.p_hit = node.getInRange("p_hit", 0.5, 0.999, c.p_hit);
   c.p_miss = node.getInRange("p_miss", 0.001, 0.5, c.p_miss);
@@ -44,6 +44,7 @@ OccupancyMapConfig OccupancyMapConfig::fromConfig(const ConfigNode& node) {
   c.depth_filter_margin_px = node.getIntInRange("depth_filter_margin_px", 0, 1000, c.depth_filter_margin_px);
   c.depth_skip_pixel = node.getIntInRange("depth_skip_pixel", 1, 1000, c.depth_skip_pixel);
   c.raycast_stop_traversals = node.getIntInRange("raycast_stop_traversals", 0, 1000, c.raycast_stop_traversals);
+  c.cycle_skip_offset = node.getBool("cycle_skip_offset", c.cycle_skip_offset);
   c.local_update_range_m = positiveVec3(node, "local_update_range_m", c.local_update_range_m, false);
   c.robot_size_m = positiveVec3(node, "robot_size_m", c.robot_size_m, true);
   return c;
@@ -253,8 +254,24 @@ void OccupancyMap::integrateDepthFrame(const DepthFrame& frame) {
   const Vec3 c0 = rot.col(0) / res_, c1 = rot.col(1) / res_, c2 = rot.col(2) / res_;
   // The column part a*c0 of every sampled pixel's direction, once per frame.
   const int margin = cfg_.depth_filter_margin_px, skip = cfg_.depth_skip_pixel;
+  // With cycle_skip_offset, the pixel grid's offset this frame: (0,0), (1,1), (0,1), (1,0) for
+  // a skip of 2; in general every (du, dv) once per skip^2 frames, both changing between most
+  // frames. Between those cycles the rows and the columns are traced in one of the four
+  // orders (the early stop cuts short the rays traced last), so that the cycle of a still
+  // camera repeats after 4 skip^2 frames.
+  int du = 0, dv = 0;
+  bool reverse_rows = false, reverse_cols = false;
+  if (cfg_.cycle_skip_offset) {
+    const auto n = static_cast<std::uint32_t>(skip * skip);
+    const int phase = static_cast<int>(frame_id_ % n);
+    const int order = static_cast<int>((frame_id_ / n) % 4u);
+    du = phase % skip;
+    dv = (phase / skip + phase) % skip;
+    reverse_rows = (order & 1) != 0;
+    reverse_cols = (order & 2) != 0;
+  }
   column_dirs_.clear();
-  for (int u = margin; u < in.width - margin; u += skip)
+  for (int u = margin + du; u < in.width - margin; u += skip)
     column_dirs_.push_back(((u - in.cx) / in.fx) * c0);
 
   // Everything the pixel loop reads, in locals (stores into the scratch grid and the voxel
@@ -273,16 +290,19 @@ void OccupancyMap::integrateDepthFrame(const DepthFrame& frame) {
   const int so = scratch_origin_.x() + scratch_origin_.y() * s1 + scratch_origin_.z() * s2;
   ScratchVoxel* const scratch = scratch_.data();
   const Vec3* const column_dirs = column_dirs_.data();
-  const int u_end = in.width - margin;
+  const int u_first = margin + du, v_first = margin + dv;
+  const int n_cols = static_cast<int>(column_dirs_.size());
+  const int n_rows = std::max(0, (in.height - margin - v_first + skip - 1) / skip);
 
-  for (int v = margin; v < in.height - margin; v += skip) {
+  for (int kv = 0; kv < n_rows; ++kv) {
+    const int v = v_first + (reverse_rows ? n_rows - 1 - kv : kv) * skip;
     const double b = (v - in.cy) / in.fy;
     const Vec3 row_dir = b * c1 + c2;
     const double rd[3] = {row_dir.x(), row_dir.y(), row_dir.z()};
     const float* depth_row = &frame.depth_m[static_cast<std::size_t>(v) * in.width];
-    int j = 0;
-    for (int u = margin; u < u_end; u += skip, ++j) {
-      const double dm = depth_row[u];
+    for (int ku = 0; ku < n_cols; ++ku) {
+      const int j = reverse_cols ? n_cols - 1 - ku : ku;
+      const double dm = depth_row[u_first + j * skip];
       double z;
       bool hit = true;
       if (dm <= 0.0 || dm > depth_max) {

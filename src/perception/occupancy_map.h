@@ -29,9 +29,16 @@ struct OccupancyMapConfig {
   int depth_skip_pixel{2};
   // A ray traced back to the camera stops at the first voxel that this many other rays already
   // traversed this frame. The released map stops at 1, which leaves holes in the free space of
-  // a static view (about 15% of the free voxels after 5 identical frames); 2 keeps most of the
-  // saving where rays are dense (near the camera); 4 leaves ~1% holes at ~45% more cost; 0: never.
+  // a static view (about 15% of the free voxels after 5 identical frames with a fixed pixel
+  // grid; ~0.6% with cycle_skip_offset); 2 keeps most of the saving where rays are dense (near
+  // the camera); 4 leaves ~1% holes at ~45% more cost (fixed grid); 0: never.
   int raycast_stop_traversals{2};
+  // Ours (not in the released code): the pixel-skip grid moves by one pixel every frame and
+  // returns after depth_skip_pixel^2 frames, so that a still camera samples other pixels, and
+  // the rays that the early stop cuts short change from frame to frame. With a fixed grid a
+  // hovering camera traces the same rays every frame, and the voxels a person leaves that only
+  // cut-short rays would cross are never cleared (ghosts in the static map). false: released.
+  bool cycle_skip_offset{false};
   Vec3 local_update_range_m{5.0, 5.0, 3.0};  // half extents of the update box around the camera
   Vec3 robot_size_m{0.5, 0.5, 0.3};          // inflation: ceil(half size / resolution) voxels
 

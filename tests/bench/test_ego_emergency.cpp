@@ -4,7 +4,6 @@
 // plan around it; EGO stops in front of it and flies on to the goal once it has gone. The
 // control is the same scene with the box staying behind the wall.
 #include <gtest/gtest.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -33,12 +32,10 @@ constexpr double kTriggerGap = 1.6;
 // The occupancy map's robot-size inflation (configs/perception.yaml: 0.5 m robot, 0.1 m voxels).
 constexpr double kMapInflation = 0.3;
 
-// configs/ego.yaml with exact ray casting in the occupancy map. With the default early stop of
-// the ray traversal (raycast_stop_traversals: 2) some voxels close to a hovering camera are never
-// traced again; when the box's old voxels are among them, the map keeps the lane closed and EGO
-// stays frozen after the stop (about 4 timings in 10 around the one used here). That is a map
-// effect, not the stop-and-resume logic under test.
-const char* kExactRayCasting = "{perception: {occupancy_map: {raycast_stop_traversals: 0}}}";
+// configs/ego.yaml as shipped. (With the fixed pixel grid of the released map, cycle_skip_offset
+// false, some voxels close to a hovering camera are never traced again; when the box's old
+// voxels were among them the map kept the lane closed and EGO stayed frozen after its stop: 18
+// of 40 timings around the one used here, against none with the cycled grid.)
 
 bool inLane(const Vec3& center, const Vec3& size) { return std::abs(center.y()) - 0.5 * size.y() < kLaneHalfWidth; }
 
@@ -143,7 +140,6 @@ EstopFlight fly(const SuiteSpec& suite, const std::string& env_name, int run) {
     if (out.emergency_stops > 0 && out.resumed_s < 0.0 && ego->state() == EgoFsmState::kExecTraj) out.resumed_s = t;
   };
   EpisodeRunner runner(suite, kConfigs);
-  runner.setMethodOverride(YAML::Load(kExactRayCasting));
   out.result = runner.run(env_name, "ego", run, 1, opt);
   return out;
 }

@@ -61,7 +61,8 @@ TEST(OccupancyMap, WallFillsExactlyItsVoxelsAndClearsTheSpaceInFront) {
 }
 
 // With the shipped early ray stop, a static view leaves a few voxels in front of the wall
-// unobserved (rays merge into earlier rays); they must stay a small minority.
+// unobserved (rays merge into earlier rays); they must stay a small minority. (A fixed pixel
+// grid leaves ~15% after 5 identical frames; the cycled grid and order ~0.6%.)
 TEST(OccupancyMap, EarlyRayStopKeepsNearlyAllFreeSpace) {
   WallScene s(test::shippedPerceptionStruct().occupancy_map);
   s.frames(5);
@@ -75,7 +76,7 @@ TEST(OccupancyMap, EarlyRayStopKeepsNearlyAllFreeSpace) {
       }
   std::printf("free %d of %d in-view voxels in front of the wall\n", free, total);
   EXPECT_GT(total, 1000);
-  EXPECT_GE(free, 0.8 * total);
+  EXPECT_GE(free, 0.97 * total);
   EXPECT_TRUE(s.map.isOccupied(Vec3(5.05, 0, 1.55)));
 }
 
@@ -136,6 +137,48 @@ TEST(OccupancyMap, ObstacleThatMovesAwayIsClearedByRays) {
   s.frames(4);
   EXPECT_FALSE(s.map.isOccupied(Vec3(4.05, 0, 1.55)));
   EXPECT_TRUE(s.map.isOccupied(Vec3(5.05, 0, 1.55)));
+}
+
+// The shipped early ray stop with a camera that does not move (a hovering drone): the voxels
+// a person leaves must still be cleared. Traced in the same order every frame, the rays would
+// stop at the same voxels every frame, and some of the person's voxels would never be
+// traversed again (ghosts in the static map); cycle_skip_offset moves the pixel grid and the
+// tracing order from frame to frame.
+int ghostVoxelsAfterAPersonLeaves(const OccupancyMapConfig& cfg, const Vec3& person_near_corner) {
+  WallScene s(cfg);
+  const Box3 person = makeBox(person_near_corner, person_near_corner + Vec3(0.5, 0.5, 1.8));
+  const Box3 wall = makeBox(Vec3(5.05, -6, 0), Vec3(5.5, 6, 3));
+  const auto occupied_in_person = [&] {
+    int n = 0;
+    Index3 lo, hi;
+    EXPECT_TRUE(s.map.indexRange(person.min(), person.max(), lo, hi));
+    for (int z = lo.z(); z <= hi.z(); ++z)
+      for (int y = lo.y(); y <= hi.y(); ++y)
+        for (int x = lo.x(); x <= hi.x(); ++x) n += s.map.isOccupiedAt(s.map.linear(Index3(x, y, z))) ? 1 : 0;
+    return n;
+  };
+  s.boxes = {person, wall};
+  s.frames(10);
+  EXPECT_GT(occupied_in_person(), 20) << "the person was mapped";
+  s.boxes = {wall};
+  s.frames(30);  // one second at 30 Hz
+  return occupied_in_person();
+}
+
+TEST(OccupancyMap, PersonThatLeavesIsClearedWithTheShippedRayStopAndAStillCamera) {
+  const OccupancyMapConfig shipped = test::shippedPerceptionStruct().occupancy_map;
+  ASSERT_TRUE(shipped.cycle_skip_offset);
+  ASSERT_GT(shipped.raycast_stop_traversals, 0);
+  OccupancyMapConfig fixed_grid = shipped;
+  fixed_grid.cycle_skip_offset = false;
+  int fixed_total = 0;
+  for (const Vec3& corner : {Vec3(3.05, -0.25, 0), Vec3(3.05, 0.35, 0), Vec3(3.55, -0.85, 0),
+                            Vec3(4.05, 0.45, 0), Vec3(2.85, -0.55, 0)}) {
+    EXPECT_EQ(ghostVoxelsAfterAPersonLeaves(shipped, corner), 0) << corner.transpose();
+    fixed_total += ghostVoxelsAfterAPersonLeaves(fixed_grid, corner);
+  }
+  // The scene does show the problem: a fixed grid leaves ghosts.
+  EXPECT_GT(fixed_total, 0);
 }
 
 }  // namespace
