@@ -32,7 +32,17 @@ planner:
     escape_directions: 12
     escape_distance_m: 1.5
     escape_attempts: 3
-    obstacle_memory_s: 0.0        # coasting of obstacles that left the view (measured: worse)
+    # Ours: escape only within this angle of the heading. The camera sees +-40 deg; a person
+    # behind the drone is not in the obstacle list, so a candidate behind only looks clear
+    # (vigo_gt corridor run 2 goal 5: backed blind into a person walking up from behind).
+    escape_max_bearing_deg: 100
+    # Ours (the released code has no track memory; its simulation fake detector sees +-90 deg):
+    # a person who left the camera's view stays an obstacle for this long, coasting at its
+    # last velocity. Without it, people who leave the view beside the drone while it dodges or
+    # overtakes them are forgotten and the next plan goes through them (4 of the 10 vigo_gt
+    # collisions of runs 0-3). Runs 0-3, with escape_max_bearing_deg 100: memory 0 / 1.5 / 3 s
+    # gave vigo 11 / 12 / 9 and vigo_gt 7 / 7 / 6 collisions of 84 (12 and 10 before both).
+    obstacle_memory_s: 3.0
     yaw_to_goal: false            # true: face the goal as the released code (measured: worse)
     # Ours (see vigo_planner.h): when the straight initial path ends in static collision,
     # plan once more from an A* path to the local goal (released ICRA-era code: RRT + min-snap).

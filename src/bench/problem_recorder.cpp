@@ -23,17 +23,14 @@ ProblemSet recordProblems(const EpisodeRunner& runner, const RecordOptions& opti
     total += options.runs * (options.goal > 0 ? 1 : goals);
   }
 
-  // The method must fly ViGO's planner on an occupancy map, without obstacle memory (the
-  // remembered obstacles it adds are not part of what the loop gives it).
+  // The method must fly ViGO's planner on an occupancy map. With obstacle memory, what is
+  // recorded is the obstacle list the call planned against (lastPlan().obstacles).
   const MethodSpec method = runner.method(options.method);
   const ConfigNode planner_cfg = method.node().at("planner");
   if (planner_cfg.getString("type") != "vigo")
     throw ConfigError(method.file, 0, "planner.type",
                       "record-problems records the planning calls of a ViGO planner (type: vigo), not '" +
                           planner_cfg.getString("type") + "'");
-  if (VigoPlannerConfig::fromConfig(planner_cfg).obstacle_memory_s > 0.0)
-    throw ConfigError(method.file, 0, "planner.navigation.obstacle_memory_s",
-                      "record-problems needs 0 (remembered obstacles are not recorded)");
   const std::string mode = method.node().at("perception").getString("mode");
   if (mode != "vision" && mode != "map_only")
     throw ConfigError(method.file, 0, "perception.mode",
@@ -67,7 +64,7 @@ ProblemSet recordProblems(const EpisodeRunner& runner, const RecordOptions& opti
           p.start = vigo->lastPlan().start;
           p.start_yaw = vigo->lastPlan().start_yaw;
           p.goal = in.goal;
-          p.obstacles = in.obstacles;
+          p.obstacles = vigo->lastPlan().obstacles;
           const Vec3 origin = map->voxelCenter(Index3::Zero()) - Vec3::Constant(0.5 * map->resolution());
           p.map = snapshotMap(*map, origin, map->dims());
           p.recorded_success = vigo->lastPlan().success;

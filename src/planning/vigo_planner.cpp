@@ -24,7 +24,7 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
                     "profile_acceleration_mps2", "knot_interval_s", "min_path_samples",
                     "min_plan_distance_m", "max_tracking_error_m", "yaw_rate_max_radps",
                     "yaw_step_s", "yaw_min_speed_mps", "trajectory_sample_step_s",
-                    "escape_directions", "escape_distance_m", "escape_attempts",
+                    "escape_directions", "escape_distance_m", "escape_attempts", "escape_max_bearing_deg",
                     "obstacle_memory_s", "yaw_to_goal", "fallback_path", "fallback_clearance_m"});
     c.replan_period_s = nav.getPositive("replan_period_s", c.replan_period_s);
     c.max_path_length_m = nav.getPositive("max_path_length_m", c.max_path_length_m);
@@ -42,6 +42,7 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
     c.escape_directions = nav.getIntInRange("escape_directions", 0, 64, c.escape_directions);
     c.escape_distance_m = nav.getPositive("escape_distance_m", c.escape_distance_m);
     c.escape_attempts = nav.getIntInRange("escape_attempts", 0, 64, c.escape_attempts);
+    c.escape_max_bearing_deg = nav.getInRange("escape_max_bearing_deg", 0.0, 180.0, c.escape_max_bearing_deg);
     c.obstacle_memory_s = nav.getNonNegative("obstacle_memory_s", c.obstacle_memory_s);
     c.yaw_to_goal = nav.getBool("yaw_to_goal", c.yaw_to_goal);
     const std::string fallback = nav.getString("fallback_path", c.fallback_astar ? "astar" : "none");
@@ -221,6 +222,7 @@ void VigoPlanner::plan(const PlannerInput& input) {
   }
   last_plan_.start = start;
   last_plan_.start_yaw = start_yaw;
+  last_plan_.obstacles = input.obstacles;
 
   // Local goal: on the straight way to the episode goal, within the planning horizon, moved
   // back toward the start while it is inside an inflated obstacle.
@@ -318,7 +320,7 @@ void VigoPlanner::plan(const PlannerInput& input) {
     // any other (same costs, same static and dynamic collision checks); the call still counts
     // as a planner failure.
     const bool keep_previous = trajectory_ && !currentTrajectoryCollides(input);
-    if (const auto esc = keep_previous ? std::nullopt : escape(start, map, input.obstacles)) {
+    if (const auto esc = keep_previous ? std::nullopt : escape(start, input.state.yaw(), map, input.obstacles)) {
       setTrajectory(*esc, now, start_yaw);
       stats_.failures += 1;
       last_failure_ = result.failure + " (escaping)";
@@ -336,7 +338,7 @@ void VigoPlanner::plan(const PlannerInput& input) {
   finish(true, "");
 }
 
-std::optional<BsplineTrajectory> VigoPlanner::escape(const BsplineState& start, const StaticMapView& map,
+std::optional<BsplineTrajectory> VigoPlanner::escape(const BsplineState& start, double heading, const StaticMapView& map,
                                                      const std::vector<DynamicObstacle>& obstacles) const {
   if (!config_.optimizer.dynamic_enabled || obstacles.empty() || config_.escape_directions <= 0 ||
       config_.escape_attempts <= 0)
@@ -361,6 +363,7 @@ std::optional<BsplineTrajectory> VigoPlanner::escape(const BsplineState& start, 
   std::vector<std::pair<double, Vec3>> candidates;
   for (int k = 0; k < config_.escape_directions; ++k) {
     const double a = 2.0 * M_PI * k / config_.escape_directions;
+    if (std::abs(wrapAngle(a - heading)) > config_.escape_max_bearing_deg * M_PI / 180.0 + 1e-9) continue;
     Vec3 to = start.position + config_.escape_distance_m * Vec3(std::cos(a), std::sin(a), 0.0);
     if (!config_.optimizer.plan_in_z) to.z() = config_.flight_height_m;
     if (map.isInflatedOccupied(to)) continue;

@@ -46,6 +46,10 @@ struct VigoPlannerConfig {
   int escape_directions{12};
   double escape_distance_m{1.5};
   int escape_attempts{3};
+  // Escape directions at most this far from the current heading (ours): the camera looks
+  // along the heading, so a person behind or beside the drone is not in the obstacle list and
+  // a candidate there only looks clear. 180: every direction.
+  double escape_max_bearing_deg{180.0};
   // Obstacle memory (ours, not in the paper): a moving obstacle that left the camera's view
   // stays in the planner's obstacle list for this long, at its last estimate moved by its
   // last velocity (a constant-velocity track coasting without measurements). 0: off.
@@ -76,6 +80,9 @@ struct VigoPlanDiagnostics {
   BsplineState start;     // the state the call planned from (trajectory or odometry)
   double start_yaw{0.0};
   std::vector<GuidePair> guides;
+  // The moving obstacles the call planned against: the loop's list plus the remembered
+  // ones (obstacle memory), as a replay must give them.
+  std::vector<DynamicObstacle> obstacles;
 };
 
 class VigoPlanner : public Planner {
@@ -97,7 +104,7 @@ class VigoPlanner : public Planner {
  private:
   void plan(const PlannerInput& input);
   bool currentTrajectoryCollides(const PlannerInput& input) const;
-  std::optional<BsplineTrajectory> escape(const BsplineState& start, const StaticMapView& map,
+  std::optional<BsplineTrajectory> escape(const BsplineState& start, double heading, const StaticMapView& map,
                                           const std::vector<DynamicObstacle>& obstacles) const;
   void setTrajectory(const BsplineTrajectory& traj, double start_s, double start_yaw);
   double yawAt(double time_s) const;

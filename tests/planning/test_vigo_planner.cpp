@@ -46,8 +46,11 @@ struct Outcome {
 };
 
 // Ideal kinematic loop: tick at 100 Hz, then put the vehicle on the setpoint (hold if none).
+// People are in the planner's obstacle list until visible_until_s (then out of the camera's
+// view), and move on regardless.
 Outcome fly(Planner& planner, const GridMap& map, const Vec3& start, const Vec3& goal,
-            const std::vector<DynamicObstacle>& people, double time_limit_s) {
+            const std::vector<DynamicObstacle>& people, double time_limit_s,
+            double visible_until_s = 1e9) {
   Outcome out;
   VehicleState state;
   state.position = start;
@@ -65,7 +68,7 @@ Outcome fly(Planner& planner, const GridMap& map, const Vec3& start, const Vec3&
     in.goal = goal;
     for (DynamicObstacle o : people) {
       o.position += o.velocity * t;
-      in.obstacles.push_back(o);
+      if (t < visible_until_s) in.obstacles.push_back(o);
       out.min_person_distance = std::min(out.min_person_distance, (state.position - o.position).head<2>().norm());
     }
     planner.tick(in);
@@ -236,6 +239,69 @@ TEST(VigoPlanner, EscapesAPersonWalkingAtItWhenPlanningFails) {
   VigoPlanner holding(cfg);
   const Outcome h = fly(holding, map, Vec3(0, 0, 1), Vec3(8, 0, 1), {person}, 6.0);
   EXPECT_LT(h.min_person_distance, 0.2);
+}
+
+// The goal is walled off and two people walk at the drone from ahead, one on each side of
+// its way: the clearest escape by predicted clearance is straight back, where the camera does
+// not look (a person walking up from behind would not be in the obstacle list). With
+// escape_max_bearing_deg (ours) only directions within that angle of the heading are tried.
+TEST(VigoPlanner, EscapesOnlyWithinTheBearingLimitOfItsHeading) {
+  GridMap map(Vec3(-6, -6, 0), Vec3(22, 12, 3), 0.1, 0.3);
+  map.addBox(Box3{Vec3(3, 0, 1.5), Vec3(0.4, 12.0, 3.0)});  // wall across the whole map
+  std::vector<DynamicObstacle> people(2);
+  for (int k = 0; k < 2; ++k) {
+    people[k].id = k;
+    people[k].position = Vec3(2.2, k == 0 ? 1.2 : -1.2, 0.9);
+    people[k].velocity = Vec3(-1.0, 0.0, 0.0);
+    people[k].size = Vec3(0.5, 0.5, 1.8);
+  }
+  // Bearing (deg, from the +x heading) of the end of the first escape; NaN without one.
+  auto escapeBearing = [&](double max_bearing_deg) {
+    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoYaml());
+    cfg.escape_max_bearing_deg = max_bearing_deg;
+    VigoPlanner planner(cfg);
+    VehicleState s;
+    s.position = Vec3(0, 0, 1);  // facing +x, the goal direction
+    planner.reset(s, Vec3(8, 0, 1));
+    PlannerInput in;
+    in.state = s;
+    in.map = &map;
+    in.goal = Vec3(8, 0, 1);
+    in.obstacles = people;
+    planner.tick(in);
+    EXPECT_GT(planner.stats().failures, 0);
+    const auto& traj = planner.trajectory();
+    if (!traj) return std::nan("");
+    const Vec3 d = traj->position(traj->duration()) - s.position;
+    return std::abs(std::atan2(d.y(), d.x())) * 180.0 / M_PI;
+  };
+  const double all = escapeBearing(180.0);
+  EXPECT_GT(all, 100.0);  // unlimited: backwards, away from both cones
+  const double limited = escapeBearing(100.0);
+  EXPECT_TRUE(std::isnan(limited) || limited <= 100.0 + 1e-6) << limited;
+  EXPECT_EQ(VigoPlannerConfig::fromConfig(vigoYaml()).escape_max_bearing_deg, 100.0);
+}
+
+// A person crossing the way is in view for the first second only (it leaves the camera's
+// field of view as the drone turns away or the bearing grows). With obstacle memory the
+// planner keeps avoiding its coasted estimate; without it, it replans through the person.
+TEST(VigoPlanner, RemembersAPersonThatLeftTheView) {
+  const GridMap map = forestMap({});
+  DynamicObstacle person;
+  person.id = 1;
+  person.position = Vec3(5.0, -3.5, 0.9);
+  person.velocity = Vec3(0.0, 0.9, 0.0);
+  person.size = Vec3(0.5, 0.5, 1.8);
+  VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoYaml());
+  ASSERT_GT(cfg.obstacle_memory_s, 0.0);
+  VigoPlanner remembering(cfg);
+  const Outcome o = fly(remembering, map, Vec3(0, 0, 1), Vec3(10, 0, 1), {person}, 30.0, 3.0);
+  EXPECT_TRUE(o.reached) << remembering.lastFailure();
+  EXPECT_GT(o.min_person_distance, 0.6);
+  cfg.obstacle_memory_s = 0.0;
+  VigoPlanner forgetting(cfg);
+  const Outcome f = fly(forgetting, map, Vec3(0, 0, 1), Vec3(10, 0, 1), {person}, 30.0, 3.0);
+  EXPECT_LT(f.min_person_distance, 0.6);
 }
 
 TEST(VigoPlannerConfig, ShippedConfigParses) {
