@@ -43,7 +43,12 @@ map_depth_fusion:
   inflate_coefficient: 1.15  # map_refinement_inflate_coefficient (code default; yaml key mismatch)
   map_refine_floor_m: 0.2
   square_footprint: max      # ours; released code: mean (see map_depth_fusion.h)
-  voxels: observed           # ours; released code: map (occupied or ever cleaned; keeps the trail)
+  voxels: observed           # ours; released code: map (occupied or ever cleaned; keeps the trail).
+                             #   hit (ours, off): hit now, occupied or not (no leading-edge lag); measured over
+                             #   20 runs with hull centres and the trim: position 0.099, false dynamic 27
+  hull: faces                # outer voxel faces (as before); centres (ours, off): through the outermost voxel centres
+  column_min_fraction: 0.0   # off (released); ours: 0.5 trims sparse depth-noise columns/layers; measured over
+                             #   20 runs: position 0.123, velocity 0.167, size 0.080, recall 0.37, false dynamic 16
   split_components: true     # ours; released: one box per proposal, too-wide ones dropped (see map_depth_fusion.h)
   component_gap_voxels: 1    # ours; footprint cells with up to this many empty cells between them connect
 

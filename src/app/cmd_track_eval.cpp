@@ -1,3 +1,4 @@
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -15,7 +16,7 @@ void addTrackEvalCommand(CLI::App& app, Runner* run) {
       "obstacle it belongs to (the paper's Table I): position, velocity and size errors, recall\n"
       "of the true obstacles in view, and static objects called dynamic");
   struct Opts {
-    std::string suite, env, format{"md"}, method{"vigo"}, configs;
+    std::string suite, env, format{"md"}, method{"vigo"}, configs, samples;
     int runs{1};
   };
   auto o = std::make_shared<Opts>();
@@ -25,6 +26,9 @@ void addTrackEvalCommand(CLI::App& app, Runner* run) {
   cmd->add_option("--method", o->method, "Method whose perception is evaluated")->capture_default_str();
   cmd->add_option("--format", o->format, "md or json")->check(CLI::IsMember({"md", "json"}))->capture_default_str();
   cmd->add_option("--configs", o->configs, "Directory of method configs");
+  cmd->add_option("--samples", o->samples,
+                  "Also write one CSV line per matched track sample (M), false dynamic sample (F) and in-view\n"
+                  "true obstacle (V) to this file, for breaking the errors down");
   *run = [=] {
     const SuiteSpec suite = loadSuite(o->suite);
     EpisodeRunner runner(suite, configsDirFor(o->suite, o->configs));
@@ -32,6 +36,13 @@ void addTrackEvalCommand(CLI::App& app, Runner* run) {
     opt.method = o->method;
     opt.runs = o->runs;
     if (!o->env.empty()) opt.envs = {suite.environment(o->env).name};
+    std::ofstream samples;
+    if (!o->samples.empty()) {
+      samples.open(o->samples);
+      if (!samples) throw std::runtime_error("cannot write " + o->samples);
+      samples << std::setprecision(5);
+      opt.samples = &samples;
+    }
     const TrackEvalReport rep = evaluateTracking(runner, opt);
     auto toJson = [](const TrackEvalResult& r) {
       nlohmann::ordered_json j;

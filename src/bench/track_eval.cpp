@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "perception/perception_modes.h"
+
 namespace vigo {
 
 std::vector<bool> obstaclesInView(const DepthFrame& frame, const std::vector<DynamicObstacle>& truth,
@@ -46,6 +48,77 @@ TrackEvalResult pool(const TrackEvalResult& a, const TrackEvalResult& b) {
 }
 }  // namespace
 
+// Diagnostics: "M" lines (matched confirmed track vs its true obstacle) and "V" lines (an
+// in-view true obstacle: is it confirmed, and how near are the nearest track, fused box and
+// proposal of the vision pipeline).
+void writeSamples(std::ostream& os, const std::string& env, int run, int goal, const PerceptionInput& in,
+                  const Perception& p, const std::vector<DynamicObstacle>& confirmed,
+                  const std::vector<bool>& in_view, double radius) {
+  const auto& truth = in.true_moving_obstacles;
+  const Vec3 cam = in.frame->world_T_camera.translation();
+  const double t = in.frame->time_s;
+  const auto* vp = dynamic_cast<const VisionPerception*>(&p);
+  std::vector<bool> matched(truth.size(), false);
+  for (const DynamicObstacle& c : confirmed) {
+    int best = -1;
+    double best_d = radius;
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      const double d = (c.position - truth[i].position).norm();
+      if (d <= best_d) best_d = d, best = static_cast<int>(i);
+    }
+    int age = -1;
+    Box3 meas;
+    if (vp != nullptr)
+      for (const Track& tr : vp->tracker().tracks())
+        if (tr.id == c.id) {
+          age = tr.age;
+          if (!tr.measured_boxes.empty()) meas = tr.measured_boxes.back();
+        }
+    if (best < 0) {
+      os << "F," << env << ',' << run << ',' << goal << ',' << t << ',' << c.id << ',' << age << ','
+         << c.position.x() << ',' << c.position.y() << ',' << c.size.x() << ',' << c.size.y() << ','
+         << c.size.z() << "\n";
+      continue;
+    }
+    matched[best] = true;
+    const DynamicObstacle& o = truth[best];
+    os << "M," << env << ',' << run << ',' << goal << ',' << t << ',' << c.id << ',' << age << ',' << best << ','
+       << (o.position - cam).head<2>().norm() << ',' << o.position.x() << ',' << o.position.y() << ','
+       << o.velocity.x() << ',' << o.velocity.y() << ',' << c.position.x() << ',' << c.position.y() << ','
+       << c.position.z() << ',' << c.velocity.x() << ',' << c.velocity.y() << ',' << c.size.x() << ','
+       << c.size.y() << ',' << c.size.z() << ',' << cam.x() << ',' << cam.y() << ',' << meas.center.x() << ','
+       << meas.center.y() << ',' << meas.size.x() << ',' << meas.size.y() << "\n";
+  }
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    if (!in_view[i]) continue;
+    const Vec2 q = truth[i].position.head<2>();
+    double dt_near = 1e9, df = 1e9, dp = 1e9;
+    int votes = -1, age = -1, dyn = 0;
+    Vec3 fsize = Vec3::Zero();
+    if (vp != nullptr) {
+      for (const Track& tr : vp->tracker().tracks()) {
+        const double d = (tr.box.center.head<2>() - q).norm();
+        if (d < dt_near) {
+          dt_near = d;
+          age = tr.age;
+          votes = 0;
+          for (int v : tr.vote.votes) votes += v;
+          dyn = tr.vote.dynamic ? 1 : 0;
+        }
+      }
+      for (const FusedObstacle& f : vp->lastFused()) {
+        const double d = (f.box.center.head<2>() - q).norm();
+        if (d < df) df = d, fsize = f.box.size;
+      }
+      for (const RegionProposal& r : vp->lastProposals())
+        dp = std::min(dp, (r.world_box.center.head<2>() - q).norm());
+    }
+    os << "V," << env << ',' << run << ',' << goal << ',' << t << ',' << i << ',' << (truth[i].position - cam).head<2>().norm()
+       << ',' << (matched[i] ? 1 : 0) << ',' << dt_near << ',' << age << ',' << votes << ',' << dyn << ',' << df << ','
+       << fsize.x() << ',' << fsize.y() << ',' << fsize.z() << ',' << dp << ',' << truth[i].velocity.head<2>().norm() << "\n";
+  }
+}
+
 TrackEvalReport evaluateTracking(const EpisodeRunner& runner, const TrackEvalOptions& options) {
   TrackEvalReport report;
   const SuiteSpec& suite = runner.suite();
@@ -60,8 +133,13 @@ TrackEvalReport evaluateTracking(const EpisodeRunner& runner, const TrackEvalOpt
         TrackEvaluator episode;
         EpisodeOptions eo;
         eo.on_perception = [&](const PerceptionInput& in, const Perception& p) {
-          episode.addFrame(p.dynamicObstacles(), in.true_moving_obstacles,
-                           obstaclesInView(*in.frame, in.true_moving_obstacles, options.visible_range_m));
+          const std::vector<DynamicObstacle> confirmed = p.dynamicObstacles();
+          const std::vector<bool> in_view =
+              obstaclesInView(*in.frame, in.true_moving_obstacles, options.visible_range_m);
+          episode.addFrame(confirmed, in.true_moving_obstacles, in_view);
+          if (options.samples != nullptr)
+            writeSamples(*options.samples, name, run, goal, in, p, confirmed, in_view,
+                         TrackEvaluatorConfig{}.match_radius_m);
         };
         runner.run(name, options.method, run, goal, eo);
         per_env = pool(per_env, episode.result());

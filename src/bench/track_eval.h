@@ -2,6 +2,7 @@
 // (the paper's Table I): fly episodes and compare every confirmed dynamic track per frame.
 #pragma once
 
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,9 @@ struct TrackEvalOptions {
   std::vector<std::string> envs;  // empty = all of the suite's
   int runs{1};
   double visible_range_m{5.0};    // true obstacles farther than this count as not in view
+  // Optional: one CSV line per matched track sample and per in-view true obstacle (for
+  // breaking the errors down); null = none.
+  std::ostream* samples{nullptr};
 };
 
 // A true obstacle is in view when its centre projects into the image within the range and the

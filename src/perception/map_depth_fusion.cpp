@@ -10,7 +10,9 @@ MapDepthFusionConfig MapDepthFusionConfig::fromConfig(const ConfigNode& node) {
   if (!node.valid()) return c;
   node.expectKeys({"raw_box_width_limit_upper_m", "raw_box_height_limit_upper_m",
                    "raw_box_height_clamp_m", "inflate_coefficient", "map_refine_floor_m",
-                   "square_footprint", "voxels", "split_components", "component_gap_voxels"});
+                   "square_footprint", "voxels", "split_components", "component_gap_voxels", "hull",
+                   "column_min_fraction"});
+  c.column_min_fraction = node.getInRange("column_min_fraction", 0.0, 1.0, c.column_min_fraction);
   c.raw_box_width_limit_upper_m = node.getPositive("raw_box_width_limit_upper_m", c.raw_box_width_limit_upper_m);
   c.raw_box_height_limit_upper_m = node.getPositive("raw_box_height_limit_upper_m", c.raw_box_height_limit_upper_m);
   c.raw_box_height_clamp_m = node.getPositive("raw_box_height_clamp_m", c.raw_box_height_clamp_m);
@@ -27,9 +29,16 @@ MapDepthFusionConfig MapDepthFusionConfig::fromConfig(const ConfigNode& node) {
       node.getIntInRange("component_gap_voxels", 0, 100, c.component_gap_voxels);
   if (node.has("voxels")) {
     const std::string s = node.getString("voxels");
-    if (s == "observed") c.observed_voxels_only = true;
-    else if (s == "map") c.observed_voxels_only = false;
-    else node.at("voxels").fail("expected 'map' or 'observed', got '" + s + "'");
+    if (s == "observed") c.voxels = MapDepthFusionConfig::Voxels::Observed;
+    else if (s == "map") c.voxels = MapDepthFusionConfig::Voxels::Map;
+    else if (s == "hit") c.voxels = MapDepthFusionConfig::Voxels::Hit;
+    else node.at("voxels").fail("expected 'map', 'observed' or 'hit', got '" + s + "'");
+  }
+  if (node.has("hull")) {
+    const std::string s = node.getString("hull");
+    if (s == "centres") c.hull_through_centres = true;
+    else if (s == "faces") c.hull_through_centres = false;
+    else node.at("hull").fail("expected 'faces' or 'centres', got '" + s + "'");
   }
   return c;
 }
@@ -73,8 +82,14 @@ std::vector<FusedObstacle> MapDepthFusion::refine(const std::vector<RegionPropos
                                                   const Vec3& camera_position) const {
   std::vector<FusedObstacle> out;
   const double half_res = 0.5 * map.resolution();
+  // Half a voxel beyond the outermost voxel centres (their faces), or none.
+  const double edge_pad = cfg_.hull_through_centres ? 0.0 : half_res;
+  const MapDepthFusionConfig::Voxels voxels = cfg_.voxels;
+  const bool trim = cfg_.column_min_fraction > 0.0;
   std::vector<std::uint8_t> marked;
-  std::vector<int> label, top;
+  std::vector<int> label, top, count;
+  std::vector<std::uint64_t> layers;  // per column: bit k = a voxel in layer lo.z + k (capped at 63)
+  std::vector<int> layer_count;
   for (const RegionProposal& p : proposals) {
     Box3 raw = p.world_box;
     const bool too_wide = raw.size.x() > cfg_.raw_box_width_limit_upper_m &&
@@ -98,16 +113,26 @@ std::vector<FusedObstacle> MapDepthFusion::refine(const std::vector<RegionPropos
     const int w = hi.x() - lo.x() + 1, h = hi.y() - lo.y() + 1;
     marked.assign(static_cast<std::size_t>(w) * h, 0);
     top.assign(static_cast<std::size_t>(w) * h, lo.z());  // highest voxel of each column
+    if (trim) {
+      count.assign(static_cast<std::size_t>(w) * h, 0);  // voxels of each column
+      layers.assign(static_cast<std::size_t>(w) * h, 0);
+    }
     bool found = false;
     for (int z = lo.z(); z <= hi.z(); ++z)
       for (int y = lo.y(); y <= hi.y(); ++y)
         for (int x = lo.x(); x <= hi.x(); ++x) {
           const int li = map.linear(Index3(x, y, z));
-          if (cfg_.observed_voxels_only && !map.hitInLastFrame(li)) continue;
-          if (!map.isOccupiedAt(li) && !(cleaner != nullptr && cleaner->wasCleaned(li))) continue;
+          if (voxels != MapDepthFusionConfig::Voxels::Map && !map.hitInLastFrame(li)) continue;
+          if (voxels != MapDepthFusionConfig::Voxels::Hit && !map.isOccupiedAt(li) &&
+              !(cleaner != nullptr && cleaner->wasCleaned(li)))
+            continue;
           const std::size_t ci = static_cast<std::size_t>(y - lo.y()) * w + (x - lo.x());
           marked[ci] = 1;
           top[ci] = z;  // z ascends
+          if (trim) {
+            ++count[ci];
+            layers[ci] |= std::uint64_t{1} << std::min(z - lo.z(), 63);
+          }
           found = true;
         }
     if (!found) continue;
@@ -127,20 +152,57 @@ std::vector<FusedObstacle> MapDepthFusion::refine(const std::vector<RegionPropos
     };
     std::vector<Part> hulls(static_cast<std::size_t>(parts));
     for (Part& q : hulls) q.top_z = lo.z();
+    // The fullest column of each part, for the sparse-column trim.
+    std::vector<int> max_count(static_cast<std::size_t>(parts), 0);
+    if (trim)
+      for (std::size_t i = 0; i < marked.size(); ++i)
+        if (marked[i]) {
+          int& m = max_count[static_cast<std::size_t>(parts > 1 ? label[i] : 0)];
+          m = std::max(m, count[i]);
+        }
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
         const std::size_t i = static_cast<std::size_t>(y) * w + x;
         if (!marked[i]) continue;
-        Part& q = hulls[static_cast<std::size_t>(parts > 1 ? label[i] : 0)];
+        const std::size_t pi = static_cast<std::size_t>(parts > 1 ? label[i] : 0);
+        Part& q = hulls[pi];
+        // Whether a part is cut by the region's edge counts all of its columns, trimmed or not.
+        q.cut = q.cut || x == 0 || y == 0 || x == w - 1 || y == h - 1;
+        if (trim && count[i] < cfg_.column_min_fraction * max_count[pi]) continue;
         const Vec3 c = map.voxelCenter(Index3(lo.x() + x, lo.y() + y, lo.z()));
-        q.x0 = std::min(q.x0, c.x() - half_res);
-        q.x1 = std::max(q.x1, c.x() + half_res);
-        q.y0 = std::min(q.y0, c.y() - half_res);
-        q.y1 = std::max(q.y1, c.y() + half_res);
+        q.x0 = std::min(q.x0, c.x() - edge_pad);
+        q.x1 = std::max(q.x1, c.x() + edge_pad);
+        q.y0 = std::min(q.y0, c.y() - edge_pad);
+        q.y1 = std::max(q.y1, c.y() + edge_pad);
         q.top_z = std::max(q.top_z, top[i]);
         ++q.columns;
-        q.cut = q.cut || x == 0 || y == 0 || x == w - 1 || y == h - 1;
       }
+    // The same trim for the top: the highest layer that holds at least column_min_fraction of
+    // the fullest layer's columns (in kept columns) is the part's top. Depth noise along rays
+    // that rise towards an object's top edge scatters sparse hits into the layer above it.
+    if (trim) {
+      const int nz = std::min(hi.z() - lo.z() + 1, 64);
+      for (int part = 0; part < parts; ++part) {
+        Part& q = hulls[static_cast<std::size_t>(part)];
+        if (q.columns == 0) continue;
+        layer_count.assign(static_cast<std::size_t>(nz), 0);
+        for (int y = 0; y < h; ++y)
+          for (int x = 0; x < w; ++x) {
+            const std::size_t i = static_cast<std::size_t>(y) * w + x;
+            const std::size_t pi = static_cast<std::size_t>(parts > 1 ? label[i] : 0);
+            if (!marked[i] || static_cast<int>(pi) != part ||
+                count[i] < cfg_.column_min_fraction * max_count[pi])
+              continue;
+            for (int k = 0; k < nz; ++k) layer_count[static_cast<std::size_t>(k)] += (layers[i] >> k) & 1u;
+          }
+        const int full = *std::max_element(layer_count.begin(), layer_count.end());
+        for (int k = nz - 1; k >= 0; --k)
+          if (layer_count[static_cast<std::size_t>(k)] >= cfg_.column_min_fraction * full) {
+            q.top_z = std::min(q.top_z, lo.z() + k);
+            break;
+          }
+      }
+    }
     // ... except that a proposal of normal width keeps its largest part if all are cut.
     const bool drop_cut = cfg_.split_components && (too_wide || parts > 1);
     int keep_cut = -1;

@@ -30,7 +30,29 @@ struct MapDepthFusionConfig {
   // behind the person, so the box lags and grows along the walking direction. "observed"
   // (ours): the same voxels, but only those the current depth frame hits, i.e. the map's
   // voxels where the depth image shows something now.
-  bool observed_voxels_only{true};
+  // "hit" (ours): the voxels the current depth frame hits, occupied or not yet (the map's
+  // newest evidence). The map turns a voxel occupied only after several hits (from the free
+  // clamp, 4 at the default probabilities), so with "observed" the voxels a walking person has
+  // just entered are missing: the box's leading edge lags by ~4 frames while its trailing edge
+  // is exact (the person leaves the voxels it is no longer seen in), and the box lags and
+  // shrinks along the walking direction (-0.065 m along it on average in the paper suite).
+  // Single-frame hits are noisier; column_min_fraction trims the noise.
+  enum class Voxels { Map, Observed, Hit };
+  Voxels voxels{Voxels::Observed};
+  // Ours: the footprint hull through the centres of the outermost voxels instead of their
+  // outer faces. A surface lies anywhere in the voxel it hits, so the outer faces put every
+  // edge half a voxel (0.05 m) outside the object on average, the near edge towards the
+  // camera and the size one voxel too large; the centres are unbiased.
+  bool hull_through_centres{false};
+  // Ours: footprint columns holding fewer voxels than this fraction of the fullest column of
+  // their part are left out of the hull. Stereo depth noise (sigma ~ z^2) spreads the hits of
+  // a surface over several voxel layers along the view; the sparse layers in front of it made
+  // the hull's near edge, and so the box, ~2 sigma too close to the camera (-0.07 m on
+  // average in the paper suite). A surface's own columns are full height, its noise layers
+  // sparse. The part's top is trimmed the same way: its highest voxel layer holding at least
+  // this fraction of the columns of its fullest layer (rays rising to an object's top edge
+  // scatter noise hits into the layer above it). 0: off (released).
+  double column_min_fraction{0.0};
   // Ours: split each proposal into the connected groups of its voxel columns (footprint
   // cells with at most component_gap_voxels empty cells between them are connected) and fuse
   // each group alone. A u-depth box often holds a person together with the wall or tree

@@ -38,9 +38,15 @@ TEST(MapDepthFusion, MergedPersonAndWallIsDroppedWithoutSplitting) {
 TEST(MapDepthFusion, SplittingFindsThePersonWithItsOwnHeight) {
   const PersonBeforeWall s;
   const auto fused = s.fuse(true);
-  // The wall's piece reaches the edge of the search region: dropped. The person remains.
-  ASSERT_EQ(fused.size(), 1u);
-  const Box3& b = fused[0].box;
+  // The wall's piece reaches the edge of the search region: dropped. The person remains (with,
+  // from the current frame's hits, a stray column of its grazed side face: not person-shaped).
+  const DynamicObstacleFilter filter(test::shippedPerceptionStruct().dynamic_filter);
+  std::vector<Box3> people;
+  for (const FusedObstacle& f : fused)
+    if (filter.isPersonShaped(f.box)) people.push_back(f.box);
+  ASSERT_EQ(people.size(), 1u);
+  ASSERT_LE(fused.size(), 2u);
+  const Box3& b = people[0];
   EXPECT_NEAR(b.center.x(), 4.5, 0.11);
   EXPECT_NEAR(b.center.y(), 0.5, 0.11);
   EXPECT_NEAR(b.size.x(), 0.5, 0.11);
@@ -48,8 +54,6 @@ TEST(MapDepthFusion, SplittingFindsThePersonWithItsOwnHeight) {
   // From the ground to the person's top voxel, not the wall's 2.5 m (nor the 1.9 m clamp).
   EXPECT_NEAR(b.size.z(), 1.8, 0.1);
   EXPECT_NEAR(b.center.z(), 0.9, 0.05);
-  EXPECT_TRUE(
-      DynamicObstacleFilter(test::shippedPerceptionStruct().dynamic_filter).isPersonShaped(b));
 }
 
 }  // namespace

@@ -1,0 +1,108 @@
+// The fusion options that are ours and remove biases of the fused box: the voxels the current
+// frame hits (no lag at a walking person's leading edge), the hull through the outermost voxel
+// centres (no half-voxel growth of every edge) and the trim of sparse columns and layers
+// (depth-noise hits in front of and above a surface). Rendered boxes, no noise: exact.
+#include <gtest/gtest.h>
+
+#include "perception/map_depth_fusion.h"
+#include "test_support.h"
+
+namespace vigo {
+namespace {
+
+const Vec3 kCamera{0.0, 0.0, 1.0};
+
+MapDepthFusionConfig shippedFusion() { return test::shippedPerceptionStruct().map_depth_fusion; }
+
+// The map after `frames` identical frames of the scene, then one frame of `last` (if any).
+OccupancyMap mapOf(const std::vector<Box3>& scene, int frames, const std::vector<Box3>* last = nullptr) {
+  OccupancyMap map(test::shippedPerceptionStruct().occupancy_map, test::testWorld());
+  const Iso3 pose = test::levelCameraPose(kCamera, 0.0);
+  for (int i = 0; i < frames; ++i) map.integrateDepthFrame(test::renderDepth(scene, pose, i / 30.0));
+  if (last != nullptr) map.integrateDepthFrame(test::renderDepth(*last, pose, frames / 30.0));
+  return map;
+}
+
+RegionProposal proposalAround(const Vec3& c) {
+  RegionProposal p;
+  p.world_box = test::makeBox(c - Vec3(0.5, 0.5, c.z()), c + Vec3(0.5, 0.5, 2.0 - c.z()));
+  return p;
+}
+
+std::vector<FusedObstacle> fuse(const MapDepthFusionConfig& c, const OccupancyMap& map, const Vec3& around) {
+  return MapDepthFusion(c).refine({proposalAround(around)}, map, nullptr, kCamera);
+}
+
+// A person stood at y = 0.5 and has just stepped 0.2 m to y = 0.7: the voxels it entered are
+// hit once, not yet occupied. "observed" sees only the old, still occupied part; "hit" sees
+// the person where it is now.
+TEST(FusionBias, HitVoxelsFollowAPersonThatJustMoved) {
+  const std::vector<Box3> before{test::groundSlab(), test::personBox(4.5, 0.5)};
+  const std::vector<Box3> after{test::groundSlab(), test::personBox(4.5, 0.7)};
+  const OccupancyMap map = mapOf(before, 6, &after);
+  MapDepthFusionConfig observed = shippedFusion(), hit = shippedFusion();
+  observed.voxels = MapDepthFusionConfig::Voxels::Observed;
+  hit.voxels = MapDepthFusionConfig::Voxels::Hit;
+  const auto o = fuse(observed, map, Vec3(4.5, 0.6, 0.9));
+  const auto h = fuse(hit, map, Vec3(4.5, 0.6, 0.9));
+  ASSERT_EQ(o.size(), 1u);
+  ASSERT_EQ(h.size(), 1u);
+  EXPECT_NEAR(h[0].box.center.y(), 0.7, 0.06);
+  EXPECT_LT(o[0].box.center.y(), 0.62);  // lags behind by at least the new voxels
+}
+
+// A person whose footprint edges are off the voxel grid: y in [-0.15, 0.35], straight ahead
+// (only its front face is seen). The outer voxel faces give [-0.2, 0.4], 0.6 m wide; the
+// centres [-0.15, 0.35] give the true width.
+TEST(FusionBias, HullThroughVoxelCentresHasTheTrueWidth) {
+  const std::vector<Box3> scene{test::groundSlab(), test::personBox(4.52, 0.1)};
+  const OccupancyMap map = mapOf(scene, 6);
+  MapDepthFusionConfig faces = shippedFusion(), centres = shippedFusion();
+  faces.hull_through_centres = false;
+  centres.hull_through_centres = true;
+  const auto f = fuse(faces, map, Vec3(4.5, 0.1, 0.9));
+  const auto c = fuse(centres, map, Vec3(4.5, 0.1, 0.9));
+  ASSERT_EQ(f.size(), 1u);
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_NEAR(f[0].box.size.y(), 0.6, 1e-6);
+  EXPECT_NEAR(c[0].box.size.y(), 0.5, 1e-6);
+  EXPECT_NEAR(c[0].box.center.y(), 0.1, 1e-6);
+}
+
+// Sparse hits in front of a person (a small blob 0.1 m in front of its face, as stereo noise
+// leaves) and above its head (one column a voxel higher) stretch the hull towards the camera
+// and the height by a voxel; the trim leaves out columns and layers far below the fullest.
+TEST(FusionBias, SparseColumnsAndLayersAreTrimmed) {
+  const std::vector<Box3> scene{test::groundSlab(), test::personBox(4.5, 0.5),
+                                test::makeBox(Vec3(4.12, 0.45, 1.0), Vec3(4.18, 0.55, 1.15)),
+                                test::makeBox(Vec3(4.25, 0.42, 1.8), Vec3(4.3, 0.48, 1.85))};
+  const OccupancyMap map = mapOf(scene, 6);
+  MapDepthFusionConfig off = shippedFusion(), on = shippedFusion();
+  off.column_min_fraction = 0.0;
+  on.column_min_fraction = 0.5;
+  off.hull_through_centres = on.hull_through_centres = true;
+  off.voxels = on.voxels = MapDepthFusionConfig::Voxels::Observed;
+  const auto a = fuse(off, map, Vec3(4.5, 0.5, 0.9));
+  const auto b = fuse(on, map, Vec3(4.5, 0.5, 0.9));
+  ASSERT_EQ(a.size(), 1u);
+  ASSERT_EQ(b.size(), 1u);
+  // Untrimmed: the near edge at the blob (x ~4.15), the top a voxel above the head.
+  EXPECT_LT(a[0].box.min().x(), 4.2);
+  EXPECT_GT(a[0].box.max().z(), 1.85);
+  // Trimmed: the near edge at the face (x = 4.25, its voxel centre 4.25), the top at 1.8.
+  EXPECT_NEAR(b[0].box.min().x(), 4.25, 0.051);
+  EXPECT_NEAR(b[0].box.center.x(), 4.5, 0.051);
+  EXPECT_NEAR(b[0].box.max().z(), 1.8, 1e-6);
+}
+
+TEST(FusionBias, UnknownOptionsAreRejected) {
+  YAML::Node n;
+  n["voxels"] = "all";
+  EXPECT_THROW(MapDepthFusionConfig::fromConfig(ConfigNode(n, "test.yaml", "")), ConfigError);
+  YAML::Node m;
+  m["hull"] = "corners";
+  EXPECT_THROW(MapDepthFusionConfig::fromConfig(ConfigNode(m, "test.yaml", "")), ConfigError);
+}
+
+}  // namespace
+}  // namespace vigo
