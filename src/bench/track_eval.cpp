@@ -46,26 +46,30 @@ TrackEvalResult pool(const TrackEvalResult& a, const TrackEvalResult& b) {
   r.false_dynamic = a.false_dynamic + b.false_dynamic;
   return r;
 }
-}  // namespace
 
-// Diagnostics: "M" lines (matched confirmed track vs its true obstacle) and "V" lines (an
-// in-view true obstacle: is it confirmed, and how near are the nearest track, fused box and
-// proposal of the vision pipeline).
+// Diagnostics for --samples, one CSV line per
+//   matched confirmed track (its true obstacle from the evaluator's own matching):
+//     M,env,run,goal,time,track id,track age,truth index,truth distance to camera,truth x,y,
+//     truth vx,vy,track x,y,z,track vx,vy,track size x,y,z,camera x,y,measured box x,y,
+//     measured box size x,y
+//   confirmed track that matched nothing (a false dynamic sample):
+//     F,env,run,goal,time,track id,track age,track x,y,track size x,y,z
+//   true obstacle in view (is it confirmed, and how near are the nearest track, fused box and
+//   proposal of the vision pipeline; -1 and 1e9 without one):
+//     V,env,run,goal,time,truth index,distance to camera,matched,nearest track distance,its age,
+//     its votes,its dynamic flag,nearest fused box distance,its size x,y,z,nearest proposal
+//     distance,true speed
 void writeSamples(std::ostream& os, const std::string& env, int run, int goal, const PerceptionInput& in,
                   const Perception& p, const std::vector<DynamicObstacle>& confirmed,
-                  const std::vector<bool>& in_view, double radius) {
+                  const std::vector<int>& match, const std::vector<bool>& in_view) {
   const auto& truth = in.true_moving_obstacles;
   const Vec3 cam = in.frame->world_T_camera.translation();
   const double t = in.frame->time_s;
   const auto* vp = dynamic_cast<const VisionPerception*>(&p);
   std::vector<bool> matched(truth.size(), false);
-  for (const DynamicObstacle& c : confirmed) {
-    int best = -1;
-    double best_d = radius;
-    for (std::size_t i = 0; i < truth.size(); ++i) {
-      const double d = (c.position - truth[i].position).norm();
-      if (d <= best_d) best_d = d, best = static_cast<int>(i);
-    }
+  for (std::size_t k = 0; k < confirmed.size(); ++k) {
+    const DynamicObstacle& c = confirmed[k];
+    const int best = match[k];
     int age = -1;
     Box3 meas;
     if (vp != nullptr)
@@ -119,6 +123,8 @@ void writeSamples(std::ostream& os, const std::string& env, int run, int goal, c
   }
 }
 
+}  // namespace
+
 TrackEvalReport evaluateTracking(const EpisodeRunner& runner, const TrackEvalOptions& options) {
   TrackEvalReport report;
   const SuiteSpec& suite = runner.suite();
@@ -136,10 +142,9 @@ TrackEvalReport evaluateTracking(const EpisodeRunner& runner, const TrackEvalOpt
           const std::vector<DynamicObstacle> confirmed = p.dynamicObstacles();
           const std::vector<bool> in_view =
               obstaclesInView(*in.frame, in.true_moving_obstacles, options.visible_range_m);
-          episode.addFrame(confirmed, in.true_moving_obstacles, in_view);
+          const std::vector<int> match = episode.addFrame(confirmed, in.true_moving_obstacles, in_view);
           if (options.samples != nullptr)
-            writeSamples(*options.samples, name, run, goal, in, p, confirmed, in_view,
-                         TrackEvaluatorConfig{}.match_radius_m);
+            writeSamples(*options.samples, name, run, goal, in, p, confirmed, match, in_view);
         };
         runner.run(name, options.method, run, goal, eo);
         per_env = pool(per_env, episode.result());

@@ -50,45 +50,48 @@ bool DynamicObstacleTracker::associates(const Box3& a, const Box3& b) const {
          overlap / area_b > cfg_.overlap_threshold;
 }
 
-// Least-squares slope of the last `last` stored centres against their times (zero if
-// degenerate).
-static Vec2 recentSlope(const Track& t, int last) {
+namespace {
+
+// Least-squares slope of points against their times, accumulated one point at a time (zero if
+// fewer than two points or all at one time).
+struct SlopeFit {
+  int n{0};
+  double st{0.0}, stt{0.0};
+  Vec2 sp{Vec2::Zero()}, stp{Vec2::Zero()};
+  void add(double t, const Vec2& p) {
+    ++n;
+    st += t;
+    stt += t * t;
+    sp += p;
+    stp += t * p;
+  }
+  Vec2 slope() const {
+    const double den = n * stt - st * st;
+    if (n < 2 || den <= 1e-12) return Vec2::Zero();
+    return (n * stp - st * sp) / den;
+  }
+};
+
+// Slope of the last `last` stored centres, on times relative to the first of them (better
+// conditioned).
+Vec2 recentSlope(const Track& t, int last) {
   const int size = static_cast<int>(t.centers.size());
   const int first = std::max(0, size - last);
-  const int n = size - first;
-  double st = 0.0, stt = 0.0;
-  Vec2 sp = Vec2::Zero(), stp = Vec2::Zero();
-  for (int i = first; i < size; ++i) {
-    const double ti =
-        t.center_times[i] - t.center_times[first];  // relative times: better conditioned
-    st += ti;
-    stt += ti * ti;
-    sp += t.centers[i];
-    stp += ti * t.centers[i];
-  }
-  const double den = n * stt - st * st;
-  if (n < 2 || den <= 1e-12) return Vec2::Zero();
-  return (n * stp - st * sp) / den;
+  SlopeFit fit;
+  for (int i = first; i < size; ++i) fit.add(t.center_times[i] - t.center_times[first], t.centers[i]);
+  return fit.slope();
 }
 
-// Least-squares slope of the last `window - 1` stored centres and the new one, against time.
-static Vec2 windowVelocity(const Track& t, const Vec2& c, double time_s, int window) {
-  const int n_old = std::min<int>(window - 1, static_cast<int>(t.centers.size()));
-  const int first = static_cast<int>(t.centers.size()) - n_old;
-  double st = time_s, stt = time_s * time_s;
-  Vec2 sp = c, stp = time_s * c;
-  for (int i = first; i < static_cast<int>(t.centers.size()); ++i) {
-    const double ti = t.center_times[i];
-    st += ti;
-    stt += ti * ti;
-    sp += t.centers[i];
-    stp += ti * t.centers[i];
-  }
-  const double n = n_old + 1.0;
-  const double den = n * stt - st * st;
-  if (n < 2.0 || den <= 1e-12) return Vec2::Zero();
-  return (n * stp - st * sp) / den;
+// Slope of the new centre and the last `window - 1` stored ones.
+Vec2 windowVelocity(const Track& t, const Vec2& c, double time_s, int window) {
+  const int size = static_cast<int>(t.centers.size());
+  SlopeFit fit;
+  fit.add(time_s, c);
+  for (int i = size - std::min(window - 1, size); i < size; ++i) fit.add(t.center_times[i], t.centers[i]);
+  return fit.slope();
 }
+
+}  // namespace
 
 void DynamicObstacleTracker::push(Track& t, const Box3& measured, double time_s) {
   t.centers.push_back(measured.center.head<2>());

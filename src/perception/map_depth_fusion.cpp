@@ -89,7 +89,7 @@ std::vector<FusedObstacle> MapDepthFusion::refine(const std::vector<RegionPropos
   std::vector<std::uint8_t> marked;
   std::vector<int> label, top, count;
   std::vector<std::uint64_t> layers;  // per column: bit k = a voxel in layer lo.z + k (capped at 63)
-  std::vector<int> layer_count;
+  std::vector<int> layer_count, max_count;
   for (const RegionProposal& p : proposals) {
     Box3 raw = p.world_box;
     const bool too_wide = raw.size.x() > cfg_.raw_box_width_limit_upper_m &&
@@ -153,13 +153,14 @@ std::vector<FusedObstacle> MapDepthFusion::refine(const std::vector<RegionPropos
     std::vector<Part> hulls(static_cast<std::size_t>(parts));
     for (Part& q : hulls) q.top_z = lo.z();
     // The fullest column of each part, for the sparse-column trim.
-    std::vector<int> max_count(static_cast<std::size_t>(parts), 0);
-    if (trim)
+    if (trim) {
+      max_count.assign(static_cast<std::size_t>(parts), 0);
       for (std::size_t i = 0; i < marked.size(); ++i)
         if (marked[i]) {
           int& m = max_count[static_cast<std::size_t>(parts > 1 ? label[i] : 0)];
           m = std::max(m, count[i]);
         }
+    }
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
         const std::size_t i = static_cast<std::size_t>(y) * w + x;

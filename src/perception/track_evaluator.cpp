@@ -12,13 +12,15 @@ TrackEvaluatorConfig TrackEvaluatorConfig::fromConfig(const ConfigNode& node) {
   return c;
 }
 
-void TrackEvaluator::addFrame(const std::vector<DynamicObstacle>& confirmed,
+std::vector<int> TrackEvaluator::addFrame(const std::vector<DynamicObstacle>& confirmed,
                               const std::vector<DynamicObstacle>& truth, const std::vector<bool>& truth_in_view) {
   if (truth_in_view.size() != truth.size())
     throw std::invalid_argument("TrackEvaluator::addFrame: truth_in_view must parallel truth");
   std::vector<bool> matched_truth(truth.size(), false);
+  std::vector<int> match;
+  match.reserve(confirmed.size());
   for (const DynamicObstacle& c : confirmed) {
-    int best = -1;
+    int& best = match.emplace_back(-1);
     double best_d = cfg_.match_radius_m;
     for (std::size_t i = 0; i < truth.size(); ++i) {
       const double d = (c.position - truth[i].position).norm();
@@ -43,6 +45,7 @@ void TrackEvaluator::addFrame(const std::vector<DynamicObstacle>& confirmed,
     ++in_view_;
     if (matched_truth[i]) ++in_view_matched_;
   }
+  return match;
 }
 
 TrackEvalResult TrackEvaluator::result() const {

@@ -33,8 +33,9 @@ class TrackEvaluator {
   explicit TrackEvaluator(const TrackEvaluatorConfig& config = {}) : cfg_(config) {}
 
   // One frame: the confirmed dynamic obstacles, the true moving obstacles and, parallel to
-  // them, whether each true one is in the camera view.
-  void addFrame(const std::vector<DynamicObstacle>& confirmed, const std::vector<DynamicObstacle>& truth,
+  // them, whether each true one is in the camera view. Returns, parallel to `confirmed`, the
+  // index of the true obstacle each one matched (-1: none, a false dynamic).
+  std::vector<int> addFrame(const std::vector<DynamicObstacle>& confirmed, const std::vector<DynamicObstacle>& truth,
                 const std::vector<bool>& truth_in_view);
 
   TrackEvalResult result() const;

@@ -103,6 +103,16 @@ GridMap forestMap(const std::vector<Pillar>& pillars) {
   return map;
 }
 
+// A person-sized moving obstacle (0.5 x 0.5 x 1.8 m) centred at `position`.
+DynamicObstacle person(int id, const Vec3& position, const Vec3& velocity) {
+  DynamicObstacle o;
+  o.id = id;
+  o.position = position;
+  o.velocity = velocity;
+  o.size = Vec3(0.5, 0.5, 1.8);
+  return o;
+}
+
 TEST(VigoPlanner, ReachesAGoal15mAwayThroughPillars) {
   const auto planner = makeVigoPlanner(vigoYaml());
   for (std::uint64_t seed : {1u, 2u, 3u}) {
@@ -121,12 +131,8 @@ TEST(VigoPlanner, ReachesAGoal15mAwayThroughPillars) {
 TEST(VigoPlanner, AvoidsAPersonWalkingAcross) {
   const auto planner = makeVigoPlanner(vigoYaml());
   const GridMap map = forestMap({});
-  DynamicObstacle person;
-  person.id = 1;
-  person.position = Vec3(5.0, -3.0, 0.9);
-  person.velocity = Vec3(0.0, 1.0, 0.0);
-  person.size = Vec3(0.5, 0.5, 1.8);
-  const Outcome o = fly(*planner, map, Vec3(0, 0, 1), Vec3(10, 0, 1), {person}, 30.0);
+  const DynamicObstacle walker = person(1, Vec3(5.0, -3.0, 0.9), Vec3(0.0, 1.0, 0.0));
+  const Outcome o = fly(*planner, map, Vec3(0, 0, 1), Vec3(10, 0, 1), {walker}, 30.0);
   EXPECT_TRUE(o.reached) << planner->lastFailure();
   // Person half-diagonal 0.35 m plus the vehicle's 0.25 m.
   EXPECT_GT(o.min_person_distance, 0.6);
@@ -224,20 +230,16 @@ TEST(VigoPlanner, FallbackPathGetsAroundALongShelf) {
 TEST(VigoPlanner, EscapesAPersonWalkingAtItWhenPlanningFails) {
   GridMap map(Vec3(-6, -6, 0), Vec3(22, 12, 3), 0.1, 0.3);
   map.addBox(Box3{Vec3(3, 0, 1.5), Vec3(0.4, 12.0, 3.0)});  // wall across the whole map
-  DynamicObstacle person;
-  person.id = 1;
-  person.position = Vec3(-5.0, 0.0, 0.9);
-  person.velocity = Vec3(1.0, 0.0, 0.0);
-  person.size = Vec3(0.5, 0.5, 1.8);
+  const DynamicObstacle walker = person(1, Vec3(-5.0, 0.0, 0.9), Vec3(1.0, 0.0, 0.0));
   VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoYaml());
   VigoPlanner escaping(cfg);
-  const Outcome o = fly(escaping, map, Vec3(0, 0, 1), Vec3(8, 0, 1), {person}, 6.0);
+  const Outcome o = fly(escaping, map, Vec3(0, 0, 1), Vec3(8, 0, 1), {walker}, 6.0);
   EXPECT_FALSE(o.reached);
   EXPECT_GT(o.min_person_distance, 0.45);
   EXPECT_GT(o.failures, 0);
   cfg.escape_directions = 0;  // the released code's behaviour: hold, and be walked into
   VigoPlanner holding(cfg);
-  const Outcome h = fly(holding, map, Vec3(0, 0, 1), Vec3(8, 0, 1), {person}, 6.0);
+  const Outcome h = fly(holding, map, Vec3(0, 0, 1), Vec3(8, 0, 1), {walker}, 6.0);
   EXPECT_LT(h.min_person_distance, 0.2);
 }
 
@@ -250,10 +252,7 @@ TEST(VigoPlanner, EscapesOnlyWithinTheBearingLimitOfItsHeading) {
   map.addBox(Box3{Vec3(3, 0, 1.5), Vec3(0.4, 12.0, 3.0)});  // wall across the whole map
   std::vector<DynamicObstacle> people(2);
   for (int k = 0; k < 2; ++k) {
-    people[k].id = k;
-    people[k].position = Vec3(2.2, k == 0 ? 1.2 : -1.2, 0.9);
-    people[k].velocity = Vec3(-1.0, 0.0, 0.0);
-    people[k].size = Vec3(0.5, 0.5, 1.8);
+    people[k] = person(k, Vec3(2.2, k == 0 ? 1.2 : -1.2, 0.9), Vec3(-1.0, 0.0, 0.0));
   }
   // Bearing (deg, from the +x heading) of the end of the first escape; NaN without one.
   auto escapeBearing = [&](double max_bearing_deg) {
@@ -287,20 +286,16 @@ TEST(VigoPlanner, EscapesOnlyWithinTheBearingLimitOfItsHeading) {
 // planner keeps avoiding its coasted estimate; without it, it replans through the person.
 TEST(VigoPlanner, RemembersAPersonThatLeftTheView) {
   const GridMap map = forestMap({});
-  DynamicObstacle person;
-  person.id = 1;
-  person.position = Vec3(5.0, -3.5, 0.9);
-  person.velocity = Vec3(0.0, 0.9, 0.0);
-  person.size = Vec3(0.5, 0.5, 1.8);
+  const DynamicObstacle walker = person(1, Vec3(5.0, -3.5, 0.9), Vec3(0.0, 0.9, 0.0));
   VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoYaml());
   ASSERT_GT(cfg.obstacle_memory_s, 0.0);
   VigoPlanner remembering(cfg);
-  const Outcome o = fly(remembering, map, Vec3(0, 0, 1), Vec3(10, 0, 1), {person}, 30.0, 3.0);
+  const Outcome o = fly(remembering, map, Vec3(0, 0, 1), Vec3(10, 0, 1), {walker}, 30.0, 3.0);
   EXPECT_TRUE(o.reached) << remembering.lastFailure();
   EXPECT_GT(o.min_person_distance, 0.6);
   cfg.obstacle_memory_s = 0.0;
   VigoPlanner forgetting(cfg);
-  const Outcome f = fly(forgetting, map, Vec3(0, 0, 1), Vec3(10, 0, 1), {person}, 30.0, 3.0);
+  const Outcome f = fly(forgetting, map, Vec3(0, 0, 1), Vec3(10, 0, 1), {walker}, 30.0, 3.0);
   EXPECT_LT(f.min_person_distance, 0.6);
 }
 
