@@ -18,6 +18,7 @@ void addTrackEvalCommand(CLI::App& app, Runner* run) {
   struct Opts {
     std::string suite, env, format{"md"}, method{"vigo"}, configs, samples;
     int runs{1};
+    double obstacle_speed{0.0}, turn_rate{-1.0};
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("suite", o->suite, "Suite YAML file")->required();
@@ -29,8 +30,19 @@ void addTrackEvalCommand(CLI::App& app, Runner* run) {
   cmd->add_option("--samples", o->samples,
                   "Also write one CSV line per matched track sample (M), false dynamic sample (F) and in-view\n"
                   "true obstacle (V) to this file, for breaking the errors down");
+  cmd->add_option("--obstacle-speed", o->obstacle_speed,
+                  "Every moving obstacle walks at this speed (m/s) instead of its environment's range")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--turn-rate", o->turn_rate,
+                  "Every moving obstacle stops and turns in place at waypoints at this rate (rad/s; 0 =\n"
+                  "at once). The authors' simulator: --obstacle-speed 0.5 --turn-rate 0.8")
+      ->check(CLI::NonNegativeNumber);
   *run = [=] {
-    const SuiteSpec suite = loadSuite(o->suite);
+    SuiteSpec suite = loadSuite(o->suite);
+    for (EnvironmentSpec& env : suite.environments) {
+      if (o->obstacle_speed > 0.0) setObstacleSpeed(env, o->obstacle_speed);
+      if (o->turn_rate >= 0.0) setObstacleTurnRate(env, o->turn_rate);
+    }
     EpisodeRunner runner(suite, configsDirFor(o->suite, o->configs));
     TrackEvalOptions opt;
     opt.method = o->method;

@@ -5,53 +5,87 @@
 
 namespace vigo {
 
+namespace {
+// Segments shorter than this have no direction of their own: the turn waits for the next
+// segment that has one (so repeated waypoints neither divide by zero nor turn twice).
+constexpr double kMinTurnLength = 1e-9;
+
+// Unsigned angle between two non-zero directions, in [0, pi] (pi for a reversal).
+double turnAngle(const Vec2& a, const Vec2& b) {
+  return std::atan2(std::abs(a.x() * b.y() - a.y() * b.x()), a.dot(b));
+}
+}  // namespace
+
 ObstacleTrajectory::ObstacleTrajectory(std::vector<Vec2> points, double speed_mps, bool periodic,
-                                       double time_offset_s, double height_m)
-    : points_(std::move(points)), speed_(speed_mps), periodic_(periodic), offset_(time_offset_s),
-      z_(0.5 * height_m) {
-  times_.push_back(0.0);
-  for (std::size_t i = 1; i < points_.size(); ++i)
-    times_.push_back(times_.back() + (points_[i] - points_[i - 1]).norm() / speed_);
+                                       double time_offset_s, double height_m,
+                                       double turn_rate_rad_s)
+    : points_(std::move(points)), speed_(speed_mps), turn_rate_(turn_rate_rad_s),
+      periodic_(periodic), offset_(time_offset_s), z_(0.5 * height_m) {
+  const std::size_t n = points_.size();
+  if (n == 0) return;
+  // The pause at each point: the turn from the last direction walked to the next one.
+  std::vector<double> pause(n, 0.0);
+  if (turn_rate_ > 0) {
+    Vec2 heading = Vec2::Zero(), first = Vec2::Zero();
+    bool moved = false;
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+      const Vec2 d = points_[i + 1] - points_[i];
+      if (d.norm() <= kMinTurnLength) continue;
+      if (moved) {
+        pause[i] = turnAngle(heading, d) / turn_rate_;
+      } else {
+        first = d;
+      }
+      heading = d;
+      moved = true;
+    }
+    // A closed periodic path turns at its end towards its first segment; an open one jumps back
+    // to its first point anyway, and an aperiodic one stops at its end.
+    if (periodic_ && moved && (points_.back() - points_.front()).norm() <= kMinTurnLength)
+      pause[n - 1] = turnAngle(heading, first) / turn_rate_;
+  }
+  arrive_.push_back(0.0);
+  depart_.push_back(pause[0]);
+  for (std::size_t i = 1; i < n; ++i) {
+    arrive_.push_back(depart_.back() + (points_[i] - points_[i - 1]).norm() / speed_);
+    depart_.push_back(arrive_.back() + pause[i]);
+  }
 }
 
-int ObstacleTrajectory::segmentAt(double t, double* local_t) const {
-  if (points_.size() < 2 || period() <= 0.0) {
-    *local_t = 0.0;
-    return -1;
-  }
+ObstacleTrajectory::Where ObstacleTrajectory::where(double t) const {
+  if (points_.size() < 2 || period() <= 0.0) return {};
+  const int last = static_cast<int>(points_.size()) - 1;
   double tt = t + offset_;
   if (periodic_) {
     tt = std::fmod(tt, period());
     if (tt < 0) tt += period();
   } else if (tt >= period()) {
-    *local_t = 0.0;
-    return -2;  // finished: stands at the last point
+    return {last, false, 0.0};  // finished: stands at the last point
   } else if (tt < 0) {
     tt = 0;
   }
-  const auto it = std::upper_bound(times_.begin(), times_.end(), tt);
-  int i = static_cast<int>(it - times_.begin()) - 1;
-  i = std::clamp(i, 0, static_cast<int>(points_.size()) - 2);
-  *local_t = tt - times_[i];
-  return i;
+  const auto it = std::upper_bound(arrive_.begin(), arrive_.end(), tt);
+  const int i = std::clamp(static_cast<int>(it - arrive_.begin()) - 1, 0, last);
+  if (i == last || tt < depart_[i]) return {i, false, 0.0};  // turning in place
+  return {i, true, tt - depart_[i]};
 }
 
 Vec3 ObstacleTrajectory::position(double t) const {
-  double lt;
-  const int i = segmentAt(t, &lt);
-  if (i == -1) return points_.empty() ? Vec3(0, 0, z_) : Vec3(points_[0].x(), points_[0].y(), z_);
-  if (i == -2) return Vec3(points_.back().x(), points_.back().y(), z_);
-  const Vec2 d = points_[i + 1] - points_[i];
-  const double len = d.norm();
-  const Vec2 p = len > 0 ? Vec2(points_[i] + d * std::min(1.0, lt * speed_ / len)) : points_[i];
+  if (points_.empty()) return Vec3(0, 0, z_);
+  const Where w = where(t);
+  Vec2 p = points_[w.index];
+  if (w.walking) {
+    const Vec2 d = points_[w.index + 1] - p;
+    const double len = d.norm();
+    if (len > 0) p += d * std::min(1.0, w.walked_s * speed_ / len);
+  }
   return Vec3(p.x(), p.y(), z_);
 }
 
 Vec3 ObstacleTrajectory::velocity(double t) const {
-  double lt;
-  const int i = segmentAt(t, &lt);
-  if (i < 0) return Vec3::Zero();
-  const Vec2 d = points_[i + 1] - points_[i];
+  const Where w = where(t);
+  if (!w.walking) return Vec3::Zero();
+  const Vec2 d = points_[w.index + 1] - points_[w.index];
   const double len = d.norm();
   if (len <= 0) return Vec3::Zero();
   const Vec2 v = d / len * speed_;
@@ -59,10 +93,10 @@ Vec3 ObstacleTrajectory::velocity(double t) const {
 }
 
 ObstacleTrajectory makePatrol(const std::vector<Vec2>& waypoints, double speed, double offset,
-                              double height) {
+                              double height, double turn_rate_rad_s) {
   std::vector<Vec2> pts = waypoints;
   for (int i = static_cast<int>(waypoints.size()) - 2; i >= 0; --i) pts.push_back(waypoints[i]);
-  return ObstacleTrajectory(pts, speed, true, offset, height);
+  return ObstacleTrajectory(pts, speed, true, offset, height, turn_rate_rad_s);
 }
 
 }  // namespace vigo

@@ -119,20 +119,21 @@ MovingObstacleSpec parseMoving(const ConfigNode& n, int index) {
   const std::string pattern = n.getString("pattern");
   m.name = n.getString("name", "person_" + std::to_string(index));
   readRange(n, "speed", &m.speed_min, &m.speed_max, 0.0, true);
+  m.turn_rate_rad_s = n.getNonNegative("turn_rate_rad_s", m.turn_rate_rad_s);
   m.size = n.getVec3("size", m.size);
   if ((m.size.array() <= 0).any()) n.at("size").fail("expected positive sizes");
   if (pattern == "patrol") {
-    n.expectKeys({"pattern", "name", "speed", "size", "waypoints"});
+    n.expectKeys({"pattern", "name", "speed", "turn_rate_rad_s", "size", "waypoints"});
     m.pattern = MovingObstacleSpec::Pattern::Patrol;
     for (const auto& w : n.at("waypoints").elements()) m.waypoints.push_back(asVec2(w));
     if (m.waypoints.size() < 2) n.at("waypoints").fail("expected at least 2 waypoints");
   } else if (pattern == "crossing") {
-    n.expectKeys({"pattern", "name", "speed", "size", "from", "to"});
+    n.expectKeys({"pattern", "name", "speed", "turn_rate_rad_s", "size", "from", "to"});
     m.pattern = MovingObstacleSpec::Pattern::Crossing;
     m.waypoints = {asVec2(n.at("from")), asVec2(n.at("to"))};
     if ((m.waypoints[1] - m.waypoints[0]).norm() <= 0) n.at("to").fail("from == to");
   } else if (pattern == "wander") {
-    n.expectKeys({"pattern", "name", "speed", "size", "region"});
+    n.expectKeys({"pattern", "name", "speed", "turn_rate_rad_s", "size", "region"});
     m.pattern = MovingObstacleSpec::Pattern::Wander;
     const ConfigNode r = n.at("region");
     r.expectKeys({"min", "max"});
@@ -192,6 +193,10 @@ void setForestDensity(EnvironmentSpec& env, double density_per_m2) {
 
 void setObstacleSpeed(EnvironmentSpec& env, double speed_mps) {
   for (auto& m : env.moving) m.speed_min = m.speed_max = speed_mps;
+}
+
+void setObstacleTurnRate(EnvironmentSpec& env, double turn_rate_rad_s) {
+  for (auto& m : env.moving) m.turn_rate_rad_s = turn_rate_rad_s;
 }
 
 void setObstacleCount(EnvironmentSpec& env, int count) {
@@ -359,9 +364,9 @@ std::vector<MovingObstacle> instantiateMovingObstacles(const EnvironmentSpec& en
         len += (q - pts.back()).norm();
         pts.push_back(q);
       }
-      traj = ObstacleTrajectory(pts, speed, false, 0.0, spec.size.z());
+      traj = ObstacleTrajectory(pts, speed, false, 0.0, spec.size.z(), spec.turn_rate_rad_s);
     } else {
-      traj = makePatrol(spec.waypoints, speed, 0.0, spec.size.z());
+      traj = makePatrol(spec.waypoints, speed, 0.0, spec.size.z(), spec.turn_rate_rad_s);
     }
     // Random phase, redrawn (boundedly) if the obstacle would start on top of the drone.
     for (int k = 0; k < 32; ++k) {
@@ -370,8 +375,9 @@ std::vector<MovingObstacle> instantiateMovingObstacles(const EnvironmentSpec& en
                                : rng.uniform(0.0, traj.period());
       ObstacleTrajectory t2 =
           spec.pattern == MovingObstacleSpec::Pattern::Wander
-              ? ObstacleTrajectory(traj.points(), speed, false, phase, spec.size.z())
-              : makePatrol(spec.waypoints, speed, phase, spec.size.z());
+              ? ObstacleTrajectory(traj.points(), speed, false, phase, spec.size.z(),
+                                   spec.turn_rate_rad_s)
+              : makePatrol(spec.waypoints, speed, phase, spec.size.z(), spec.turn_rate_rad_s);
       const Vec3 p0 = t2.position(0.0);
       traj = t2;
       if (Vec2(p0.x() - drone_start.x(), p0.y() - drone_start.y()).norm() >=

@@ -45,6 +45,13 @@ struct MovingObstacleSpec {
   std::vector<Vec2> waypoints;  // patrol: the waypoints; crossing: from, to
   Vec2 region_min{Vec2::Zero()}, region_max{Vec2::Zero()};  // wander
   double speed_min{0.5}, speed_max{1.5};
+  // Turns in place at every waypoint at this rate (rad/s; 0 = instantly, the default). The
+  // authors' Gazebo obstaclePathPlugin turned every obstacle in place at 0.8 rad/s (almost 4 s
+  // standing at each reversal, at 0.5 m/s); our people reverse at once by default, a harder
+  // test of tracking and avoidance (with 0.8 rad/s, EGO's success on the CI episodes rose from
+  // 15 to 19 of 21). `vigo track-eval --obstacle-speed 0.5 --turn-rate 0.8` measures Table I in their
+  // conditions.
+  double turn_rate_rad_s{0.0};
   Vec3 size{0.5, 0.5, 1.8};
 };
 
@@ -101,6 +108,7 @@ EnvironmentSpec parseEnvironment(const ConfigNode& root);
 // Variations of an environment for parameter sweeps (applied after loading).
 void setForestDensity(EnvironmentSpec& env, double density_per_m2);  // regenerates the forest
 void setObstacleSpeed(EnvironmentSpec& env, double speed_mps);      // every moving obstacle
+void setObstacleTurnRate(EnvironmentSpec& env, double turn_rate_rad_s);  // every moving obstacle
 void setObstacleCount(EnvironmentSpec& env, int count);             // keep the first `count`
 
 // The moving obstacles of one run: patterns instantiated with speeds and phases drawn from

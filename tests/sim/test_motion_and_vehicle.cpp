@@ -1,6 +1,9 @@
 // Moving obstacles are closed-form in time; the vehicle tracks its setpoints.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "sim/obstacle_motion.h"
 #include "sim/scenario.h"
 #include "sim/world.h"
@@ -8,7 +11,7 @@
 namespace vigo {
 
 TEST(ObstacleMotion, PatrolGoesBackAndForthAtItsSpeed) {
-  const ObstacleTrajectory t = makePatrol({Vec2(0, 0), Vec2(4, 0)}, 1.0, 0.0, 1.8);
+  const ObstacleTrajectory t = makePatrol({Vec2(0, 0), Vec2(4, 0)}, 1.0, 0.0, 1.8, 0.0);  // instant
   EXPECT_NEAR(t.period(), 8.0, 1e-12);
   EXPECT_NEAR(t.position(1.0).x(), 1.0, 1e-12);
   EXPECT_NEAR(t.position(5.0).x(), 3.0, 1e-12);
@@ -24,9 +27,91 @@ TEST(ObstacleMotion, PatrolGoesBackAndForthAtItsSpeed) {
 }
 
 TEST(ObstacleMotion, AperiodicPathStopsAtItsEnd) {
-  const ObstacleTrajectory t({Vec2(0, 0), Vec2(0, 2)}, 0.5, false, 0.0, 1.8);
+  const ObstacleTrajectory t({Vec2(0, 0), Vec2(0, 2)}, 0.5, false, 0.0, 1.8, 0.8);
   EXPECT_NEAR(t.position(10.0).y(), 2.0, 1e-12);
   EXPECT_EQ(t.velocity(10.0), Vec3::Zero());
+}
+
+// Turn rate 0 is the motion before turns in place: a corner patrol at 2 m/s, by hand.
+TEST(ObstacleMotion, ZeroTurnRateTurnsInstantly) {
+  const ObstacleTrajectory t = makePatrol({Vec2(0, 0), Vec2(3, 0), Vec2(3, 4)}, 2.0, 0.5, 1.8, 0.0);
+  EXPECT_NEAR(t.period(), 7.0, 1e-12);  // 14 m at 2 m/s
+  const struct {
+    double t;
+    Vec2 p, v;
+  } expected[] = {{0.5, {2, 0}, {2, 0}},  {1.5, {3, 1}, {0, 2}}, {2.5, {3, 3}, {0, 2}},
+                  {3.5, {3, 3}, {0, -2}}, {5.5, {2, 0}, {-2, 0}}, {7.5, {2, 0}, {2, 0}},
+                  {-1.0, {1, 0}, {-2, 0}}};
+  for (const auto& e : expected) {
+    EXPECT_NEAR((t.position(e.t).head<2>() - e.p).norm(), 0.0, 1e-12) << e.t;
+    EXPECT_NEAR((t.velocity(e.t).head<2>() - e.v).norm(), 0.0, 1e-12) << e.t;
+  }
+}
+
+// A crossing (a patrol between two points) stops at each end and turns around in place.
+TEST(ObstacleMotion, CrossingTurnsAroundInPlaceAtBothEnds) {
+  const double rate = 0.8, pause = M_PI / rate;
+  const ObstacleTrajectory t = makePatrol({Vec2(0, 0), Vec2(4, 0)}, 1.0, 0.0, 1.8, rate);
+  EXPECT_NEAR(t.period(), 2 * 4.0 / 1.0 + 2 * pause, 1e-12);
+  EXPECT_NEAR(t.position(2.0).x(), 2.0, 1e-12);
+  EXPECT_NEAR(t.velocity(2.0).x(), 1.0, 1e-12);
+  for (const double s : {4.0 + 1e-6, 4.0 + 0.5 * pause, 4.0 + pause - 1e-6}) {  // at the far end
+    EXPECT_NEAR((t.position(s) - Vec3(4, 0, 0.9)).norm(), 0.0, 1e-12) << s;
+    EXPECT_EQ(t.velocity(s), Vec3::Zero()) << s;
+  }
+  EXPECT_NEAR(t.position(4.0 + pause + 1.0).x(), 3.0, 1e-12);  // walks back at 1 m/s
+  EXPECT_NEAR(t.velocity(4.0 + pause + 1.0).x(), -1.0, 1e-12);
+  const double home = 8.0 + pause;  // back at the start, where the path closes
+  EXPECT_NEAR(t.position(home + 0.5 * pause).x(), 0.0, 1e-12);
+  EXPECT_EQ(t.velocity(home + 0.5 * pause), Vec3::Zero());
+  EXPECT_NEAR(t.position(t.period() + 1.0).x(), 1.0, 1e-12);
+  EXPECT_NEAR(t.velocity(t.period() + 1.0).x(), 1.0, 1e-12);
+}
+
+TEST(ObstacleMotion, CornerPausesForItsAngle) {
+  const double rate = 0.8, corner = 0.5 * M_PI / rate, reverse = M_PI / rate;
+  const ObstacleTrajectory t =
+      makePatrol({Vec2(0, 0), Vec2(2, 0), Vec2(2, 2)}, 1.0, 0.0, 1.8, rate);
+  EXPECT_NEAR(t.period(), 8.0 + 2 * corner + 2 * reverse, 1e-12);
+  EXPECT_EQ(t.velocity(2.0 + 0.5 * corner), Vec3::Zero());
+  EXPECT_NEAR((t.position(2.0 + 0.5 * corner) - Vec3(2, 0, 0.9)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((t.position(2.0 + corner + 1.0) - Vec3(2, 1, 0.9)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((t.velocity(2.0 + corner + 1.0) - Vec3(0, 1, 0)).norm(), 0.0, 1e-12);
+  // Aperiodic (wander): the same pause at the corner, then it stops at its end for good.
+  const ObstacleTrajectory w({Vec2(0, 0), Vec2(2, 0), Vec2(2, 2)}, 1.0, false, 0.0, 1.8, rate);
+  EXPECT_NEAR(w.period(), 4.0 + corner, 1e-12);
+  EXPECT_EQ(w.velocity(2.0 + 0.5 * corner), Vec3::Zero());
+  EXPECT_NEAR((w.position(2.0 + corner + 1.0) - Vec3(2, 1, 0.9)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((w.position(100.0) - Vec3(2, 2, 0.9)).norm(), 0.0, 1e-12);
+  EXPECT_EQ(w.velocity(100.0), Vec3::Zero());
+}
+
+TEST(ObstacleMotion, PositionIsContinuousThroughTheTurns) {
+  const double speed = 1.3;
+  for (const double rate : {0.0, 0.8}) {
+    const ObstacleTrajectory t =
+        makePatrol({Vec2(0, 0), Vec2(3, 0), Vec2(1, 2), Vec2(1, -1)}, speed, 0.37, 1.8, rate);
+    double worst = 0.0;
+    Vec3 prev = t.position(0.0);
+    for (int k = 1; k * 1e-3 <= 2 * t.period(); ++k) {
+      const Vec3 p = t.position(k * 1e-3);
+      worst = std::max(worst, (p - prev).norm());
+      prev = p;
+    }
+    EXPECT_LE(worst, speed * 1e-3 + 1e-9) << rate;
+  }
+}
+
+TEST(ObstacleMotion, RepeatedWaypointsTurnOnceAndStayFinite) {
+  const double rate = 0.8, corner = 0.5 * M_PI / rate, reverse = M_PI / rate;
+  const ObstacleTrajectory t =
+      makePatrol({Vec2(0, 0), Vec2(0, 0), Vec2(2, 0), Vec2(2, 0), Vec2(2, 2)}, 1.0, 0.0, 1.8, rate);
+  EXPECT_NEAR(t.period(), 8.0 + 2 * corner + 2 * reverse, 1e-12);  // as without the repeats
+  for (double s = 0; s < 2 * t.period(); s += 0.01)
+    EXPECT_TRUE(t.position(s).allFinite() && t.velocity(s).allFinite()) << s;
+  const ObstacleTrajectory still = makePatrol({Vec2(1, 1), Vec2(1, 1)}, 1.0, 0.0, 1.8, rate);
+  EXPECT_EQ(still.position(3.0), Vec3(1, 1, 0.9));
+  EXPECT_EQ(still.velocity(3.0), Vec3::Zero());
 }
 
 namespace {

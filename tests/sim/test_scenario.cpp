@@ -125,6 +125,36 @@ TEST(Scenario, NegativeSpeed) {
   expectError(writeSuite("negative_speed", env), {"env.yaml:8", "speed", "> 0"}, 8);
 }
 
+TEST(Scenario, TurnRate) {
+  // Absent: 0 (instant turns); given: read for every pattern and passed to the trajectory.
+  const SuiteSpec defaults = loadSuite(writeSuite("turn_default", kGoodEnv));
+  EXPECT_DOUBLE_EQ(defaults.environments[0].moving[0].turn_rate_rad_s, 0.0);
+  std::string env = kGoodEnv;
+  env.replace(env.find("speed: [0.5, 1.0]"), 17, "speed: 1.0, turn_rate_rad_s: 0.5");
+  env += "  - {pattern: patrol, waypoints: [[6, -3], [6, 3]], turn_rate_rad_s: 0}\n"
+         "  - {pattern: wander, region: {min: [7, -3], max: [9, 3]}, turn_rate_rad_s: 1.2}\n";
+  const SuiteSpec suite = loadSuite(writeSuite("turn_rate", env));
+  const EnvironmentSpec& e = suite.environments[0];
+  ASSERT_EQ(e.moving.size(), 3u);
+  EXPECT_DOUBLE_EQ(e.moving[0].turn_rate_rad_s, 0.5);
+  EXPECT_DOUBLE_EQ(e.moving[1].turn_rate_rad_s, 0.0);
+  EXPECT_DOUBLE_EQ(e.moving[2].turn_rate_rad_s, 1.2);
+  const auto movers = instantiateMovingObstacles(e, 7, e.goals[0], 1.5, 40);
+  EXPECT_DOUBLE_EQ(movers[0].trajectory.turnRate(), 0.5);
+  // 6 m there and back at 1 m/s, and a reversal of pi / 0.5 s at each end.
+  EXPECT_NEAR(movers[0].trajectory.period(), 12.0 + 2 * M_PI / 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(movers[2].trajectory.turnRate(), 1.2);
+}
+
+TEST(Scenario, BadTurnRate) {
+  std::string env = kGoodEnv;
+  env.replace(env.find("speed: [0.5, 1.0]"), 17, "turn_rate_rad_s: -0.8");
+  expectError(writeSuite("negative_turn", env), {"env.yaml:8", "turn_rate_rad_s", ">= 0"}, 8);
+  env = kGoodEnv;
+  env.replace(env.find("speed: [0.5, 1.0]"), 17, "turn_rate_rad_s: fast");
+  expectError(writeSuite("text_turn", env), {"env.yaml:8", "turn_rate_rad_s", "expected a number"}, 8);
+}
+
 TEST(Scenario, GoalInsideObstacle) {
   std::string env = kGoodEnv;
   env.replace(env.find("goals: [[5, 0]]"), 15, "goals: [[2.5, 2.0]]");
