@@ -47,8 +47,16 @@ map_depth_fusion:
                              #   hit (ours, off): hit now, occupied or not (no leading-edge lag); measured over
                              #   20 runs with hull centres and the trim: position 0.099, false dynamic 27
   hull: faces                # outer voxel faces (as before); centres (ours, off): through the outermost voxel centres
-  column_min_fraction: 0.0   # off (released); ours: 0.5 trims sparse depth-noise columns/layers; measured over
-                             #   20 runs: position 0.123, velocity 0.167, size 0.080, recall 0.37, false dynamic 16
+  column_min_fraction: 0.5   # ours; released: none (0.0). Columns with under half the voxels of the fullest one, and
+                             #   layers with under half the columns of the fullest one, are depth noise and stay out
+                             #   of the hull (a robust top and near face). Measured with the voxel footprint and the tracker
+                             #   corrections, 3 runs: position 0.103 -> 0.090, velocity 0.197 -> 0.167, false dynamic 2 -> 5
+  footprint: points          # ours; released: voxels (the hull). points: from this frame's depth points inside
+                             #   the fused box (no 0.1 m quantisation, no occupancy lag; see map_depth_fusion.h)
+  point_skip_px: 2
+  point_margin_m: 0.1
+  point_trim_fraction: 0.05
+  point_min_count: 20
   split_components: true     # ours; released: one box per proposal, too-wide ones dropped (see map_depth_fusion.h)
   component_gap_voxels: 1    # ours; footprint cells with up to this many empty cells between them connect
 
@@ -58,7 +66,7 @@ tracker:
   match_distance_m: 0.22
   kf_e_p: 0.3
   kf_e_q: 0.002
-  kf_e_r: 0.3
+  kf_e_r: 0.1                # released: 0.3 (for the voxel footprint's noisier centres)
   avg_velocity_history_size: 10
   velocity_window: 1         # released: one-frame difference (ours: n-frame slope; measured worse)
   turn_window: 6             # ours; released: none (0). Velocity-consistency gate: when the slope of the last
@@ -68,6 +76,8 @@ tracker:
   box_history_size: 50       # pre_history_clean_size
   max_missed_frames: 2       # ours; released code: 0
   ground_thickness_m: 0.0
+  latency_compensation_s: 0.0   # ours; released: 0. Reported position predicted ahead by this (0.03 with footprint: voxels)
+  surface_offset_m: 0.07        # ours; released: 0. Reported position moved away from the camera by this (0.04 with voxels)
 
 dynamic_filter:
   velocity_threshold_mps: 0.4
@@ -89,6 +99,9 @@ dynamic_filter:
   height_limit_lower_m: 1.3
   height_limit_upper_m: 2.0
   lowest_point_limit_m: 0.2
+  image_border_px: 8         # ours; released: a field-of-view margin with an inverted test (never active).
+                             #   A proposal within 8 px of the image's side votes static: the view cuts it, and its
+                             #   visible part moves with the camera (hall, 6 runs: false dynamic 8 -> 0; 2 px the same)
 
 region_cleaning:
   history_size: 50           # pre_history_clean_size

@@ -32,11 +32,11 @@ void addTrackEvalCommand(CLI::App& app, Runner* run) {
                   "true obstacle (V) to this file, for breaking the errors down");
   cmd->add_option("--obstacle-speed", o->obstacle_speed,
                   "Every moving obstacle walks at this speed (m/s) instead of its environment's range")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(0.01, 10.0));
   cmd->add_option("--turn-rate", o->turn_rate,
                   "Every moving obstacle stops and turns in place at waypoints at this rate (rad/s; 0 =\n"
                   "at once). The authors' simulator: --obstacle-speed 0.5 --turn-rate 0.8")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0.0, 100.0));
   *run = [=] {
     SuiteSpec suite = loadSuite(o->suite);
     for (EnvironmentSpec& env : suite.environments) {

@@ -14,7 +14,8 @@ DynamicObstacleFilterConfig DynamicObstacleFilterConfig::fromConfig(const Config
                    "edge_consistency_frames", "edge_consistency_min_frames", "size_ratio_lower",
                    "size_ratio_upper", "fused_box_width_limit_lower_m",
                    "fused_box_width_limit_upper_m", "height_limit_lower_m", "height_limit_upper_m",
-                   "lowest_point_limit_m"});
+                   "lowest_point_limit_m", "image_border_px"});
+  c.image_border_px = node.getIntInRange("image_border_px", 0, 10000, c.image_border_px);
   c.velocity_threshold_mps = node.getNonNegative("velocity_threshold_mps", c.velocity_threshold_mps);
   c.continuity_thresh = node.getInRange("continuity_thresh", -1.0, 1.0, c.continuity_thresh);
   c.continuity_filter_history_size =
@@ -90,10 +91,10 @@ double DynamicObstacleFilter::edgeConsistency(const std::deque<Box3>& boxes) con
 
 void DynamicObstacleFilter::classify(double mean_speed_mps, const std::deque<Vec2>& centers,
                                      const Box3& box, DynamicVoteState& s,
-                                     const std::deque<Box3>* measured_boxes) const {
+                                     const std::deque<Box3>* measured_boxes, bool at_image_border) const {
   const bool edges_ok = cfg_.edge_consistency_thresh <= 0.0 || measured_boxes == nullptr ||
                         edgeConsistency(*measured_boxes) >= cfg_.edge_consistency_thresh;
-  const bool vote = s.force_dynamic || (mean_speed_mps > cfg_.velocity_threshold_mps &&
+  const bool vote = s.force_dynamic || (!at_image_border && mean_speed_mps > cfg_.velocity_threshold_mps &&
                                         continuity(centers) >= cfg_.continuity_thresh &&
                                         isPersonShaped(box) && edges_ok);
   s.votes.push_back(vote ? 1 : 0);

@@ -36,6 +36,11 @@ struct DynamicObstacleFilterConfig {
   double edge_consistency_thresh{0.0};
   int edge_consistency_frames{10};
   int edge_consistency_min_frames{3};
+  // Ours: a box whose depth-image proposal reaches within this many pixels of the image's
+  // left or right edge votes "static" (the released code's field-of-view margin, whose test
+  // was inverted there). The view cuts such an object: its visible part, a shelf's end or a
+  // person half in view, moves with the camera, not with the object. 0 disables.
+  int image_border_px{0};
   // Person-shape test (metres).
   double size_ratio_lower{0.2};  // width / height and length / height
   double size_ratio_upper{0.7};
@@ -68,8 +73,10 @@ class DynamicObstacleFilter {
   double edgeConsistency(const std::deque<Box3>& measured_boxes) const;
   // One frame: first-layer vote, then the vote over the recent history. `measured_boxes`
   // (the track's measured boxes, oldest first) feeds the edge-consistency gate; null skips it.
+  // `at_image_border`: the box's proposal is cut by the image's side (see image_border_px).
   void classify(double mean_speed_mps, const std::deque<Vec2>& centers, const Box3& box,
-                DynamicVoteState& state, const std::deque<Box3>* measured_boxes = nullptr) const;
+                DynamicVoteState& state, const std::deque<Box3>* measured_boxes = nullptr,
+                bool at_image_border = false) const;
 
   const DynamicObstacleFilterConfig& config() const { return cfg_; }
 

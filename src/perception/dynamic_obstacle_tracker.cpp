@@ -11,7 +11,8 @@ DynamicObstacleTrackerConfig DynamicObstacleTrackerConfig::fromConfig(const Conf
   node.expectKeys({"timestep_s", "overlap_threshold", "match_distance_m", "kf_e_p", "kf_e_q",
                    "kf_e_r", "avg_velocity_history_size", "velocity_window", "turn_window",
                    "turn_gate_mps", "turn_frames", "history_size", "box_history_size",
-                   "max_missed_frames", "ground_thickness_m"});
+                   "max_missed_frames", "ground_thickness_m", "latency_compensation_s",
+                   "surface_offset_m"});
   c.timestep_s = node.getPositive("timestep_s", c.timestep_s);
   c.overlap_threshold = node.getInRange("overlap_threshold", 0.0, 1.0, c.overlap_threshold);
   c.match_distance_m = node.getNonNegative("match_distance_m", c.match_distance_m);
@@ -29,6 +30,8 @@ DynamicObstacleTrackerConfig DynamicObstacleTrackerConfig::fromConfig(const Conf
   c.box_history_size = node.getIntInRange("box_history_size", 1, 100000, c.box_history_size);
   c.max_missed_frames = node.getIntInRange("max_missed_frames", 0, 1000, c.max_missed_frames);
   c.ground_thickness_m = node.getDouble("ground_thickness_m", c.ground_thickness_m);
+  c.latency_compensation_s = node.getNonNegative("latency_compensation_s", c.latency_compensation_s);
+  c.surface_offset_m = node.getNonNegative("surface_offset_m", c.surface_offset_m);
   return c;
 }
 
@@ -112,7 +115,10 @@ void DynamicObstacleTracker::push(Track& t, const Box3& measured, double time_s)
   while (static_cast<int>(t.box_history.size()) > cfg_.box_history_size) t.box_history.pop_front();
 }
 
-void DynamicObstacleTracker::update(const std::vector<Box3>& boxes, double time_s) {
+void DynamicObstacleTracker::update(const std::vector<Box3>& boxes, double time_s,
+                                    const Vec3& camera_position,
+                                    const std::vector<bool>* at_image_border) {
+  camera_xy_ = camera_position.head<2>();
   double dt = cfg_.timestep_s;
   if (have_time_ && time_s - last_time_s_ > 0.0) dt = time_s - last_time_s_;
   have_time_ = true;
@@ -172,7 +178,8 @@ void DynamicObstacleTracker::update(const std::vector<Box3>& boxes, double time_
         t.turn_count = 0;
       }
     }
-    filter_.classify(t.mean_velocity.norm(), t.centers, t.box, t.vote, &t.measured_boxes);
+    filter_.classify(t.mean_velocity.norm(), t.centers, t.box, t.vote, &t.measured_boxes,
+                     at_image_border != nullptr && (*at_image_border)[bi]);
     kept.push_back(std::move(t));
   }
   // Track birth: new tracks start at rest.
@@ -197,7 +204,10 @@ std::vector<DynamicObstacle> DynamicObstacleTracker::dynamicObstacles() const {
     if (!t.vote.dynamic) continue;
     DynamicObstacle o;
     o.id = t.id;
-    o.position = Vec3(t.box.center.x(), t.box.center.y(), 0.5 * t.box.size.z() + cfg_.ground_thickness_m);
+    Vec2 c = t.box.center.head<2>() + cfg_.latency_compensation_s * t.mean_velocity;
+    const Vec2 ray = c - camera_xy_;
+    if (ray.norm() > 1e-9) c += cfg_.surface_offset_m * ray.normalized();
+    o.position = Vec3(c.x(), c.y(), 0.5 * t.box.size.z() + cfg_.ground_thickness_m);
     o.velocity = Vec3(t.mean_velocity.x(), t.mean_velocity.y(), 0.0);
     o.size = t.box.size;
     out.push_back(o);

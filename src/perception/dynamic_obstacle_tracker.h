@@ -43,6 +43,22 @@ struct DynamicObstacleTrackerConfig {
   // drops a track at its first missed frame (0); one missed frame must not reset the votes.
   int max_missed_frames{2};
   double ground_thickness_m{0.0};     // dynamic boxes stand on the ground: z = h/2 + this
+  // Ours (released: 0, 0): corrections of two biases of a fused box, applied to the reported
+  // position of a confirmed obstacle only (association, votes and cleaning use the filtered
+  // box as before). Both were measured on the paper suite with `track-eval --samples`
+  // (results/track_eval.md):
+  // - latency_compensation_s: a footprint from the voxels lags behind a walking person (a
+  //   voxel the person walks into needs several hits to become occupied, one it leaves several
+  //   misses to become free): the reported position is predicted ahead by this time at the
+  //   reported velocity (0.03 s for map_depth_fusion.footprint: voxels; a footprint from the
+  //   frame's points does not lag).
+  // - surface_offset_m: the camera sees only the near side of a person, and the near edge of
+  //   the footprint lies in front of that surface (the nearest voxel's outer face, or the
+  //   near quantile of the points, spread by stereo noise), while the trimmed extent is a
+  //   little smaller than the object: the reported position moves away from the camera by
+  //   this distance.
+  double latency_compensation_s{0.0};
+  double surface_offset_m{0.0};
 
   static DynamicObstacleTrackerConfig fromConfig(const ConfigNode& node);
 };
@@ -68,14 +84,18 @@ class DynamicObstacleTracker {
   DynamicObstacleTracker(const DynamicObstacleTrackerConfig& tracker_config,
                          const DynamicObstacleFilterConfig& filter_config);
 
-  // One frame of fused boxes at time `time_s`.
-  void update(const std::vector<Box3>& boxes, double time_s);
+  // One frame of fused boxes at time `time_s`, seen from `camera_position`; `at_image_border`
+  // (optional, one flag per box): the box's proposal is cut by the image's side.
+  void update(const std::vector<Box3>& boxes, double time_s,
+              const Vec3& camera_position = Vec3::Zero(),
+              const std::vector<bool>* at_image_border = nullptr);
 
   const std::vector<Track>& tracks() const { return tracks_; }
   // Confirmed moving obstacles (position = box centre on the ground plane convention).
   std::vector<DynamicObstacle> dynamicObstacles() const;
 
   const DynamicObstacleTrackerConfig& config() const { return cfg_; }
+  const DynamicObstacleFilter& filter() const { return filter_; }
 
  private:
   bool associates(const Box3& track_box, const Box3& box) const;
@@ -87,6 +107,7 @@ class DynamicObstacleTracker {
   int next_id_{0};
   bool have_time_{false};
   double last_time_s_{0.0};
+  Vec2 camera_xy_{Vec2::Zero()};
 };
 
 }  // namespace vigo

@@ -1,6 +1,7 @@
 #include "perception/map_depth_fusion.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 namespace vigo {
@@ -11,7 +12,18 @@ MapDepthFusionConfig MapDepthFusionConfig::fromConfig(const ConfigNode& node) {
   node.expectKeys({"raw_box_width_limit_upper_m", "raw_box_height_limit_upper_m",
                    "raw_box_height_clamp_m", "inflate_coefficient", "map_refine_floor_m",
                    "square_footprint", "voxels", "split_components", "component_gap_voxels", "hull",
-                   "column_min_fraction"});
+                   "column_min_fraction", "footprint", "point_skip_px", "point_margin_m",
+                   "point_trim_fraction", "point_min_count"});
+  if (node.has("footprint")) {
+    const std::string s = node.getString("footprint");
+    if (s == "points") c.footprint_from_points = true;
+    else if (s == "voxels") c.footprint_from_points = false;
+    else node.at("footprint").fail("expected 'voxels' or 'points', got '" + s + "'");
+  }
+  c.point_skip_px = node.getIntInRange("point_skip_px", 1, 64, c.point_skip_px);
+  c.point_margin_m = node.getNonNegative("point_margin_m", c.point_margin_m);
+  c.point_trim_fraction = node.getInRange("point_trim_fraction", 0.0, 0.49, c.point_trim_fraction);
+  c.point_min_count = node.getIntInRange("point_min_count", 2, 1000000, c.point_min_count);
   c.column_min_fraction = node.getInRange("column_min_fraction", 0.0, 1.0, c.column_min_fraction);
   c.raw_box_width_limit_upper_m = node.getPositive("raw_box_width_limit_upper_m", c.raw_box_width_limit_upper_m);
   c.raw_box_height_limit_upper_m = node.getPositive("raw_box_height_limit_upper_m", c.raw_box_height_limit_upper_m);
@@ -236,29 +248,111 @@ std::vector<FusedObstacle> MapDepthFusion::refine(const std::vector<RegionPropos
       }
       FusedObstacle f;
       f.proposal = p;
-      if (cfg_.square_footprint_max) {
-        // The unseen part of an object lies behind its visible surface: grow the shorter side
-        // away from the camera, so the centre does not move as other faces come into view.
-        const double sq = std::max(wx, wy);
-        if (camera_position.x() <= 0.5 * (x0 + x1))
-          x1 = x0 + sq;
-        else
-          x0 = x1 - sq;
-        if (camera_position.y() <= 0.5 * (y0 + y1))
-          y1 = y0 + sq;
-        else
-          y0 = y1 - sq;
-        f.box.center = Vec3(0.5 * (x0 + x1), 0.5 * (y0 + y1), vertical.center.z());
-        f.box.size = Vec3(sq, sq, vertical.size.z());
-      } else {
-        const double sq = 0.5 * (wx + wy);
-        f.box.center = Vec3(0.5 * (x0 + x1), 0.5 * (y0 + y1), vertical.center.z());
-        f.box.size = Vec3(sq, sq, vertical.size.z());
-      }
+      f.box.center.z() = vertical.center.z();
+      f.box.size.z() = vertical.size.z();
+      squareFootprint(x0, x1, y0, y1, camera_position, f.box);
       out.push_back(f);
     }
   }
   return out;
+}
+
+void MapDepthFusion::squareFootprint(double x0, double x1, double y0, double y1,
+                                     const Vec3& camera_position, Box3& box) const {
+  const double wx = x1 - x0, wy = y1 - y0;
+  if (cfg_.square_footprint_max) {
+    // The unseen part of an object lies behind its visible surface: grow the shorter side
+    // away from the camera, so the centre does not move as other faces come into view.
+    const double sq = std::max(wx, wy);
+    if (camera_position.x() <= 0.5 * (x0 + x1))
+      x1 = x0 + sq;
+    else
+      x0 = x1 - sq;
+    if (camera_position.y() <= 0.5 * (y0 + y1))
+      y1 = y0 + sq;
+    else
+      y0 = y1 - sq;
+    box.center.head<2>() = Vec2(0.5 * (x0 + x1), 0.5 * (y0 + y1));
+    box.size.head<2>() = Vec2(sq, sq);
+  } else {
+    const double sq = 0.5 * (wx + wy);
+    box.center.head<2>() = Vec2(0.5 * (x0 + x1), 0.5 * (y0 + y1));
+    box.size.head<2>() = Vec2(sq, sq);
+  }
+}
+
+void MapDepthFusion::refineFootprints(std::vector<FusedObstacle>& fused, const DepthFrame& frame) const {
+  if (!cfg_.footprint_from_points) return;
+  const CameraIntrinsics& in = frame.intrinsics;
+  const Mat3 r = frame.world_T_camera.linear();
+  const Vec3 cam = frame.world_T_camera.translation();
+  const int step = cfg_.point_skip_px;
+  std::vector<double> xs, ys;
+  for (FusedObstacle& f : fused) {
+    const Box3& b = f.box;
+    const Vec3 lo(b.min().x() - cfg_.point_margin_m, b.min().y() - cfg_.point_margin_m,
+                  std::max(b.min().z(), cfg_.map_refine_floor_m));
+    const Vec3 hi(b.max().x() + cfg_.point_margin_m, b.max().y() + cfg_.point_margin_m, b.max().z());
+    xs.clear();
+    ys.clear();
+    // The proposal's pixels, within the image of the region (a part split off a wide
+    // proposal covers a small share of it).
+    const RegionProposal& p = f.proposal;
+    int u0 = std::max(0, p.u_min), u1 = std::min(in.width - 1, p.u_max);
+    int v0 = std::max(0, p.v_min), v1 = std::min(in.height - 1, p.v_max);
+    double pu0 = 1e300, pu1 = -1e300, pv0 = 1e300, pv1 = -1e300, z0 = 1e300, z1 = -1e300;
+    bool in_front = true;
+    for (int k = 0; k < 8 && in_front; ++k) {
+      const Vec3 corner((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(), (k & 4) ? hi.z() : lo.z());
+      const Vec3 c = r.transpose() * (corner - cam);
+      in_front = c.z() > 1e-3;
+      z0 = std::min(z0, c.z());
+      z1 = std::max(z1, c.z());
+      pu0 = std::min(pu0, in.fx * c.x() / c.z() + in.cx);
+      pu1 = std::max(pu1, in.fx * c.x() / c.z() + in.cx);
+      pv0 = std::min(pv0, in.fy * c.y() / c.z() + in.cy);
+      pv1 = std::max(pv1, in.fy * c.y() / c.z() + in.cy);
+    }
+    if (in_front) {  // on the proposal's own pixel grid, so the points do not depend on the cut
+      const auto first = [step](int start, double from) {
+        return from <= start ? start : start + (static_cast<int>(std::ceil(from)) - start + step - 1) / step * step;
+      };
+      u0 = first(u0, pu0);
+      v0 = first(v0, pv0);
+      u1 = std::min(u1, static_cast<int>(std::ceil(pu1)));
+      v1 = std::min(v1, static_cast<int>(std::ceil(pv1)));
+    }
+    if (!in_front) z0 = 0.0, z1 = 1e300;
+    // Depth (optical z) outside the region's range rejects a pixel before its 3D test.
+    for (int v = v0; v <= v1; v += step) {
+      for (int u = u0; u <= u1; u += step) {
+        const double d = frame.at(u, v);
+        if (!(d >= z0 && d <= z1) || !(d > 0.0) || !std::isfinite(d)) continue;
+        const Vec3 q = cam + r * Vec3((u - in.cx) * d / in.fx, (v - in.cy) * d / in.fy, d);
+        if ((q.array() < lo.array()).any() || (q.array() > hi.array()).any()) continue;
+        xs.push_back(q.x());
+        ys.push_back(q.y());
+      }
+    }
+    if (static_cast<int>(xs.size()) < cfg_.point_min_count) continue;
+    // The two quantiles of each axis; the upper one is searched only above the lower one.
+    const double t = cfg_.point_trim_fraction;
+    const auto extent = [t](std::vector<double>& a, double& lo_q, double& hi_q) {
+      const auto rank = [&a](double q) {
+        return std::min(a.size() - 1, static_cast<std::size_t>(q * (a.size() - 1) + 0.5));
+      };
+      const auto lo_it = a.begin() + static_cast<std::ptrdiff_t>(rank(t));
+      const auto hi_it = a.begin() + static_cast<std::ptrdiff_t>(rank(1.0 - t));
+      std::nth_element(a.begin(), lo_it, a.end());
+      lo_q = *lo_it;
+      if (hi_it > lo_it) std::nth_element(lo_it + 1, hi_it, a.end());
+      hi_q = *hi_it;
+    };
+    double x0, x1, y0, y1;
+    extent(xs, x0, x1);
+    extent(ys, y0, y1);
+    squareFootprint(x0, x1, y0, y1, cam, f.box);
+  }
 }
 
 }  // namespace vigo

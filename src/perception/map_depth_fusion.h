@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/config.h"
+#include "core/depth_image.h"
 #include "core/types.h"
 #include "perception/dynamic_region_cleaner.h"
 #include "perception/occupancy_map.h"
@@ -63,6 +64,19 @@ struct MapDepthFusionConfig {
   // part's height runs to its own highest voxel.
   bool split_components{false};
   int component_gap_voxels{1};
+  // Ours: where the footprint's position comes from once the voxels have found the object.
+  // "voxels" (released): the voxel hull, quantised to the map's 0.1 m (its centre jumps by
+  // half a voxel from frame to frame) and lagging behind a walking person (a voxel becomes
+  // occupied only after several hits). "points": the current frame's depth points of the
+  // proposal's pixels that fall inside the fused box (grown by point_margin_m around its
+  // footprint), their x and y extents taken between the point_trim_fraction and 1 -
+  // point_trim_fraction quantiles (stereo noise and stray background points stay out), and
+  // squared like the hull. Boxes with fewer than point_min_count such points keep the hull.
+  bool footprint_from_points{false};
+  int point_skip_px{2};
+  double point_margin_m{0.1};
+  double point_trim_fraction{0.05};
+  int point_min_count{20};
 
   static MapDepthFusionConfig fromConfig(const ConfigNode& node);
 };
@@ -81,9 +95,14 @@ class MapDepthFusion {
   std::vector<FusedObstacle> refine(const std::vector<RegionProposal>& proposals, const OccupancyMap& map,
                                     const DynamicRegionCleaner* cleaner, const Vec3& camera_position) const;
 
+  // The footprint from the frame's depth points (footprint_from_points; a no-op when off).
+  void refineFootprints(std::vector<FusedObstacle>& fused, const DepthFrame& frame) const;
+
   const MapDepthFusionConfig& config() const { return cfg_; }
 
  private:
+  void squareFootprint(double x0, double x1, double y0, double y1, const Vec3& camera_position,
+                       Box3& box) const;
   MapDepthFusionConfig cfg_;
 };
 

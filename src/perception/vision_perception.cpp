@@ -16,10 +16,17 @@ void VisionPerception::processFrame(const PerceptionInput& input) {
   map_.integrateDepthFrame(frame);
   proposals_ = detector_.detect(frame);
   fused_ = fusion_.refine(proposals_, map_, &cleaner_, frame.world_T_camera.translation());
+  fusion_.refineFootprints(fused_, frame);
   std::vector<Box3> boxes;
+  std::vector<bool> at_border;
   boxes.reserve(fused_.size());
-  for (const FusedObstacle& f : fused_) boxes.push_back(f.box);
-  tracker_.update(boxes, frame.time_s);
+  const int border = tracker_.filter().config().image_border_px;
+  for (const FusedObstacle& f : fused_) {
+    boxes.push_back(f.box);
+    at_border.push_back(border > 0 && (f.proposal.u_min < border ||
+                                       f.proposal.u_max >= frame.intrinsics.width - border));
+  }
+  tracker_.update(boxes, frame.time_s, frame.world_T_camera.translation(), &at_border);
   for (const Track& t : tracker_.tracks())
     if (t.vote.dynamic) cleaner_.cleanHistory(t.box_history, map_);
 }

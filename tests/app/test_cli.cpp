@@ -112,6 +112,8 @@ TEST(Cli, BadInputFailsWithAClearMessage) {
       {"render " + kTiny + " --env course --pose 1,2,x,0 --out " + tmp("x.png"), {"--pose", "not a number"}},
       {"render " + kTiny + " --env course --pose 1,2 --out " + tmp("x.png"), {"--pose", "expected 4"}},
       {"episode " + kTiny, {"--env"}},
+      {"track-eval " + kTiny + " --turn-rate -1", {"--turn-rate", "not in range 0"}},
+      {"track-eval " + kTiny + " --obstacle-speed 0", {"--obstacle-speed", "not in range 0.01"}},
   };
   for (const auto& c : cases) {
     const CmdResult r = run(c.args);

@@ -102,6 +102,60 @@ TEST(FusionBias, UnknownOptionsAreRejected) {
   YAML::Node m;
   m["hull"] = "corners";
   EXPECT_THROW(MapDepthFusionConfig::fromConfig(ConfigNode(m, "test.yaml", "")), ConfigError);
+  YAML::Node f;
+  f["footprint"] = "pixels";
+  EXPECT_THROW(MapDepthFusionConfig::fromConfig(ConfigNode(f, "test.yaml", "")), ConfigError);
+  YAML::Node t;
+  t["point_trim_fraction"] = 0.5;
+  EXPECT_THROW(MapDepthFusionConfig::fromConfig(ConfigNode(t, "test.yaml", "")), ConfigError);
+}
+
+}  // namespace
+}  // namespace vigo
+
+namespace vigo {
+namespace {
+
+// footprint: points. A person off the voxel grid (x in [4.28, 4.78]) walks along y at
+// 1 m/s: the voxel hull is quantised and lags; the footprint from the frame's points is where
+// the person is now, its near edge on the visible face.
+TEST(FusionBias, PointFootprintIsWhereThePersonIsNow) {
+  OccupancyMap map(test::shippedPerceptionStruct().occupancy_map, test::testWorld());
+  const Iso3 pose = test::levelCameraPose(kCamera, 0.0);
+  const int frames = 12;
+  const double y_now = 0.37 + (frames - 1) / 30.0;
+  DepthFrame now;
+  for (int i = 0; i < frames; ++i) {
+    now = test::renderDepth({test::groundSlab(), test::personBox(4.53, 0.37 + i / 30.0)}, pose, i / 30.0);
+    map.integrateDepthFrame(now);
+  }
+  RegionProposal p = proposalAround(Vec3(4.5, y_now, 0.9));
+  p.u_min = 0, p.u_max = now.intrinsics.width - 1, p.v_min = 0, p.v_max = now.intrinsics.height - 1;
+  MapDepthFusionConfig voxels = shippedFusion(), points = shippedFusion();
+  voxels.footprint_from_points = false;
+  points.footprint_from_points = true;
+  const MapDepthFusion vf(voxels), pf(points);
+  std::vector<FusedObstacle> v = vf.refine({p}, map, nullptr, kCamera);
+  std::vector<FusedObstacle> q = pf.refine({p}, map, nullptr, kCamera);
+  ASSERT_EQ(v.size(), 1u);
+  ASSERT_EQ(q.size(), 1u);
+  vf.refineFootprints(v, now);  // off: unchanged
+  pf.refineFootprints(q, now);
+  EXPECT_GT(std::abs(v[0].box.center.y() - y_now), 0.04);
+  // Within 2 cm: the side face the camera also sees adds points at the near y edge, which
+  // pulls the upper quantile in a little.
+  EXPECT_NEAR(q[0].box.center.y(), y_now, 0.02);
+  EXPECT_NEAR(q[0].box.min().x(), 4.28, 0.01);
+  // The extents lie between the 5 % and 95 % quantiles: a little inside the true 0.5 m.
+  EXPECT_NEAR(q[0].box.size.y(), 0.45, 0.02);
+  EXPECT_EQ(q[0].box.size.x(), q[0].box.size.y());
+  EXPECT_EQ(q[0].box.size.z(), v[0].box.size.z());  // the height stays the voxels'
+  // Too few points (the proposal's pixels miss the box): the voxel footprint stays.
+  std::vector<FusedObstacle> none = pf.refine({p}, map, nullptr, kCamera);
+  none[0].proposal.u_max = 0;
+  const Box3 hull = none[0].box;
+  pf.refineFootprints(none, now);
+  EXPECT_EQ(none[0].box.center, hull.center);
 }
 
 }  // namespace

@@ -132,3 +132,67 @@ TEST(EdgeConsistency, OneSidedGrowthIsNeverConfirmedDynamic) {
 
 }  // namespace
 }  // namespace vigo
+
+namespace vigo {
+namespace {
+
+// The reported position of a confirmed obstacle is the filtered centre, predicted ahead by
+// latency_compensation_s at the reported velocity and moved away from the camera by
+// surface_offset_m; association and the filtered box itself are not corrected.
+TEST(ReportedPosition, CorrectsLatencyAndSurfaceBias) {
+  const PerceptionConfig shipped = test::shippedPerceptionStruct();
+  DynamicObstacleTrackerConfig tc = shipped.tracker;
+  tc.latency_compensation_s = 0.05;
+  tc.surface_offset_m = 0.04;
+  DynamicObstacleTracker tracker(tc, shipped.dynamic_filter);
+  const Vec3 camera(0.0, 1.0, 1.0);
+  bool confirmed = false;
+  for (int i = 0; i < 60; ++i) {
+    tracker.update({test::personBox(3.0, -1.0 + i * kDt)}, i * kDt, camera);
+    const std::vector<DynamicObstacle> out = tracker.dynamicObstacles();
+    if (out.empty()) continue;
+    confirmed = true;
+    ASSERT_EQ(out.size(), 1u);
+    const Track& t = tracker.tracks().front();
+    const Vec2 ahead = t.box.center.head<2>() + 0.05 * t.mean_velocity;
+    const Vec2 expected = ahead + 0.04 * (ahead - camera.head<2>()).normalized();
+    EXPECT_NEAR((out.front().position.head<2>() - expected).norm(), 0.0, 1e-12);
+    EXPECT_GT((out.front().position.head<2>() - t.box.center.head<2>()).norm(), 0.03);
+  }
+  EXPECT_TRUE(confirmed);
+  // Released values (0, 0): the reported position is the filtered centre.
+  DynamicObstacleTracker released(DynamicObstacleTrackerConfig{}, shipped.dynamic_filter);
+  for (int i = 0; i < 60; ++i) released.update({test::personBox(3.0, -1.0 + i * kDt)}, i * kDt, camera);
+  ASSERT_FALSE(released.dynamicObstacles().empty());
+  EXPECT_EQ(released.dynamicObstacles().front().position.head<2>(),
+            released.tracks().front().box.center.head<2>());
+}
+
+}  // namespace
+}  // namespace vigo
+
+namespace vigo {
+namespace {
+
+// A person-shaped box walking at 1 m/s is confirmed dynamic; the same box with its proposal
+// cut by the image's side (the flag the vision pipeline sets from image_border_px) never is.
+TEST(ImageBorder, ABoxCutByTheViewIsNeverConfirmedDynamic) {
+  const PerceptionConfig shipped = test::shippedPerceptionStruct();
+  ASSERT_GT(shipped.dynamic_filter.image_border_px, 0);
+  for (const bool cut : {false, true}) {
+    DynamicObstacleTracker tracker(shipped.tracker, shipped.dynamic_filter);
+    const std::vector<bool> flags{cut};
+    int dynamic_frames = 0;
+    for (int i = 0; i < 60; ++i) {
+      tracker.update({test::personBox(3.0, -1.0 + i * kDt)}, i * kDt, Vec3::Zero(), &flags);
+      dynamic_frames += tracker.dynamicObstacles().empty() ? 0 : 1;
+    }
+    if (cut)
+      EXPECT_EQ(dynamic_frames, 0);
+    else
+      EXPECT_GT(dynamic_frames, 10);
+  }
+}
+
+}  // namespace
+}  // namespace vigo

@@ -146,6 +146,26 @@ TEST(Scenario, TurnRate) {
   EXPECT_DOUBLE_EQ(movers[2].trajectory.turnRate(), 1.2);
 }
 
+// The overrides of track-eval --obstacle-speed / --turn-rate: every person of the environment.
+TEST(Scenario, ObstacleSpeedAndTurnRateOverrides) {
+  std::string env = kGoodEnv;
+  env += "  - {pattern: wander, region: {min: [7, -3], max: [9, 3]}, turn_rate_rad_s: 1.2}\n";
+  SuiteSpec suite = loadSuite(writeSuite("overrides", env));
+  EnvironmentSpec& e = suite.environments[0];
+  ASSERT_GE(e.moving.size(), 2u);
+  setObstacleSpeed(e, 0.5);
+  setObstacleTurnRate(e, 0.8);
+  for (const MovingObstacleSpec& m : e.moving) {
+    EXPECT_EQ(m.speed_min, 0.5);
+    EXPECT_EQ(m.speed_max, 0.5);
+    EXPECT_EQ(m.turn_rate_rad_s, 0.8);
+  }
+  for (const MovingObstacle& o : instantiateMovingObstacles(e, 7, e.goals[0], 1.5, 40)) {
+    EXPECT_DOUBLE_EQ(o.trajectory.speed(), 0.5);
+    EXPECT_DOUBLE_EQ(o.trajectory.turnRate(), 0.8);
+  }
+}
+
 TEST(Scenario, BadTurnRate) {
   std::string env = kGoodEnv;
   env.replace(env.find("speed: [0.5, 1.0]"), 17, "turn_rate_rad_s: -0.8");
