@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 namespace vigo {
 
@@ -260,10 +261,11 @@ std::vector<FusedObstacle> MapDepthFusion::refine(const std::vector<RegionPropos
 void MapDepthFusion::squareFootprint(double x0, double x1, double y0, double y1,
                                      const Vec3& camera_position, Box3& box) const {
   const double wx = x1 - x0, wy = y1 - y0;
+  // "max": the unseen part of an object lies behind its visible surface, so the shorter side
+  // grows away from the camera (the centre does not move as other faces come into view).
+  // "mean": the released square of the mean extent, on the hull's centre.
+  const double sq = cfg_.square_footprint_max ? std::max(wx, wy) : 0.5 * (wx + wy);
   if (cfg_.square_footprint_max) {
-    // The unseen part of an object lies behind its visible surface: grow the shorter side
-    // away from the camera, so the centre does not move as other faces come into view.
-    const double sq = std::max(wx, wy);
     if (camera_position.x() <= 0.5 * (x0 + x1))
       x1 = x0 + sq;
     else
@@ -272,13 +274,9 @@ void MapDepthFusion::squareFootprint(double x0, double x1, double y0, double y1,
       y1 = y0 + sq;
     else
       y0 = y1 - sq;
-    box.center.head<2>() = Vec2(0.5 * (x0 + x1), 0.5 * (y0 + y1));
-    box.size.head<2>() = Vec2(sq, sq);
-  } else {
-    const double sq = 0.5 * (wx + wy);
-    box.center.head<2>() = Vec2(0.5 * (x0 + x1), 0.5 * (y0 + y1));
-    box.size.head<2>() = Vec2(sq, sq);
   }
+  box.center.head<2>() = Vec2(0.5 * (x0 + x1), 0.5 * (y0 + y1));
+  box.size.head<2>() = Vec2(sq, sq);
 }
 
 void MapDepthFusion::refineFootprints(std::vector<FusedObstacle>& fused, const DepthFrame& frame) const {
@@ -322,12 +320,13 @@ void MapDepthFusion::refineFootprints(std::vector<FusedObstacle>& fused, const D
       u1 = std::min(u1, static_cast<int>(std::ceil(pu1)));
       v1 = std::min(v1, static_cast<int>(std::ceil(pv1)));
     }
-    if (!in_front) z0 = 0.0, z1 = 1e300;
-    // Depth (optical z) outside the region's range rejects a pixel before its 3D test.
+    // Depth (optical z) outside the region's range rejects a pixel before its 3D test; so do
+    // invalid depths (zero, NaN, infinite) when the region reaches behind the camera.
+    if (!in_front) z0 = std::numeric_limits<double>::min(), z1 = std::numeric_limits<double>::max();
     for (int v = v0; v <= v1; v += step) {
       for (int u = u0; u <= u1; u += step) {
         const double d = frame.at(u, v);
-        if (!(d >= z0 && d <= z1) || !(d > 0.0) || !std::isfinite(d)) continue;
+        if (!(d >= z0 && d <= z1)) continue;
         const Vec3 q = cam + r * Vec3((u - in.cx) * d / in.fx, (v - in.cy) * d / in.fy, d);
         if ((q.array() < lo.array()).any() || (q.array() > hi.array()).any()) continue;
         xs.push_back(q.x());
