@@ -72,12 +72,25 @@ tracker:
   turn_window: 6             # ours; released: none (0). Velocity-consistency gate: when the slope of the last
   turn_gate_mps: 1.2         #   6 measured centres differs from the reported velocity by > 1.2 m/s for
   turn_frames: 3             #   3 frames in a row (a turn), the velocity restarts from that slope
+  change_frames: 3           # ours; released: none (0). The change detector (dynamic_obstacle_tracker.h): the
+  change_gate_mps: 1.0       #   residuals of the last 3 centres against the segment's line grow by more than
+  change_offset_ratio: 0.3   #   1.0 m/s along a common direction (offset across it under 0.3 of the growth),
+  change_time_min_frames: -0.5  # from zero at a frame between -0.5 and 1.0 after the last fitted centre, with a
+  change_time_max_frames: 1.0   # steady footprint: the velocity restarts from their slope through the line's point
+  change_base_frames: 12     #   at that time. With the size hold and the distance offset, 20 runs: velocity
+  change_min_base_frames: 5  #   0.158 -> 0.094 m/s (steps in results/track_eval.md)
+  size_tolerance_m: 0.05     # ours; released: none. The reported velocity holds while the footprint's size differs
+  size_window: 15            #   by more than 0.05 m from the median of the previous 15 (a half-hidden person);
+                             #   the tolerance is also the change detector's test of a steady footprint
   history_size: 20           # now_history_size
   box_history_size: 50       # pre_history_clean_size
   max_missed_frames: 2       # ours; released code: 0
   ground_thickness_m: 0.0
   latency_compensation_s: 0.0   # ours; released: 0. Reported position predicted ahead by this (0.03 with footprint: voxels)
-  surface_offset_m: 0.07        # ours; released: 0. Reported position moved away from the camera by this (0.04 with voxels)
+  surface_offset_m: 0.03        # ours; released: 0. Measured centres move away from the camera by 0.03 m +
+  surface_offset_per_m2: 0.0052 #   0.0052 m * d^2 at distance d: the near-side bias of the point footprint, fitted to
+                                #   its median radial error at 1-5 m (6 runs; 0.038 m at 1 m, 0.17 m at 5 m). A constant
+                                #   0.07 m (before) left a radial velocity bias of ~0.06 m/s at 3-4 m
 
 dynamic_filter:
   velocity_threshold_mps: 0.4

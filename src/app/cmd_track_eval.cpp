@@ -28,8 +28,9 @@ void addTrackEvalCommand(CLI::App& app, Runner* run) {
   cmd->add_option("--format", o->format, "md or json")->check(CLI::IsMember({"md", "json"}))->capture_default_str();
   cmd->add_option("--configs", o->configs, "Directory of method configs");
   cmd->add_option("--samples", o->samples,
-                  "Also write one CSV line per matched track sample (M), false dynamic sample (F) and in-view\n"
-                  "true obstacle (V) to this file, for breaking the errors down");
+                  "Also write one CSV line per matched track sample (M), false dynamic sample (F), in-view\n"
+                  "true obstacle (V) and detected track (T) to this file, for breaking the errors down\n"
+                  "(columns: src/bench/track_eval.cpp)");
   cmd->add_option("--obstacle-speed", o->obstacle_speed,
                   "Every moving obstacle walks at this speed (m/s) instead of its environment's range")
       ->check(CLI::Range(0.01, 10.0));
@@ -64,6 +65,9 @@ void addTrackEvalCommand(CLI::App& app, Runner* run) {
       j["recall"] = r.recall;
       j["false_dynamic"] = r.false_dynamic;
       j["matched_samples"] = r.matched_samples;
+      // The recall's counts, so that runs of single environments can be combined.
+      j["in_view_samples"] = r.in_view_samples;
+      j["in_view_matched"] = r.in_view_matched;
       return j;
     };
     if (o->format == "json") {

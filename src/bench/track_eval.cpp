@@ -59,6 +59,11 @@ TrackEvalResult pool(const TrackEvalResult& a, const TrackEvalResult& b) {
 //     V,env,run,goal,time,truth index,distance to camera,matched,nearest track distance,its age,
 //     its votes,its dynamic flag,nearest fused box distance,its size x,y,z,nearest proposal
 //     distance,true speed
+//   track detected in this frame, confirmed or not (its whole measured history, for replaying
+//   estimators offline):
+//     T,env,run,goal,time,track id,track age,dynamic flag,measured box x,y,size x,y,z,
+//     nearest true obstacle index (-1 if none within 1 m),its x,y,vx,vy,camera x,y,cut by the
+//     image's side (0/1)
 void writeSamples(std::ostream& os, const std::string& env, int run, int goal, const PerceptionInput& in,
                   const Perception& p, const std::vector<DynamicObstacle>& confirmed,
                   const std::vector<int>& match, const std::vector<bool>& in_view) {
@@ -120,6 +125,23 @@ void writeSamples(std::ostream& os, const std::string& env, int run, int goal, c
     os << "V," << env << ',' << run << ',' << goal << ',' << t << ',' << i << ',' << (truth[i].position - cam).head<2>().norm()
        << ',' << (matched[i] ? 1 : 0) << ',' << dt_near << ',' << age << ',' << votes << ',' << dyn << ',' << df << ','
        << fsize.x() << ',' << fsize.y() << ',' << fsize.z() << ',' << dp << ',' << truth[i].velocity.head<2>().norm() << "\n";
+  }
+  if (vp == nullptr) return;
+  for (const Track& tr : vp->tracker().tracks()) {
+    if (tr.missed > 0 || tr.measured_boxes.empty()) continue;
+    const Box3& m = tr.measured_boxes.back();
+    int near = -1;
+    double near_d = 1.0;
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      const double d = (truth[i].position - m.center).head<2>().norm();
+      if (d < near_d) near_d = d, near = static_cast<int>(i);
+    }
+    const Vec3 tp = near >= 0 ? truth[near].position : Vec3::Zero();
+    const Vec3 tv = near >= 0 ? truth[near].velocity : Vec3::Zero();
+    os << "T," << env << ',' << run << ',' << goal << ',' << t << ',' << tr.id << ',' << tr.age << ','
+       << (tr.vote.dynamic ? 1 : 0) << ',' << m.center.x() << ',' << m.center.y() << ',' << m.size.x() << ','
+       << m.size.y() << ',' << m.size.z() << ',' << near << ',' << tp.x() << ',' << tp.y() << ',' << tv.x() << ','
+       << tv.y() << ',' << cam.x() << ',' << cam.y() << ',' << (tr.cut_by_view ? 1 : 0) << "\n";
   }
 }
 

@@ -1,6 +1,7 @@
 #include "perception/dynamic_obstacle_tracker.h"
 
 #include <algorithm>
+#include <cmath>
 #include <tuple>
 
 namespace vigo {
@@ -12,7 +13,10 @@ DynamicObstacleTrackerConfig DynamicObstacleTrackerConfig::fromConfig(const Conf
                    "kf_e_r", "avg_velocity_history_size", "velocity_window", "turn_window",
                    "turn_gate_mps", "turn_frames", "history_size", "box_history_size",
                    "max_missed_frames", "ground_thickness_m", "latency_compensation_s",
-                   "surface_offset_m"});
+                   "surface_offset_m", "surface_offset_per_m2", "change_frames", "change_gate_mps",
+                   "change_offset_ratio", "change_base_frames", "change_min_base_frames",
+                   "change_time_min_frames", "change_time_max_frames", "size_tolerance_m",
+                   "size_window"});
   c.timestep_s = node.getPositive("timestep_s", c.timestep_s);
   c.overlap_threshold = node.getInRange("overlap_threshold", 0.0, 1.0, c.overlap_threshold);
   c.match_distance_m = node.getNonNegative("match_distance_m", c.match_distance_m);
@@ -32,6 +36,22 @@ DynamicObstacleTrackerConfig DynamicObstacleTrackerConfig::fromConfig(const Conf
   c.ground_thickness_m = node.getDouble("ground_thickness_m", c.ground_thickness_m);
   c.latency_compensation_s = node.getNonNegative("latency_compensation_s", c.latency_compensation_s);
   c.surface_offset_m = node.getNonNegative("surface_offset_m", c.surface_offset_m);
+  c.surface_offset_per_m2 = node.getNonNegative("surface_offset_per_m2", c.surface_offset_per_m2);
+  c.change_frames = node.getIntInRange("change_frames", 0, c.history_size, c.change_frames);
+  if (c.change_frames == 1) node.at("change_frames").fail("expected 0 (off) or at least 2");
+  c.change_gate_mps = node.getPositive("change_gate_mps", c.change_gate_mps);
+  c.change_offset_ratio = node.getNonNegative("change_offset_ratio", c.change_offset_ratio);
+  c.change_base_frames = node.getIntInRange("change_base_frames", 2, c.history_size, c.change_base_frames);
+  c.change_min_base_frames =
+      node.getIntInRange("change_min_base_frames", 2, c.change_base_frames, c.change_min_base_frames);
+  c.change_time_min_frames = node.getDouble("change_time_min_frames", c.change_time_min_frames);
+  c.change_time_max_frames = node.getDouble("change_time_max_frames", c.change_time_max_frames);
+  if (c.change_time_max_frames < c.change_time_min_frames)
+    node.at("change_time_max_frames").fail("expected at least change_time_min_frames");
+  if (c.change_frames > 0 && c.change_base_frames + c.change_frames > c.history_size)
+    node.fail("change_base_frames + change_frames must not exceed history_size");
+  c.size_tolerance_m = node.getNonNegative("size_tolerance_m", c.size_tolerance_m);
+  c.size_window = node.getIntInRange("size_window", 0, c.history_size - 1, c.size_window);
   return c;
 }
 
@@ -94,9 +114,108 @@ Vec2 windowVelocity(const Track& t, const Vec2& c, double time_s, int window) {
   return fit.slope();
 }
 
+double median(std::vector<double> v) {
+  const std::size_t m = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + m, v.end());
+  if (v.size() % 2 == 1) return v[m];
+  return 0.5 * (v[m] + *std::max_element(v.begin(), v.begin() + m));
+}
+
+// Median footprint size (x, y) of measured boxes [first, last).
+Vec2 medianSize(const std::deque<Box3>& boxes, int first, int last) {
+  std::vector<double> x, y;
+  for (int i = first; i < last; ++i) {
+    x.push_back(boxes[i].size.x());
+    y.push_back(boxes[i].size.y());
+  }
+  return Vec2(median(std::move(x)), median(std::move(y)));
+}
+
+bool sizeWithin(const Box3& b, const Vec2& size, double tolerance) {
+  return std::abs(b.size.x() - size.x()) <= tolerance && std::abs(b.size.y() - size.y()) <= tolerance;
+}
+
 }  // namespace
 
-void DynamicObstacleTracker::push(Track& t, const Box3& measured, double time_s) {
+void DynamicObstacleTracker::restartVelocity(Track& t, const Vec2& v) const {
+  t.kf.setVelocity(v.x(), v.y());
+  for (Vec2& h : t.velocities) h = v;
+  t.mean_velocity = v;
+  t.turn_count = 0;
+  ++t.restarts;
+}
+
+bool DynamicObstacleTracker::detectChange(const Track& t, Vec2* velocity) const {
+  const int k = cfg_.change_frames;
+  const int size = static_cast<int>(t.centers.size());
+  const int segment = std::min(size, t.segment_frames);
+  if (k < 2 || segment < cfg_.change_min_base_frames + k) return false;
+  const int last_base = size - k;  // one past the last fitted centre
+  const int first_base = std::max(size - segment, last_base - cfg_.change_base_frames);
+  // The footprint is steady: a change of its size moves the centre without a turn.
+  const int mb = static_cast<int>(t.measured_boxes.size());  // parallel to centres
+  const Vec2 ref = medianSize(t.measured_boxes, mb - segment, mb - k);
+  for (int i = mb - k - 1; i < mb; ++i)
+    if (!sizeWithin(t.measured_boxes[i], ref, cfg_.size_tolerance_m)) return false;
+  // The line through the segment's fitted centres.
+  const double t0 = t.center_times[first_base];
+  SlopeFit fit;
+  for (int i = first_base; i < last_base; ++i) fit.add(t.center_times[i] - t0, t.centers[i]);
+  const Vec2 mean = fit.sp / fit.n;
+  const double mean_t = fit.st / fit.n;
+  const Vec2 slope = fit.slope();
+  const auto line = [&](double time_s) { return Vec2(mean + slope * (time_s - t0 - mean_t)); };
+  // Residuals of the last k centres, r_j = a + b j.
+  std::vector<Vec2> r;
+  for (int i = last_base; i < size; ++i) r.push_back(t.centers[i] - line(t.center_times[i]));
+  const double jm = 0.5 * (k + 1);
+  double den = 0.0;
+  Vec2 b = Vec2::Zero(), rm = Vec2::Zero();
+  for (int j = 1; j <= k; ++j) {
+    den += (j - jm) * (j - jm);
+    b += (j - jm) * r[j - 1];
+    rm += r[j - 1];
+  }
+  b /= den;
+  const Vec2 a = rm / k - b * jm;
+  const double step = (t.center_times[size - 1] - t.center_times[last_base - 1]) / k;
+  if (step <= 0.0 || b.norm() / step <= cfg_.change_gate_mps) return false;
+  // The residuals grow from zero at frame j0 = -a.b / |b|^2 (after the last fitted centre),
+  // along b: the change happened then.
+  const Vec2 dir = b.normalized();
+  const double j0 = -a.dot(dir) / b.norm();
+  const double across = std::abs(a.x() * dir.y() - a.y() * dir.x());
+  if (j0 < cfg_.change_time_min_frames || j0 > cfg_.change_time_max_frames ||
+      across >= cfg_.change_offset_ratio * b.norm())
+    return false;
+  for (int j = 1; j < k; ++j)
+    if (r[j].dot(dir) <= r[j - 1].dot(dir)) return false;
+  // The new velocity: the slope of the last k centres through the knot, the fitted line's
+  // point at the change time.
+  const double tk = t.center_times[last_base - 1] + j0 * step;
+  const Vec2 knot = line(tk);
+  Vec2 num = Vec2::Zero();
+  double d2 = 0.0;
+  for (int i = last_base; i < size; ++i) {
+    const double dt = t.center_times[i] - tk;
+    num += dt * (t.centers[i] - knot);
+    d2 += dt * dt;
+  }
+  if (d2 <= 1e-12) return false;
+  *velocity = num / d2;
+  return true;
+}
+
+// The last measured footprint's size differs from the median of the size_window before it.
+bool DynamicObstacleTracker::sizeJumped(const Track& t) const {
+  const int mb = static_cast<int>(t.measured_boxes.size());
+  const int previous = std::min(mb - 1, cfg_.size_window);
+  if (cfg_.size_window <= 0 || previous < 4) return false;
+  const Vec2 ref = medianSize(t.measured_boxes, mb - 1 - previous, mb - 1);
+  return !sizeWithin(t.measured_boxes.back(), ref, cfg_.size_tolerance_m);
+}
+
+void DynamicObstacleTracker::push(Track& t, const Box3& measured, double time_s, const Vec2& offset) {
   t.centers.push_back(measured.center.head<2>());
   t.center_times.push_back(time_s);
   while (static_cast<int>(t.centers.size()) > cfg_.history_size) {
@@ -111,14 +230,28 @@ void DynamicObstacleTracker::push(Track& t, const Box3& measured, double time_s)
   t.measured_boxes.push_back(measured);
   while (static_cast<int>(t.measured_boxes.size()) > cfg_.history_size)
     t.measured_boxes.pop_front();
-  t.box_history.push_back(t.box);
+  // The region cleaner clears where the voxels were made: the depth points, before the
+  // surface offset moved the centre behind them.
+  Box3 seen = t.box;
+  seen.center.head<2>() -= offset;
+  t.box_history.push_back(seen);
   while (static_cast<int>(t.box_history.size()) > cfg_.box_history_size) t.box_history.pop_front();
 }
 
-void DynamicObstacleTracker::update(const std::vector<Box3>& boxes, double time_s,
+void DynamicObstacleTracker::update(const std::vector<Box3>& measured_boxes, double time_s,
                                     const Vec3& camera_position,
                                     const std::vector<bool>* at_image_border) {
   camera_xy_ = camera_position.head<2>();
+  // The near-side bias: each measured centre moves away from the camera by the offset at its
+  // distance.
+  std::vector<Box3> boxes = measured_boxes;
+  std::vector<Vec2> offsets(boxes.size(), Vec2::Zero());
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    const Vec2 ray = boxes[i].center.head<2>() - camera_xy_;
+    const double d = ray.norm();
+    if (d > 1e-9) offsets[i] = (cfg_.surface_offset_m + cfg_.surface_offset_per_m2 * d * d) / d * ray;
+    boxes[i].center.head<2>() += offsets[i];
+  }
   double dt = cfg_.timestep_s;
   if (have_time_ && time_s - last_time_s_ > 0.0) dt = time_s - last_time_s_;
   have_time_ = true;
@@ -166,20 +299,28 @@ void DynamicObstacleTracker::update(const std::vector<Box3>& boxes, double time_
     t.box.center.head<2>() = t.kf.state().head<2>();
     t.missed = 0;
     ++t.age;
-    push(t, m, time_s);
+    push(t, m, time_s, offsets[bi]);
+    ++t.segment_frames;
+    bool restarted = false;
+    // Change detector: a turn seen in the last few centres restarts the velocity and the segment.
+    Vec2 changed;
+    if (detectChange(t, &changed)) {
+      restartVelocity(t, changed);
+      t.segment_frames = cfg_.change_frames;
+      restarted = true;
+    }
     // Velocity-consistency gate: a turn restarts the velocity from the recent slope.
     if (cfg_.turn_window >= 2 && t.age >= cfg_.turn_window) {
       const Vec2 recent = recentSlope(t, cfg_.turn_window);
       t.turn_count = (recent - t.mean_velocity).norm() > cfg_.turn_gate_mps ? t.turn_count + 1 : 0;
       if (t.turn_count >= cfg_.turn_frames) {
-        t.kf.setVelocity(recent.x(), recent.y());
-        for (Vec2& v : t.velocities) v = recent;
-        t.mean_velocity = recent;
-        t.turn_count = 0;
+        restartVelocity(t, recent);
+        restarted = true;
       }
     }
-    filter_.classify(t.mean_velocity.norm(), t.centers, t.box, t.vote, &t.measured_boxes,
-                     at_image_border != nullptr && (*at_image_border)[bi]);
+    if (restarted || !sizeJumped(t)) t.reported_velocity = t.mean_velocity;
+    t.cut_by_view = at_image_border != nullptr && (*at_image_border)[bi];
+    filter_.classify(t.mean_velocity.norm(), t.centers, t.box, t.vote, &t.measured_boxes, t.cut_by_view);
     kept.push_back(std::move(t));
   }
   // Track birth: new tracks start at rest.
@@ -192,7 +333,7 @@ void DynamicObstacleTracker::update(const std::vector<Box3>& boxes, double time_
     t.kf.init(s, cfg_.kf_e_p, cfg_.kf_e_q, cfg_.kf_e_r);
     t.box = boxes[bi];
     t.age = 1;
-    push(t, boxes[bi], time_s);
+    push(t, boxes[bi], time_s, offsets[bi]);
     kept.push_back(std::move(t));
   }
   tracks_ = std::move(kept);
@@ -204,11 +345,9 @@ std::vector<DynamicObstacle> DynamicObstacleTracker::dynamicObstacles() const {
     if (!t.vote.dynamic) continue;
     DynamicObstacle o;
     o.id = t.id;
-    Vec2 c = t.box.center.head<2>() + cfg_.latency_compensation_s * t.mean_velocity;
-    const Vec2 ray = c - camera_xy_;
-    if (ray.norm() > 1e-9) c += cfg_.surface_offset_m * ray.normalized();
+    const Vec2 c = t.box.center.head<2>() + cfg_.latency_compensation_s * t.reported_velocity;
     o.position = Vec3(c.x(), c.y(), 0.5 * t.box.size.z() + cfg_.ground_thickness_m);
-    o.velocity = Vec3(t.mean_velocity.x(), t.mean_velocity.y(), 0.0);
+    o.velocity = Vec3(t.reported_velocity.x(), t.reported_velocity.y(), 0.0);
     o.size = t.box.size;
     out.push_back(o);
   }

@@ -37,28 +37,65 @@ struct DynamicObstacleTrackerConfig {
   int turn_window{0};
   double turn_gate_mps{1.2};
   int turn_frames{3};
+  // Ours: the change detector, a faster test for the same turns that uses the precision of
+  // the footprint from depth points. A line is fitted to the centres of the current segment
+  // (the detections since the last restart, at most change_base_frames of them, before the
+  // last change_frames ones); the residuals of the last change_frames centres against it are
+  // fitted by r_j = a + b j (j = 1..change_frames frames after the last fitted one). A turn
+  // makes them grow from zero along b, at the frame j0 = -a.b / |b|^2 when the person turned:
+  // a turn is detected when |b| / frame step > change_gate_mps, j0 lies between
+  // change_time_min_frames and change_time_max_frames, the offset across b is under
+  // change_offset_ratio |b| and every residual's part along b is larger than the one before.
+  // A footprint that shrinks or grows (a person half hidden, leaving the view, merging) moves
+  // the centre in a step (a large offset, no growth) or without a common direction, and so
+  // does not count; neither does any change while the footprint's size (x or y) of the last
+  // change_frames + 1 detections differs by more than size_tolerance_m from the median size
+  // of the segment's earlier ones. On a detection the velocity restarts from the slope of the
+  // last change_frames centres through the fitted line's point at the change time (the
+  // knot), and a new segment starts. change_frames 0: off. The segment needs
+  // change_min_base_frames fitted centres first.
+  int change_frames{0};
+  double change_gate_mps{1.0};
+  double change_offset_ratio{0.3};
+  int change_base_frames{12};
+  int change_min_base_frames{5};
+  double change_time_min_frames{-0.5};
+  double change_time_max_frames{1.0};
+  // Ours: the reported velocity (the obstacle's velocity given to the planner and to the
+  // evaluation) holds its last value while the measured footprint's size (x or y) differs by
+  // more than size_tolerance_m from the median of the previous size_window ones: such a
+  // centre moves with the visible part of the person, not with the person. It resumes once
+  // the size is steady again (a lasting change becomes the median within size_window / 2
+  // frames) or at a restart of the velocity. The filter, the votes and the histories are
+  // unchanged. size_window 0: off.
+  double size_tolerance_m{0.05};
+  int size_window{0};
   int history_size{20};               // centre history (continuity filter)
   int box_history_size{50};           // box history (region cleaning)
   // Frames a track survives without a detection (predicted meanwhile). The released code
   // drops a track at its first missed frame (0); one missed frame must not reset the votes.
   int max_missed_frames{2};
   double ground_thickness_m{0.0};     // dynamic boxes stand on the ground: z = h/2 + this
-  // Ours (released: 0, 0): corrections of two biases of a fused box, applied to the reported
-  // position of a confirmed obstacle only (association, votes and cleaning use the filtered
-  // box as before). Both were measured on the paper suite with `track-eval --samples`
-  // (results/track_eval.md):
+  // Ours (released: none): corrections of two biases of a fused box, both measured on the
+  // paper suite with `track-eval --samples` (results/track_eval.md):
   // - latency_compensation_s: a footprint from the voxels lags behind a walking person (a
   //   voxel the person walks into needs several hits to become occupied, one it leaves several
-  //   misses to become free): the reported position is predicted ahead by this time at the
-  //   reported velocity (0.03 s for map_depth_fusion.footprint: voxels; a footprint from the
-  //   frame's points does not lag).
-  // - surface_offset_m: the camera sees only the near side of a person, and the near edge of
-  //   the footprint lies in front of that surface (the nearest voxel's outer face, or the
-  //   near quantile of the points, spread by stereo noise), while the trimmed extent is a
-  //   little smaller than the object: the reported position moves away from the camera by
-  //   this distance.
+  //   misses to become free): the reported position of a confirmed obstacle is predicted ahead
+  //   by this time at the reported velocity (0.03 s for map_depth_fusion.footprint: voxels; a
+  //   footprint from the frame's points does not lag). Association, votes and cleaning use the
+  //   filtered box.
+  // - surface_offset_m + surface_offset_per_m2 * d^2: the camera sees only the near side of an
+  //   object, and the near edge of its footprint lies in front of that surface (the near
+  //   quantile of the points, spread by stereo noise, which grows with the squared distance
+  //   d; or the nearest voxel's outer face). Every measured centre moves away from the camera
+  //   by this offset at its horizontal distance d before it enters the tracker. A constant
+  //   offset leaves the velocity biased whenever the distance changes (the drone flying
+  //   towards a person sees the centre recede as the bias shrinks); this one does not. The
+  //   box history (region cleaning) keeps the boxes where they were seen: the voxels to clear
+  //   were made by the same points, in front of the surface.
   double latency_compensation_s{0.0};
   double surface_offset_m{0.0};
+  double surface_offset_per_m2{0.0};
 
   static DynamicObstacleTrackerConfig fromConfig(const ConfigNode& node);
 };
@@ -70,11 +107,15 @@ struct Track {
   std::deque<Vec2> centers;      // measured centres, oldest first
   std::deque<double> center_times;  // their frame times
   std::deque<Vec2> velocities;   // filter velocities, oldest first
-  std::deque<Box3> box_history;  // boxes, oldest first
+  std::deque<Box3> box_history;  // boxes as seen (without the surface offset), oldest first
   std::deque<Box3> measured_boxes;  // measured (fused) boxes, oldest first, history_size long
   Vec2 mean_velocity{Vec2::Zero()};
+  Vec2 reported_velocity{Vec2::Zero()};  // mean_velocity, held while the footprint's size jumps
   DynamicVoteState vote;
   int turn_count{0};  // consecutive frames whose recent slope disagrees with the velocity
+  int segment_frames{0};  // detections since the last restart of the change detector's segment
+  int restarts{0};        // velocity restarts by the turn gate or the change detector
+  bool cut_by_view{false};  // the last detection's proposal was cut by the image's side
   int age{0};     // frames with a detection
   int missed{0};  // consecutive frames without one
 };
@@ -84,7 +125,8 @@ class DynamicObstacleTracker {
   DynamicObstacleTracker(const DynamicObstacleTrackerConfig& tracker_config,
                          const DynamicObstacleFilterConfig& filter_config);
 
-  // One frame of fused boxes at time `time_s`, seen from `camera_position`; `at_image_border`
+  // One frame of fused boxes at time `time_s`, seen from `camera_position` (the surface offset
+  // is measured from it); `at_image_border`
   // (optional, one flag per box): the box's proposal is cut by the image's side.
   void update(const std::vector<Box3>& boxes, double time_s,
               const Vec3& camera_position = Vec3::Zero(),
@@ -99,7 +141,10 @@ class DynamicObstacleTracker {
 
  private:
   bool associates(const Box3& track_box, const Box3& box) const;
-  void push(Track& t, const Box3& measured, double time_s);
+  void push(Track& t, const Box3& measured, double time_s, const Vec2& offset);
+  bool detectChange(const Track& t, Vec2* velocity) const;
+  bool sizeJumped(const Track& t) const;
+  void restartVelocity(Track& t, const Vec2& v) const;
 
   DynamicObstacleTrackerConfig cfg_;
   DynamicObstacleFilter filter_;

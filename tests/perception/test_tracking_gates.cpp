@@ -3,8 +3,11 @@
 // no rendering, so fast and exact.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
+#include <random>
+#include <utility>
 
 #include "perception/dynamic_obstacle_filter.h"
 #include "perception/dynamic_obstacle_tracker.h"
@@ -136,31 +139,56 @@ TEST(EdgeConsistency, OneSidedGrowthIsNeverConfirmedDynamic) {
 namespace vigo {
 namespace {
 
-// The reported position of a confirmed obstacle is the filtered centre, predicted ahead by
-// latency_compensation_s at the reported velocity and moved away from the camera by
-// surface_offset_m; association and the filtered box itself are not corrected.
+// The reported position of a confirmed obstacle is the filtered centre predicted ahead by
+// latency_compensation_s at the reported velocity; every measured centre is first moved away
+// from the camera by surface_offset_m + surface_offset_per_m2 * d^2 at its distance d, so the
+// filtered centre of a person walking towards the camera is the true one, and its velocity
+// is not biased by the shrinking offset.
 TEST(ReportedPosition, CorrectsLatencyAndSurfaceBias) {
   const PerceptionConfig shipped = test::shippedPerceptionStruct();
   DynamicObstacleTrackerConfig tc = shipped.tracker;
   tc.latency_compensation_s = 0.05;
-  tc.surface_offset_m = 0.04;
+  tc.surface_offset_m = 0.03;
+  tc.surface_offset_per_m2 = 0.02;  // four times the shipped value: a clear test
+  // The measured centre m of a person at distance x: m + offset(m) = x (the tracker measures
+  // the offset at the distance it sees).
+  const auto measured = [&](double x) {
+    const double c = tc.surface_offset_per_m2;
+    return (-1.0 + std::sqrt(1.0 - 4.0 * c * (tc.surface_offset_m - x))) / (2.0 * c);
+  };
   DynamicObstacleTracker tracker(tc, shipped.dynamic_filter);
-  const Vec3 camera(0.0, 1.0, 1.0);
+  const Vec3 camera(0.0, 0.0, 1.0);
+  // A person walks at 1 m/s straight towards the camera from 5 m; its footprint's centre is
+  // measured too near by the offset, as the point footprint's is.
   bool confirmed = false;
-  for (int i = 0; i < 60; ++i) {
-    tracker.update({test::personBox(3.0, -1.0 + i * kDt)}, i * kDt, camera);
+  for (int i = 0; i < 90; ++i) {
+    const double x = 5.0 - i * kDt;
+    tracker.update({test::personBox(measured(x), 0.0)}, i * kDt, camera);
     const std::vector<DynamicObstacle> out = tracker.dynamicObstacles();
     if (out.empty()) continue;
     confirmed = true;
     ASSERT_EQ(out.size(), 1u);
     const Track& t = tracker.tracks().front();
-    const Vec2 ahead = t.box.center.head<2>() + 0.05 * t.mean_velocity;
-    const Vec2 expected = ahead + 0.04 * (ahead - camera.head<2>()).normalized();
-    EXPECT_NEAR((out.front().position.head<2>() - expected).norm(), 0.0, 1e-12);
-    EXPECT_GT((out.front().position.head<2>() - t.box.center.head<2>()).norm(), 0.03);
+    EXPECT_NEAR((out.front().position.head<2>() - (t.box.center.head<2>() + 0.05 * t.reported_velocity)).norm(),
+                0.0, 1e-12);
+    if (i >= 60) {  // converged: the true position and velocity
+      EXPECT_NEAR(t.box.center.x(), x, 0.005) << "frame " << i;
+      EXPECT_NEAR(t.reported_velocity.x(), -1.0, 0.01) << "frame " << i;
+    }
   }
   EXPECT_TRUE(confirmed);
-  // Released values (0, 0): the reported position is the filtered centre.
+  // Without the offset the same person is seen too near and, as the offset shrinks, too slow.
+  DynamicObstacleTrackerConfig none = tc;
+  none.surface_offset_m = none.surface_offset_per_m2 = 0.0;
+  DynamicObstacleTracker biased(none, shipped.dynamic_filter);
+  for (int i = 0; i < 90; ++i) {
+    const double x = 5.0 - i * kDt;
+    biased.update({test::personBox(measured(x), 0.0)}, i * kDt, camera);
+  }
+  const double x = 5.0 - 89 * kDt;
+  EXPECT_LT(biased.tracks().front().box.center.x(), x - 0.04);
+  EXPECT_GT(biased.tracks().front().reported_velocity.x(), -0.95);
+  // Released values: the reported position is the filtered centre.
   DynamicObstacleTracker released(DynamicObstacleTrackerConfig{}, shipped.dynamic_filter);
   for (int i = 0; i < 60; ++i) released.update({test::personBox(3.0, -1.0 + i * kDt)}, i * kDt, camera);
   ASSERT_FALSE(released.dynamicObstacles().empty());
@@ -192,6 +220,155 @@ TEST(ImageBorder, ABoxCutByTheViewIsNeverConfirmedDynamic) {
     else
       EXPECT_GT(dynamic_frames, 10);
   }
+}
+
+}  // namespace
+}  // namespace vigo
+
+namespace vigo {
+namespace {
+
+// Centre noise of the footprint from depth points: a few millimetres, seeded (Box-Muller on
+// mt19937, the same numbers on every platform).
+class CentreNoise {
+ public:
+  CentreNoise(unsigned seed, double sigma) : rng_(seed), sigma_(sigma) {}
+  Vec2 operator()() {
+    const double u1 = (rng_() + 1.0) / 4294967297.0, u2 = rng_() / 4294967296.0;
+    const double r = sigma_ * std::sqrt(-2.0 * std::log(u1));
+    return Vec2(r * std::cos(2.0 * M_PI * u2), r * std::sin(2.0 * M_PI * u2));
+  }
+
+ private:
+  std::mt19937 rng_;
+  double sigma_;
+};
+
+// A person walks at 1.2 m/s along +y for 2 s, then reverses at once; centres with 5 mm noise.
+// Returns the first frame after the reversal from which the reported velocity stays within
+// 0.3 m/s of the truth, and the number of velocity restarts.
+std::pair<int, int> followReversal(const DynamicObstacleTrackerConfig& tc) {
+  DynamicObstacleTracker tracker(tc, DynamicObstacleFilterConfig{});
+  CentreNoise noise(7, 0.005);
+  const int reverse_at = 60;
+  const double speed = 1.2;
+  int settled = -1;
+  for (int i = 0; i < 120; ++i) {
+    const double y = i < reverse_at ? -1.0 + speed * i * kDt : -1.0 + speed * (2 * reverse_at - i) * kDt;
+    Box3 b = test::personBox(3.0, y);
+    b.center.head<2>() += noise();
+    tracker.update({b}, i * kDt);
+    EXPECT_EQ(tracker.tracks().size(), 1u);
+    if (i < reverse_at) continue;
+    const double err = (tracker.tracks().front().reported_velocity - Vec2(0.0, -speed)).norm();
+    if (err > 0.3)
+      settled = -1;
+    else if (settled < 0)
+      settled = i - reverse_at;
+  }
+  return {settled, tracker.tracks().front().restarts};
+}
+
+// The change detector follows an instant reversal within 5 frames, sooner than the
+// velocity-consistency gate alone, with one restart.
+TEST(ChangeDetector, ReversalIsFollowedWithinFiveFrames) {
+  const DynamicObstacleTrackerConfig shipped = test::shippedPerceptionStruct().tracker;
+  ASSERT_GE(shipped.change_frames, 2);
+  DynamicObstacleTrackerConfig gate_only = shipped;
+  gate_only.change_frames = 0;
+  const auto [detector, detector_restarts] = followReversal(shipped);
+  const auto [gate, gate_restarts] = followReversal(gate_only);
+  std::printf("velocity within 0.3 m/s of a reversal after %d frames (detector), %d (gate only)\n",
+              detector, gate);
+  ASSERT_GE(detector, 0);
+  EXPECT_LE(detector, 5);
+  EXPECT_GT(gate, detector);
+  EXPECT_EQ(detector_restarts, 1);
+}
+
+// A person reversing between two frames (0.6 of a frame after one): the detector places the
+// change at that time, and the velocity it restarts from is the new one, not a blend.
+TEST(ChangeDetector, RestartsFromTheNewVelocityAtAReversalBetweenFrames) {
+  const DynamicObstacleTrackerConfig shipped = test::shippedPerceptionStruct().tracker;
+  for (const double fraction : {0.1, 0.6, 0.9}) {
+    DynamicObstacleTracker tracker(shipped, DynamicObstacleFilterConfig{});
+    const double speed = 1.2, turn = (60 + fraction) * kDt;
+    int restart_frame = -1;
+    for (int i = 0; i < 80 && restart_frame < 0; ++i) {
+      const double t = i * kDt;
+      const double y = t < turn ? speed * t : speed * (2.0 * turn - t);
+      tracker.update({test::personBox(3.0, y)}, t);
+      if (tracker.tracks().front().restarts > 0) {
+        restart_frame = i;
+        EXPECT_NEAR((tracker.tracks().front().mean_velocity - Vec2(0.0, -speed)).norm(), 0.0, 0.05)
+            << "fraction " << fraction;
+      }
+    }
+    EXPECT_GE(restart_frame, 61) << "fraction " << fraction;
+    EXPECT_LE(restart_frame, 64) << "fraction " << fraction;
+  }
+}
+
+// Ten seconds of steady walking with 1 cm centre noise never restart the velocity.
+TEST(ChangeDetector, SteadyNoisyWalkingNeverRestarts) {
+  DynamicObstacleTrackerConfig tc = test::shippedPerceptionStruct().tracker;
+  tc.surface_offset_m = tc.surface_offset_per_m2 = 0.0;  // unbiased centres
+  DynamicObstacleTracker tracker(tc, DynamicObstacleFilterConfig{});
+  CentreNoise noise(11, 0.01);
+  for (int i = 0; i < 300; ++i) {
+    Box3 b = test::personBox(3.0 + 0.6 * i * kDt, -2.0 + 0.8 * i * kDt);
+    b.center.head<2>() += noise();
+    tracker.update({b}, i * kDt);
+  }
+  ASSERT_EQ(tracker.tracks().size(), 1u);
+  EXPECT_EQ(tracker.tracks().front().restarts, 0);
+  EXPECT_NEAR((tracker.tracks().front().reported_velocity - Vec2(0.6, 0.8)).norm(), 0.0, 0.1);
+}
+
+// A person walking at 1 m/s along +y is hidden progressively from its leading side (its
+// visible footprint shrinks from 0.5 to 0.2 m in y over 0.3 s, so the measured centre slows
+// down), then stays half hidden. No restart, and the reported velocity holds the walking
+// velocity while the size changes; with size_window 0 it follows the slowed centre.
+TEST(SizeJump, ReportedVelocityHoldsWhileThePersonIsHidden) {
+  const DynamicObstacleTrackerConfig shipped = test::shippedPerceptionStruct().tracker;
+  ASSERT_GT(shipped.size_window, 0);
+  DynamicObstacleTrackerConfig off = shipped;
+  off.size_window = 0;
+  double worst[2] = {0.0, 0.0};
+  for (int c = 0; c < 2; ++c) {
+    DynamicObstacleTracker tracker(c == 0 ? shipped : off, DynamicObstacleFilterConfig{});
+    for (int i = 0; i < 80; ++i) {
+      const double y = -1.0 + i * kDt;  // true centre
+      const double hidden = std::clamp((i - 50) / 10.0, 0.0, 1.0) * 0.3;
+      Box3 b = test::personBox(3.0, y - 0.5 * hidden, Vec3(0.5, 0.5 - hidden, 1.8));
+      tracker.update({b}, i * kDt);
+      ASSERT_EQ(tracker.tracks().size(), 1u);
+      if (i >= 50 && i < 60)
+        worst[c] = std::max(worst[c], (tracker.tracks().front().reported_velocity - Vec2(0.0, 1.0)).norm());
+    }
+    EXPECT_EQ(tracker.tracks().front().restarts, 0);
+  }
+  std::printf("worst reported velocity error while hidden: %.3f m/s (hold), %.3f m/s (off)\n", worst[0],
+              worst[1]);
+  EXPECT_LT(worst[0], 0.1);
+  EXPECT_GT(worst[1], 2.0 * worst[0]);
+}
+
+TEST(ChangeDetector, BadKeysAreRejected) {
+  const auto parse = [](const char* key, int value) {
+    YAML::Node n;
+    n[key] = value;
+    return DynamicObstacleTrackerConfig::fromConfig(ConfigNode(n, "test.yaml", ""));
+  };
+  EXPECT_THROW(parse("change_frames", 1), ConfigError);
+  EXPECT_THROW(parse("change_frames", 19), ConfigError);  // 12 + 19 > history_size 20
+  EXPECT_THROW(parse("size_window", 20), ConfigError);    // needs size_window + 1 <= history_size
+  EXPECT_THROW(parse("change_min_base_frames", 13), ConfigError);
+  EXPECT_EQ(parse("change_frames", 0).change_frames, 0);
+  YAML::Node n;
+  n["change_time_min_frames"] = 0.5;
+  n["change_time_max_frames"] = 0.2;
+  EXPECT_THROW(DynamicObstacleTrackerConfig::fromConfig(ConfigNode(n, "test.yaml", "")), ConfigError);
 }
 
 }  // namespace
