@@ -152,11 +152,6 @@ bool DynamicObstacleTracker::detectChange(const Track& t, Vec2* velocity) const 
   if (k < 2 || segment < cfg_.change_min_base_frames + k) return false;
   const int last_base = size - k;  // one past the last fitted centre
   const int first_base = std::max(size - segment, last_base - cfg_.change_base_frames);
-  // The footprint is steady: a change of its size moves the centre without a turn.
-  const int mb = static_cast<int>(t.measured_boxes.size());  // parallel to centres
-  const Vec2 ref = medianSize(t.measured_boxes, mb - segment, mb - k);
-  for (int i = mb - k - 1; i < mb; ++i)
-    if (!sizeWithin(t.measured_boxes[i], ref, cfg_.size_tolerance_m)) return false;
   // The line through the segment's fitted centres.
   const double t0 = t.center_times[first_base];
   SlopeFit fit;
@@ -190,6 +185,11 @@ bool DynamicObstacleTracker::detectChange(const Track& t, Vec2* velocity) const 
     return false;
   for (int j = 1; j < k; ++j)
     if (r[j].dot(dir) <= r[j - 1].dot(dir)) return false;
+  // The footprint is steady: a change of its size moves the centre without a turn (tested
+  // last, as the costliest; measured_boxes runs parallel to centers).
+  const Vec2 ref = medianSize(t.measured_boxes, size - segment, size - k);
+  for (int i = size - k - 1; i < size; ++i)
+    if (!sizeWithin(t.measured_boxes[i], ref, cfg_.size_tolerance_m)) return false;
   // The new velocity: the slope of the last k centres through the knot, the fitted line's
   // point at the change time.
   const double tk = t.center_times[last_base - 1] + j0 * step;

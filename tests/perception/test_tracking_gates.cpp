@@ -28,26 +28,63 @@ Box3 quantisedPerson(double x, double y) {
   return b;
 }
 
-// A person walks at 1 m/s along +y for 2 s, then reverses at once. Returns the first frame
-// after the reversal from which the reported velocity stays within 0.3 m/s of the truth.
-int framesToFollowReversal(int turn_window) {
-  DynamicObstacleTrackerConfig tc;
-  tc.turn_window = turn_window;
+// Centre noise of the footprint from depth points: a few millimetres, seeded (Box-Muller on
+// mt19937, the same numbers on every platform).
+class CentreNoise {
+ public:
+  CentreNoise(unsigned seed, double sigma) : rng_(seed), sigma_(sigma) {}
+  Vec2 operator()() {
+    const double u1 = (rng_() + 1.0) / 4294967297.0, u2 = rng_() / 4294967296.0;
+    const double r = sigma_ * std::sqrt(-2.0 * std::log(u1));
+    return Vec2(r * std::cos(2.0 * M_PI * u2), r * std::sin(2.0 * M_PI * u2));
+  }
+
+ private:
+  std::mt19937 rng_;
+  double sigma_;
+};
+
+struct Followed {
+  int settled;   // first frame after the reversal from which the velocity stays within 0.3 m/s
+  int restarts;  // velocity restarts of the track
+};
+
+// A person walks at `speed` along +y from y = -1 for 2 s, then reverses at once; `measure`
+// gives the measured box of the true centre y.
+template <class Measure>
+Followed followReversal(const DynamicObstacleTrackerConfig& tc, double speed, Measure measure) {
   DynamicObstacleTracker tracker(tc, DynamicObstacleFilterConfig{});
   const int reverse_at = 60;
   int settled = -1;
   for (int i = 0; i < 120; ++i) {
-    const double y = i < reverse_at ? -1.0 + i * kDt : -1.0 + (2 * reverse_at - i) * kDt;
-    tracker.update({quantisedPerson(3.0, y)}, i * kDt);
+    const double y = i < reverse_at ? -1.0 + speed * i * kDt : -1.0 + speed * (2 * reverse_at - i) * kDt;
+    tracker.update({measure(y)}, i * kDt);
     EXPECT_EQ(tracker.tracks().size(), 1u);
     if (i < reverse_at) continue;
-    const double err = (tracker.tracks().front().mean_velocity - Vec2(0.0, -1.0)).norm();
+    const double err = (tracker.tracks().front().reported_velocity - Vec2(0.0, -speed)).norm();
     if (err > 0.3)
       settled = -1;
     else if (settled < 0)
       settled = i - reverse_at;
   }
-  return settled;
+  return {settled, tracker.tracks().front().restarts};
+}
+
+// At 1 m/s with the footprint quantised to voxels, with the gate of `turn_window` frames.
+int framesToFollowReversal(int turn_window) {
+  DynamicObstacleTrackerConfig tc;
+  tc.turn_window = turn_window;
+  return followReversal(tc, 1.0, [](double y) { return quantisedPerson(3.0, y); }).settled;
+}
+
+// At 1.2 m/s with 5 mm centre noise.
+Followed followNoisyReversal(const DynamicObstacleTrackerConfig& tc) {
+  CentreNoise noise(7, 0.005);
+  return followReversal(tc, 1.2, [&noise](double y) {
+    Box3 b = test::personBox(3.0, y);
+    b.center.head<2>() += noise();
+    return b;
+  });
 }
 
 TEST(VelocityConsistency, ReversalIsFollowedWithinTenFrames) {
@@ -133,11 +170,6 @@ TEST(EdgeConsistency, OneSidedGrowthIsNeverConfirmedDynamic) {
   }
 }
 
-}  // namespace
-}  // namespace vigo
-
-namespace vigo {
-namespace {
 
 // The reported position of a confirmed obstacle is the filtered centre predicted ahead by
 // latency_compensation_s at the reported velocity; every measured centre is first moved away
@@ -196,11 +228,6 @@ TEST(ReportedPosition, CorrectsLatencyAndSurfaceBias) {
             released.tracks().front().box.center.head<2>());
 }
 
-}  // namespace
-}  // namespace vigo
-
-namespace vigo {
-namespace {
 
 // A person-shaped box walking at 1 m/s is confirmed dynamic; the same box with its proposal
 // cut by the image's side (the flag the vision pipeline sets from image_border_px) never is.
@@ -222,52 +249,6 @@ TEST(ImageBorder, ABoxCutByTheViewIsNeverConfirmedDynamic) {
   }
 }
 
-}  // namespace
-}  // namespace vigo
-
-namespace vigo {
-namespace {
-
-// Centre noise of the footprint from depth points: a few millimetres, seeded (Box-Muller on
-// mt19937, the same numbers on every platform).
-class CentreNoise {
- public:
-  CentreNoise(unsigned seed, double sigma) : rng_(seed), sigma_(sigma) {}
-  Vec2 operator()() {
-    const double u1 = (rng_() + 1.0) / 4294967297.0, u2 = rng_() / 4294967296.0;
-    const double r = sigma_ * std::sqrt(-2.0 * std::log(u1));
-    return Vec2(r * std::cos(2.0 * M_PI * u2), r * std::sin(2.0 * M_PI * u2));
-  }
-
- private:
-  std::mt19937 rng_;
-  double sigma_;
-};
-
-// A person walks at 1.2 m/s along +y for 2 s, then reverses at once; centres with 5 mm noise.
-// Returns the first frame after the reversal from which the reported velocity stays within
-// 0.3 m/s of the truth, and the number of velocity restarts.
-std::pair<int, int> followReversal(const DynamicObstacleTrackerConfig& tc) {
-  DynamicObstacleTracker tracker(tc, DynamicObstacleFilterConfig{});
-  CentreNoise noise(7, 0.005);
-  const int reverse_at = 60;
-  const double speed = 1.2;
-  int settled = -1;
-  for (int i = 0; i < 120; ++i) {
-    const double y = i < reverse_at ? -1.0 + speed * i * kDt : -1.0 + speed * (2 * reverse_at - i) * kDt;
-    Box3 b = test::personBox(3.0, y);
-    b.center.head<2>() += noise();
-    tracker.update({b}, i * kDt);
-    EXPECT_EQ(tracker.tracks().size(), 1u);
-    if (i < reverse_at) continue;
-    const double err = (tracker.tracks().front().reported_velocity - Vec2(0.0, -speed)).norm();
-    if (err > 0.3)
-      settled = -1;
-    else if (settled < 0)
-      settled = i - reverse_at;
-  }
-  return {settled, tracker.tracks().front().restarts};
-}
 
 // The change detector follows an instant reversal within 5 frames, sooner than the
 // velocity-consistency gate alone, with one restart.
@@ -276,8 +257,8 @@ TEST(ChangeDetector, ReversalIsFollowedWithinFiveFrames) {
   ASSERT_GE(shipped.change_frames, 2);
   DynamicObstacleTrackerConfig gate_only = shipped;
   gate_only.change_frames = 0;
-  const auto [detector, detector_restarts] = followReversal(shipped);
-  const auto [gate, gate_restarts] = followReversal(gate_only);
+  const auto [detector, detector_restarts] = followNoisyReversal(shipped);
+  const auto [gate, gate_restarts] = followNoisyReversal(gate_only);
   std::printf("velocity within 0.3 m/s of a reversal after %d frames (detector), %d (gate only)\n",
               detector, gate);
   ASSERT_GE(detector, 0);
