@@ -18,7 +18,7 @@ double turnAngle(const Vec2& a, const Vec2& b) {
 
 ObstacleTrajectory::ObstacleTrajectory(std::vector<Vec2> points, double speed_mps, bool periodic,
                                        double time_offset_s, double height_m,
-                                       double turn_rate_rad_s)
+                                       double turn_rate_rad_s, LegTiming leg_timing)
     : points_(std::move(points)), speed_(speed_mps), turn_rate_(turn_rate_rad_s),
       periodic_(periodic), offset_(time_offset_s), z_(0.5 * height_m) {
   const std::size_t n = points_.size();
@@ -47,8 +47,18 @@ ObstacleTrajectory::ObstacleTrajectory(std::vector<Vec2> points, double speed_mp
   arrive_.push_back(0.0);
   depart_.push_back(pause[0]);
   for (std::size_t i = 1; i < n; ++i) {
-    arrive_.push_back(depart_.back() + (points_[i] - points_[i - 1]).norm() / speed_);
+    const double length = (points_[i] - points_[i - 1]).norm();
+    double walk_s = length / speed_;
+    double leg_speed = speed_;
+    if (leg_timing == LegTiming::WholeSeconds && length > kMinTurnLength) {
+      // The plugin truncates; the tolerance keeps a leg of exactly k seconds at k when its
+      // length comes out a rounding error short.
+      walk_s = std::max(1.0, std::floor(walk_s + 1e-9));
+      leg_speed = length / walk_s;
+    }
+    arrive_.push_back(depart_.back() + walk_s);
     depart_.push_back(arrive_.back() + pause[i]);
+    leg_speed_.push_back(leg_speed);
   }
 }
 
@@ -77,7 +87,7 @@ Vec3 ObstacleTrajectory::position(double t) const {
   if (w.walking) {
     const Vec2 d = points_[w.index + 1] - p;
     const double len = d.norm();
-    if (len > 0) p += d * std::min(1.0, w.walked_s * speed_ / len);
+    if (len > 0) p += d * std::min(1.0, w.walked_s * leg_speed_[w.index] / len);
   }
   return Vec3(p.x(), p.y(), z_);
 }
@@ -88,15 +98,23 @@ Vec3 ObstacleTrajectory::velocity(double t) const {
   const Vec2 d = points_[w.index + 1] - points_[w.index];
   const double len = d.norm();
   if (len <= 0) return Vec3::Zero();
-  const Vec2 v = d / len * speed_;
+  const Vec2 v = d / len * leg_speed_[w.index];
   return Vec3(v.x(), v.y(), 0.0);
 }
 
 ObstacleTrajectory makePatrol(const std::vector<Vec2>& waypoints, double speed, double offset,
-                              double height, double turn_rate_rad_s) {
+                              double height, double turn_rate_rad_s, LegTiming leg_timing) {
   std::vector<Vec2> pts = waypoints;
   for (int i = static_cast<int>(waypoints.size()) - 2; i >= 0; --i) pts.push_back(waypoints[i]);
-  return ObstacleTrajectory(pts, speed, true, offset, height, turn_rate_rad_s);
+  return ObstacleTrajectory(pts, speed, true, offset, height, turn_rate_rad_s, leg_timing);
+}
+
+ObstacleTrajectory makeLoop(const std::vector<Vec2>& waypoints, double speed, double offset,
+                            double height, double turn_rate_rad_s, LegTiming leg_timing) {
+  std::vector<Vec2> pts = waypoints;
+  // Closing the loop makes the last point the first, where the trajectory turns towards p1.
+  if (!pts.empty() && (pts.back() - pts.front()).norm() > kMinTurnLength) pts.push_back(pts.front());
+  return ObstacleTrajectory(pts, speed, true, offset, height, turn_rate_rad_s, leg_timing);
 }
 
 }  // namespace vigo

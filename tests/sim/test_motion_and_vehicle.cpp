@@ -114,6 +114,57 @@ TEST(ObstacleMotion, RepeatedWaypointsTurnOnceAndStayFinite) {
   EXPECT_EQ(still.velocity(3.0), Vec3::Zero());
 }
 
+// Whole-second legs as the authors' plugin timed them: max(1, floor(length / speed)) s each,
+// walked at length / duration; exact legs keep length / speed.
+TEST(ObstacleMotion, WholeSecondLegsLastWholeSeconds) {
+  const std::vector<Vec2> pts = {Vec2(0, 0), Vec2(2, 1), Vec2(2, 3), Vec2(2.3, 3)};  // 2.236, 2, 0.3 m
+  const ObstacleTrajectory whole(pts, 0.5, false, 0.0, 1.8, 0.0, LegTiming::WholeSeconds);
+  EXPECT_DOUBLE_EQ(whole.legDuration(0), 4.0);  // 4.47 s rounded down
+  EXPECT_DOUBLE_EQ(whole.legDuration(1), 4.0);  // exactly 4 s
+  EXPECT_DOUBLE_EQ(whole.legDuration(2), 1.0);  // 0.6 s, but at least 1 s
+  EXPECT_NEAR(whole.period(), 9.0, 1e-12);
+  EXPECT_NEAR(whole.velocity(2.0).head<2>().norm(), std::sqrt(5.0) / 4.0, 1e-12);  // 0.559 m/s
+  EXPECT_NEAR((whole.position(2.0).head<2>() - Vec2(1, 0.5)).norm(), 0.0, 1e-12);  // half way at half time
+  EXPECT_NEAR((whole.position(4.0).head<2>() - Vec2(2, 1)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(whole.velocity(5.0).y(), 0.5, 1e-12);
+  EXPECT_NEAR(whole.velocity(8.5).x(), 0.3, 1e-12);
+  const ObstacleTrajectory exact(pts, 0.5, false, 0.0, 1.8, 0.0);
+  EXPECT_NEAR(exact.legDuration(0), std::sqrt(5.0) / 0.5, 1e-12);
+  EXPECT_NEAR(exact.legDuration(2), 0.6, 1e-12);
+  EXPECT_NEAR(exact.velocity(2.0).head<2>().norm(), 0.5, 1e-12);
+  // With turns in place the pauses come on top of the whole-second legs.
+  const double rate = 0.8, reverse = M_PI / rate;
+  const ObstacleTrajectory patrol =
+      makePatrol({Vec2(0, 0), Vec2(2, 1)}, 0.5, 0.0, 1.8, rate, LegTiming::WholeSeconds);
+  EXPECT_NEAR(patrol.period(), 2 * 4.0 + 2 * reverse, 1e-12);
+  EXPECT_EQ(patrol.velocity(4.0 + 0.5 * reverse), Vec3::Zero());
+  EXPECT_NEAR(patrol.velocity(4.0 + reverse + 1.0).head<2>().norm(), std::sqrt(5.0) / 4.0, 1e-12);
+}
+
+// A loop goes p0 .. pn and back to p0 the short way, turning in place at every corner,
+// including p0 where it closes; it never walks back along itself.
+TEST(ObstacleMotion, LoopClosesAndTurnsAtEveryWaypoint) {
+  const double rate = 0.8, corner = 0.5 * M_PI / rate;
+  const ObstacleTrajectory t =
+      makeLoop({Vec2(0, 0), Vec2(2, 0), Vec2(2, 2), Vec2(0, 2)}, 0.5, 0.0, 1.8, rate);
+  EXPECT_NEAR(t.period(), 4 * 4.0 + 4 * corner, 1e-12);  // 8 m at 0.5 m/s and 4 quarter turns
+  EXPECT_EQ(t.points().size(), 5u);
+  EXPECT_EQ(t.points().back(), Vec2(0, 0));
+  EXPECT_NEAR((t.velocity(1.0) - Vec3(0.5, 0, 0)).norm(), 0.0, 1e-12);
+  EXPECT_EQ(t.velocity(4.0 + 0.5 * corner), Vec3::Zero());  // turning at (2, 0)
+  EXPECT_NEAR((t.velocity(4.0 + corner + 1.0) - Vec3(0, 0.5, 0)).norm(), 0.0, 1e-12);
+  const double back = 3 * (4.0 + corner) + 2.0;  // half way along the closing leg
+  EXPECT_NEAR((t.position(back) - Vec3(0, 1, 0.9)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((t.velocity(back) - Vec3(0, -0.5, 0)).norm(), 0.0, 1e-12);
+  EXPECT_EQ(t.velocity(t.period() - 0.5 * corner), Vec3::Zero());  // turning at p0
+  EXPECT_NEAR((t.position(t.period() - 0.5 * corner) - Vec3(0, 0, 0.9)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((t.position(t.period() + 1.0) - t.position(1.0)).norm(), 0.0, 1e-12);
+  // A loop given with its first point repeated at the end is the same loop.
+  const ObstacleTrajectory closed =
+      makeLoop({Vec2(0, 0), Vec2(2, 0), Vec2(2, 2), Vec2(0, 2), Vec2(0, 0)}, 0.5, 0.0, 1.8, rate);
+  EXPECT_NEAR(closed.period(), t.period(), 1e-12);
+}
+
 namespace {
 EnvironmentSpec openEnvironment() {
   return parseEnvironment(parseConfigText(
