@@ -113,6 +113,14 @@ ForestSpec parseForest(const ConfigNode& n) {
   return f;
 }
 
+LegTiming readLegTiming(const ConfigNode& parent, LegTiming fallback) {
+  if (!parent.has("leg_timing")) return fallback;
+  const std::string s = parent.getString("leg_timing");
+  if (s == "exact") return LegTiming::Exact;
+  if (s == "whole_seconds") return LegTiming::WholeSeconds;
+  parent.at("leg_timing").fail("expected 'exact' or 'whole_seconds', got '" + s + "'");
+}
+
 MovingObstacleSpec parseMoving(const ConfigNode& n, int index) {
   n.expectMap();
   MovingObstacleSpec m;
@@ -120,20 +128,22 @@ MovingObstacleSpec parseMoving(const ConfigNode& n, int index) {
   m.name = n.getString("name", "person_" + std::to_string(index));
   readRange(n, "speed", &m.speed_min, &m.speed_max, 0.0, true);
   m.turn_rate_rad_s = n.getNonNegative("turn_rate_rad_s", m.turn_rate_rad_s);
+  m.leg_timing = readLegTiming(n, m.leg_timing);
   m.size = n.getVec3("size", m.size);
   if ((m.size.array() <= 0).any()) n.at("size").fail("expected positive sizes");
   if (pattern == "patrol") {
-    n.expectKeys({"pattern", "name", "speed", "turn_rate_rad_s", "size", "waypoints"});
+    n.expectKeys({"pattern", "name", "speed", "turn_rate_rad_s", "leg_timing", "size", "waypoints", "loop"});
     m.pattern = MovingObstacleSpec::Pattern::Patrol;
     for (const auto& w : n.at("waypoints").elements()) m.waypoints.push_back(asVec2(w));
     if (m.waypoints.size() < 2) n.at("waypoints").fail("expected at least 2 waypoints");
+    m.loop = n.getBool("loop", m.loop);
   } else if (pattern == "crossing") {
-    n.expectKeys({"pattern", "name", "speed", "turn_rate_rad_s", "size", "from", "to"});
+    n.expectKeys({"pattern", "name", "speed", "turn_rate_rad_s", "leg_timing", "size", "from", "to"});
     m.pattern = MovingObstacleSpec::Pattern::Crossing;
     m.waypoints = {asVec2(n.at("from")), asVec2(n.at("to"))};
     if ((m.waypoints[1] - m.waypoints[0]).norm() <= 0) n.at("to").fail("from == to");
   } else if (pattern == "wander") {
-    n.expectKeys({"pattern", "name", "speed", "turn_rate_rad_s", "size", "region"});
+    n.expectKeys({"pattern", "name", "speed", "turn_rate_rad_s", "leg_timing", "size", "region"});
     m.pattern = MovingObstacleSpec::Pattern::Wander;
     const ConfigNode r = n.at("region");
     r.expectKeys({"min", "max"});
@@ -197,6 +207,19 @@ void setObstacleSpeed(EnvironmentSpec& env, double speed_mps) {
 
 void setObstacleTurnRate(EnvironmentSpec& env, double turn_rate_rad_s) {
   for (auto& m : env.moving) m.turn_rate_rad_s = turn_rate_rad_s;
+}
+
+void applyMovingOverride(EnvironmentSpec& env, const MovingOverride& moving) {
+  for (auto& m : env.moving) {
+    if (moving.speed_min) m.speed_min = *moving.speed_min;
+    if (moving.speed_max) m.speed_max = *moving.speed_max;
+    if (moving.turn_rate_rad_s) m.turn_rate_rad_s = *moving.turn_rate_rad_s;
+    if (moving.leg_timing) m.leg_timing = *moving.leg_timing;
+  }
+}
+
+const char* legTimingName(LegTiming timing) {
+  return timing == LegTiming::WholeSeconds ? "whole_seconds" : "exact";
 }
 
 void setObstacleCount(EnvironmentSpec& env, int count) {
@@ -269,7 +292,8 @@ const EnvironmentSpec& SuiteSpec::environment(const std::string& env_name) const
 
 SuiteSpec loadSuite(const std::string& path) {
   const ConfigNode root = loadConfigFile(path);
-  root.expectKeys({"name", "description", "seed", "runs", "methods", "environments", "camera", "episode"});
+  root.expectKeys({"name", "description", "seed", "runs", "methods", "environments", "camera", "episode",
+                   "moving"});
   SuiteSpec suite;
   suite.file = path;
   suite.name = root.getString("name");
@@ -318,6 +342,22 @@ SuiteSpec loadSuite(const std::string& path) {
     ep.start_clearance_m = e.getNonNegative("start_clearance", ep.start_clearance_m);
   }
 
+  if (root.has("moving")) {
+    const ConfigNode m = root.at("moving");
+    m.expectMap();
+    m.expectKeys({"speed", "turn_rate_rad_s", "leg_timing"});
+    MovingOverride& o = suite.moving;
+    if (m.has("speed")) {
+      double lo = 0.0, hi = 0.0;
+      readRange(m, "speed", &lo, &hi, 0.0, true);
+      o.speed_min = lo;
+      o.speed_max = hi;
+    }
+    if (m.has("turn_rate_rad_s")) o.turn_rate_rad_s = m.getNonNegative("turn_rate_rad_s", 0.0);
+    if (m.has("leg_timing")) o.leg_timing = readLegTiming(m, LegTiming::Exact);
+    if (o.empty()) m.fail("expected at least one of speed, turn_rate_rad_s, leg_timing");
+  }
+
   const fs::path dir = fs::path(path).parent_path();
   const ConfigNode envs = root.at("environments");
   for (const auto& e : envs.elements()) {
@@ -325,6 +365,7 @@ SuiteSpec loadSuite(const std::string& path) {
     const fs::path p = fs::path(rel).is_absolute() ? fs::path(rel) : dir / rel;
     if (!fs::exists(p)) e.fail("environment file '" + p.string() + "' does not exist");
     EnvironmentSpec env = loadEnvironment(p.string());
+    applyMovingOverride(env, suite.moving);
     for (const auto& other : suite.environments)
       if (other.name == env.name) e.fail("duplicate environment name '" + env.name + "'");
     suite.environments.push_back(std::move(env));
@@ -351,10 +392,10 @@ std::vector<MovingObstacle> instantiateMovingObstacles(const EnvironmentSpec& en
     const MovingObstacleSpec& spec = env.moving[i];
     Rng rng(deriveSeed(run_seed, "moving_" + std::to_string(i)));
     const double speed = rng.uniform(spec.speed_min, spec.speed_max);
-    ObstacleTrajectory traj;
-    if (spec.pattern == MovingObstacleSpec::Pattern::Wander) {
+    const bool wander = spec.pattern == MovingObstacleSpec::Pattern::Wander;
+    std::vector<Vec2> pts;
+    if (wander) {
       // Random waypoints in the region, enough to cover the horizon.
-      std::vector<Vec2> pts;
       double len = 0;
       pts.emplace_back(rng.uniform(spec.region_min.x(), spec.region_max.x()),
                        rng.uniform(spec.region_min.y(), spec.region_max.y()));
@@ -364,20 +405,22 @@ std::vector<MovingObstacle> instantiateMovingObstacles(const EnvironmentSpec& en
         len += (q - pts.back()).norm();
         pts.push_back(q);
       }
-      traj = ObstacleTrajectory(pts, speed, false, 0.0, spec.size.z(), spec.turn_rate_rad_s);
-    } else {
-      traj = makePatrol(spec.waypoints, speed, 0.0, spec.size.z(), spec.turn_rate_rad_s);
     }
+    auto trajectory = [&](double phase) {
+      if (wander)
+        return ObstacleTrajectory(pts, speed, false, phase, spec.size.z(), spec.turn_rate_rad_s,
+                                  spec.leg_timing);
+      if (spec.loop)
+        return makeLoop(spec.waypoints, speed, phase, spec.size.z(), spec.turn_rate_rad_s,
+                        spec.leg_timing);
+      return makePatrol(spec.waypoints, speed, phase, spec.size.z(), spec.turn_rate_rad_s,
+                        spec.leg_timing);
+    };
+    ObstacleTrajectory traj = trajectory(0.0);
     // Random phase, redrawn (boundedly) if the obstacle would start on top of the drone.
     for (int k = 0; k < 32; ++k) {
-      const double phase = spec.pattern == MovingObstacleSpec::Pattern::Wander
-                               ? rng.uniform(0.0, 5.0)
-                               : rng.uniform(0.0, traj.period());
-      ObstacleTrajectory t2 =
-          spec.pattern == MovingObstacleSpec::Pattern::Wander
-              ? ObstacleTrajectory(traj.points(), speed, false, phase, spec.size.z(),
-                                   spec.turn_rate_rad_s)
-              : makePatrol(spec.waypoints, speed, phase, spec.size.z(), spec.turn_rate_rad_s);
+      const double phase = wander ? rng.uniform(0.0, 5.0) : rng.uniform(0.0, traj.period());
+      ObstacleTrajectory t2 = trajectory(phase);
       const Vec3 p0 = t2.position(0.0);
       traj = t2;
       if (Vec2(p0.x() - drone_start.x(), p0.y() - drone_start.y()).norm() >=

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,7 +53,20 @@ struct MovingObstacleSpec {
   // 15 to 19 of 21). `vigo track-eval --obstacle-speed 0.5 --turn-rate 0.8` measures Table I in their
   // conditions.
   double turn_rate_rad_s{0.0};
+  // Patrol only: p0 .. pn p0 as a closed loop (the authors' <loop>1) instead of back and forth.
+  bool loop{false};
+  // Exact legs (length / speed) or whole-second legs as the authors' plugin timed them.
+  LegTiming leg_timing{LegTiming::Exact};
   Vec3 size{0.5, 0.5, 1.8};
+};
+
+// A suite's `moving:` block: how every moving obstacle of every environment of the suite walks,
+// whatever the environment files say. Unset fields leave the environments' own values.
+struct MovingOverride {
+  std::optional<double> speed_min, speed_max;  // both or neither
+  std::optional<double> turn_rate_rad_s;
+  std::optional<LegTiming> leg_timing;
+  bool empty() const { return !speed_min && !turn_rate_rad_s && !leg_timing; }
 };
 
 struct EnvironmentSpec {
@@ -97,6 +111,7 @@ struct SuiteSpec {
   std::vector<EnvironmentSpec> environments;
   CameraSpec camera;
   EpisodeSpec episode;
+  MovingOverride moving;  // already applied to `environments`
   const EnvironmentSpec& environment(const std::string& name) const;  // throws
 };
 
@@ -110,6 +125,10 @@ void setForestDensity(EnvironmentSpec& env, double density_per_m2);  // regenera
 void setObstacleSpeed(EnvironmentSpec& env, double speed_mps);      // every moving obstacle
 void setObstacleTurnRate(EnvironmentSpec& env, double turn_rate_rad_s);  // every moving obstacle
 void setObstacleCount(EnvironmentSpec& env, int count);             // keep the first `count`
+void applyMovingOverride(EnvironmentSpec& env, const MovingOverride& moving);  // every moving obstacle
+
+// Names of the leg timings as written in the YAML files ("exact", "whole_seconds").
+const char* legTimingName(LegTiming timing);
 
 // The moving obstacles of one run: patterns instantiated with speeds and phases drawn from
 // the run seed.

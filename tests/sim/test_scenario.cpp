@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -173,6 +174,125 @@ TEST(Scenario, BadTurnRate) {
   env = kGoodEnv;
   env.replace(env.find("speed: [0.5, 1.0]"), 17, "turn_rate_rad_s: fast");
   expectError(writeSuite("text_turn", env), {"env.yaml:8", "turn_rate_rad_s", "expected a number"}, 8);
+}
+
+// `loop` (patrol only) and `leg_timing` (every pattern): absent, today's motion; given, passed on.
+TEST(Scenario, LoopAndLegTiming) {
+  const SuiteSpec defaults = loadSuite(writeSuite("loop_default", kGoodEnv));
+  EXPECT_FALSE(defaults.environments[0].moving[0].loop);
+  EXPECT_EQ(defaults.environments[0].moving[0].leg_timing, LegTiming::Exact);
+  std::string env = kGoodEnv;
+  env.replace(env.find("speed: [0.5, 1.0]"), 17, "speed: 0.5, leg_timing: whole_seconds");
+  env += "  - {pattern: patrol, waypoints: [[5, -3], [7, -3], [7, -2]], loop: true, speed: 0.5}\n"
+         "  - {pattern: patrol, waypoints: [[5, 3], [7, 3], [7, 2]], loop: false, leg_timing: exact, speed: 0.5}\n"
+         "  - {pattern: wander, region: {min: [7, -3], max: [9, 3]}, leg_timing: whole_seconds}\n";
+  const SuiteSpec suite = loadSuite(writeSuite("loop_timing", env));
+  const EnvironmentSpec& e = suite.environments[0];
+  ASSERT_EQ(e.moving.size(), 4u);
+  EXPECT_EQ(e.moving[0].leg_timing, LegTiming::WholeSeconds);
+  EXPECT_TRUE(e.moving[1].loop);
+  EXPECT_FALSE(e.moving[2].loop);
+  EXPECT_EQ(e.moving[3].leg_timing, LegTiming::WholeSeconds);
+  const auto movers = instantiateMovingObstacles(e, 7, e.goals[0], 1.5, 40);
+  // The crossing's 6 m legs take 12 s either way; the loop closes (2 + 1 + 2.24 m), the patrol
+  // goes back (2 + 1 + 1 + 2 m).
+  EXPECT_NEAR(movers[0].trajectory.period(), 24.0, 1e-12);
+  EXPECT_EQ(movers[1].trajectory.points().size(), 4u);
+  EXPECT_EQ(movers[1].trajectory.points().back(), Vec2(5, -3));
+  EXPECT_NEAR(movers[1].trajectory.period(), (3.0 + std::sqrt(5.0)) / 0.5, 1e-12);
+  EXPECT_EQ(movers[2].trajectory.points().size(), 5u);
+  EXPECT_NEAR(movers[2].trajectory.period(), 12.0, 1e-12);
+  for (std::size_t i = 0; i + 1 < movers[3].trajectory.points().size(); ++i) {
+    const double d = movers[3].trajectory.legDuration(i);
+    EXPECT_EQ(d, std::floor(d)) << i;
+  }
+}
+
+TEST(Scenario, BadLoopAndLegTiming) {
+  const std::string patrol = "  - {pattern: patrol, waypoints: [[5, -3], [7, -3]], ";
+  std::string env = kGoodEnv;
+  env += patrol + "loop: sometimes}\n";
+  expectError(writeSuite("bad_loop", env), {"env.yaml:9", "moving[1].loop", "true or false", "sometimes"}, 9);
+  env = kGoodEnv;
+  env += patrol + "leg_timing: rounded}\n";
+  expectError(writeSuite("bad_timing", env),
+              {"env.yaml:9", "moving[1].leg_timing", "'exact' or 'whole_seconds'", "rounded"}, 9);
+  env = kGoodEnv;
+  env.replace(env.find("speed: [0.5, 1.0]"), 17, "loop: true");  // a crossing has no loop
+  expectError(writeSuite("crossing_loop", env), {"env.yaml:8", "moving[0].loop", "unknown key"}, 8);
+}
+
+TEST(Scenario, BadBoxes) {
+  std::string env = kGoodEnv;
+  env.insert(env.find("moving:"), "  - {type: box, center: [4, 2, 1], yaw: 0.5}\n");
+  expectError(writeSuite("box_no_size", env), {"env.yaml:7", "static[1].size", "missing"}, 7);
+  env = kGoodEnv;
+  env.insert(env.find("moving:"), "  - {type: box, center: [4, 2, 1], size: [1, 1, 2], yaw: 0.5, pitch: 0.1}\n");
+  expectError(writeSuite("box_pitch", env), {"env.yaml:7", "static[1].pitch", "unknown key"}, 7);
+  env = kGoodEnv;
+  env.insert(env.find("moving:"), "  - {type: box, center: [4, 2, 1], size: [1, 1, 2], yaw: quarter}\n");
+  expectError(writeSuite("box_yaw", env), {"env.yaml:7", "static[1].yaw", "expected a number"}, 7);
+}
+
+// The suite's `moving:` block applies to every moving obstacle of every environment.
+TEST(Scenario, SuiteMovingOverride) {
+  std::string env = kGoodEnv;
+  env += "  - {pattern: wander, region: {min: [7, -3], max: [9, 3]}, turn_rate_rad_s: 1.2}\n";
+  const std::string suite_file = writeSuite("moving_override", env);
+  const std::filesystem::path dir = std::filesystem::path(suite_file).parent_path();
+  std::ofstream(dir / "env2.yaml")
+      << "name: e2\nbounds: {min: [-1, -5, 0], max: [10, 5, 3]}\nstart: [0, 0]\ngoals: [[5, 0]]\n"
+         "moving:\n  - {pattern: patrol, waypoints: [[2, -3], [4, -3], [4, 3]], loop: true, speed: [1.0, 1.5]}\n";
+  const std::string two_envs = "name: t\nseed: 1\nruns: 1\nenvironments: [env.yaml, env2.yaml]\n";
+  std::ofstream(suite_file) << two_envs << "moving:\n  speed: 0.5\n  turn_rate_rad_s: 0.8\n  leg_timing: whole_seconds\n";
+  const SuiteSpec s = loadSuite(suite_file);
+  ASSERT_EQ(s.environments.size(), 2u);
+  ASSERT_TRUE(s.moving.speed_min && s.moving.turn_rate_rad_s && s.moving.leg_timing);
+  int count = 0;
+  for (const EnvironmentSpec& e : s.environments) {
+    for (const MovingObstacleSpec& m : e.moving) {
+      EXPECT_EQ(m.speed_min, 0.5) << m.name;
+      EXPECT_EQ(m.speed_max, 0.5) << m.name;
+      EXPECT_EQ(m.turn_rate_rad_s, 0.8) << m.name;
+      EXPECT_EQ(m.leg_timing, LegTiming::WholeSeconds) << m.name;
+      ++count;
+    }
+    for (const MovingObstacle& o : instantiateMovingObstacles(e, 7, e.goals[0], 1.5, 40)) {
+      EXPECT_DOUBLE_EQ(o.trajectory.speed(), 0.5);
+      EXPECT_DOUBLE_EQ(o.trajectory.turnRate(), 0.8);
+    }
+  }
+  EXPECT_EQ(count, 3);
+  EXPECT_TRUE(s.environments[1].moving[0].loop);  // what the override does not name stays
+  // A range, and an override of the speed alone.
+  std::ofstream(suite_file) << two_envs << "moving: {speed: [0.6, 0.9]}\n";
+  const SuiteSpec r = loadSuite(suite_file);
+  EXPECT_FALSE(r.moving.turn_rate_rad_s);
+  EXPECT_EQ(r.environments[0].moving[1].turn_rate_rad_s, 1.2);
+  for (const EnvironmentSpec& e : r.environments)
+    for (const MovingObstacle& o : instantiateMovingObstacles(e, 7, e.goals[0], 1.5, 40)) {
+      EXPECT_GE(o.trajectory.speed(), 0.6);
+      EXPECT_LE(o.trajectory.speed(), 0.9);
+    }
+  // No block: the environments' own values.
+  const SuiteSpec none = loadSuite(writeSuite("moving_none", env));
+  EXPECT_TRUE(none.moving.empty());
+  EXPECT_EQ(none.environments[0].moving[0].speed_max, 1.0);
+}
+
+TEST(Scenario, BadSuiteMovingOverride) {
+  expectError(writeSuite("override_key", kGoodEnv, "moving:\n  speed: 0.5\n  pace: fast\n"),
+              {"suite.yaml:7", "moving.pace", "unknown key"}, 7);
+  expectError(writeSuite("override_speed", kGoodEnv, "moving:\n  speed: -0.5\n"),
+              {"suite.yaml:6", "moving.speed", "> 0"}, 6);
+  expectError(writeSuite("override_range", kGoodEnv, "moving:\n  speed: [1.5, 0.5]\n"),
+              {"suite.yaml:6", "moving.speed", "min <= max"}, 6);
+  expectError(writeSuite("override_turn", kGoodEnv, "moving:\n  turn_rate_rad_s: fast\n"),
+              {"suite.yaml:6", "moving.turn_rate_rad_s", "expected a number"}, 6);
+  expectError(writeSuite("override_timing", kGoodEnv, "moving:\n  leg_timing: rounded\n"),
+              {"suite.yaml:6", "moving.leg_timing", "whole_seconds"}, 6);
+  expectError(writeSuite("override_scalar", kGoodEnv, "moving: 0.5\n"), {"suite.yaml:5", "moving", "mapping"}, 5);
+  expectError(writeSuite("override_empty", kGoodEnv, "moving: {}\n"), {"suite.yaml:5", "moving", "at least one"}, 5);
 }
 
 TEST(Scenario, GoalInsideObstacle) {
