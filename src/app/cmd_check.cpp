@@ -1,10 +1,46 @@
 #include <iostream>
+#include <set>
+#include <sstream>
 
 #include "app/commands.h"
 #include "bench/method_registry.h"
 #include "sim/scenario.h"
 
 namespace vigo::app {
+
+namespace {
+std::string speedText(double lo, double hi) {
+  std::ostringstream s;
+  s << lo;
+  if (hi != lo) s << "-" << hi;
+  s << " m/s";
+  return s.str();
+}
+
+// The suite's `moving:` override, e.g. "every person at 0.5 m/s, turn 0.8 rad/s, legs whole_seconds".
+std::string overrideSummary(const MovingOverride& o) {
+  std::ostringstream s;
+  s << "every moving obstacle";
+  if (o.speed_min) s << " at " << speedText(*o.speed_min, *o.speed_max);
+  if (o.turn_rate_rad_s) s << ", turn " << *o.turn_rate_rad_s << " rad/s";
+  if (o.leg_timing) s << ", legs " << legTimingName(*o.leg_timing);
+  return s.str();
+}
+
+// How the people of an environment walk, after the override: the distinct settings.
+std::string walkingSummary(const EnvironmentSpec& e) {
+  std::set<std::string> kinds;
+  for (const auto& m : e.moving) {
+    std::ostringstream s;
+    s << speedText(m.speed_min, m.speed_max) << ", turn " << m.turn_rate_rad_s << " rad/s, legs "
+      << legTimingName(m.leg_timing);
+    kinds.insert(s.str());
+  }
+  std::string out;
+  for (const auto& k : kinds) out += (out.empty() ? "" : "; ") + k;
+  return out;
+}
+}  // namespace
 
 std::string configsDirFor(const std::string& suite_file, const std::string& override_dir) {
   return override_dir.empty() ? defaultConfigsDir(suite_file) : override_dir;
@@ -27,13 +63,17 @@ void addCheckCommand(CLI::App& app, Runner* run) {
     const std::string dir = configsDirFor(*suite, *configs);
     for (const auto& m : s.methods) loadMethod(m, dir);  // every method must resolve
     std::cout << "suite " << s.name << " (" << s.file << "): seed " << s.seed << ", " << s.runs << " runs\n";
+    std::cout << "  moving: " << (s.moving.empty() ? "as each environment says" : overrideSummary(s.moving))
+              << "\n";
     int trajectories = 0;
     for (const auto& e : s.environments) {
       int trees = 0;
       for (const auto& sh : e.shapes) trees += sh.name.rfind("tree_", 0) == 0;
       std::cout << "  env " << e.name << ": " << e.numTrajectories() << " trajectories, "
                 << e.shapes.size() - trees << " static shapes, " << trees << " forest pillars, "
-                << e.moving.size() << " moving obstacles\n";
+                << e.moving.size() << " moving obstacles";
+      if (!e.moving.empty()) std::cout << " (" << walkingSummary(e) << ")";
+      std::cout << "\n";
       trajectories += e.numTrajectories();
     }
     std::cout << "  methods:";
