@@ -98,6 +98,140 @@ TEST(Scenario, MovingObstaclesAreSeededPerRun) {
   EXPECT_TRUE(differs);
 }
 
+TEST(Scenario, ShippedCrowdSuiteKeepsTheEnvironmentsSpeeds) {
+  const SuiteSpec s = loadSuite(kRoot + "/scenarios/crowd.yaml");
+  EXPECT_EQ(s.runs, 20);
+  EXPECT_EQ(s.seed, 2023u);
+  EXPECT_TRUE(s.moving.empty());
+  ASSERT_EQ(s.environments.size(), 3u);
+  for (const auto& e : s.environments)
+    for (const auto& m : e.moving) {
+      EXPECT_EQ(m.speed_min, 0.5) << e.name << " " << m.name;
+      EXPECT_EQ(m.speed_max, 1.5) << e.name << " " << m.name;
+      EXPECT_EQ(m.turn_rate_rad_s, 0.0) << e.name << " " << m.name;
+    }
+}
+
+// The authors' Gazebo worlds as translated: their walls and boxes, their persons as
+// 0.5 x 0.5 x 1.8 m boxes walking back and forth at 0.5 m/s with 0.8 rad/s turns in place and
+// whole-second legs.
+TEST(Scenario, AuthorsWorldsLoad) {
+  const SuiteSpec s = loadSuite(kRoot + "/scenarios/authors.yaml");
+  EXPECT_EQ(s.runs, 20);
+  ASSERT_EQ(s.environments.size(), 3u);
+  const struct {
+    const char* name;
+    std::size_t shapes, persons;
+    Vec2 lo, hi;  // outer faces of the static boxes (the authors' README)
+  } expected[] = {{"corridor_dynamic_9", 13, 9, {-0.575, -2.575}, {40.575, 2.575}},
+                  {"floorplan1_dynamic_6", 22, 6, {-20.075, -10.075}, {20.075, 10.075}},
+                  {"floorplan2_dynamic_5", 13, 5, {-10.075, -10.075}, {10.075, 10.075}}};
+  for (const auto& x : expected) {
+    const EnvironmentSpec& e = s.environment(x.name);
+    EXPECT_EQ(e.numTrajectories(), 7) << x.name;
+    EXPECT_EQ(e.shapes.size(), x.shapes) << x.name;
+    ASSERT_EQ(e.moving.size(), x.persons) << x.name;
+    Vec2 lo(1e9, 1e9), hi(-1e9, -1e9);
+    for (const StaticShape& sh : e.shapes) {
+      ASSERT_EQ(sh.kind, StaticShape::Kind::Box) << sh.name;
+      EXPECT_GE(sh.size.z(), 2.0) << sh.name;  // no floor slab
+      EXPECT_NEAR(sh.center.z(), 0.5 * sh.size.z(), 1e-9) << sh.name;
+      const double c = std::abs(std::cos(sh.yaw)), sn = std::abs(std::sin(sh.yaw));
+      const Vec2 half(0.5 * (c * sh.size.x() + sn * sh.size.y()), 0.5 * (sn * sh.size.x() + c * sh.size.y()));
+      lo = lo.cwiseMin(sh.center.head<2>() - half);
+      hi = hi.cwiseMax(sh.center.head<2>() + half);
+    }
+    EXPECT_NEAR((lo - x.lo).norm(), 0.0, 1e-3) << x.name;
+    EXPECT_NEAR((hi - x.hi).norm(), 0.0, 1e-3) << x.name;
+    for (const MovingObstacleSpec& m : e.moving) {
+      EXPECT_EQ(m.pattern, MovingObstacleSpec::Pattern::Patrol) << m.name;
+      EXPECT_FALSE(m.loop) << m.name;
+      EXPECT_EQ(m.speed_min, 0.5) << m.name;
+      EXPECT_EQ(m.speed_max, 0.5) << m.name;
+      EXPECT_EQ(m.turn_rate_rad_s, 0.8) << m.name;
+      EXPECT_EQ(m.leg_timing, LegTiming::WholeSeconds) << m.name;
+      EXPECT_EQ(m.size, Vec3(0.5, 0.5, 1.8)) << m.name;
+    }
+  }
+  // Placement by the saved <state>: corridor boxes where the README puts them, including the two
+  // without a state entry, and floorplan1's diagonal wall.
+  const auto shape = [&](const std::string& env, const std::string& name) {
+    for (const auto& sh : s.environment(env).shapes)
+      if (sh.name == name) return sh;
+    ADD_FAILURE() << "no shape " << name;
+    return StaticShape{};
+  };
+  EXPECT_NEAR((shape("corridor_dynamic_9", "box_1_1_2_3").center.head<2>() - Vec2(3.322, -1.210)).norm(), 0, 1e-3);
+  EXPECT_NEAR((shape("corridor_dynamic_9", "box_1_1_2_0").center.head<2>() - Vec2(22.582, 1.860)).norm(), 0, 1e-3);
+  EXPECT_NEAR((shape("corridor_dynamic_9", "box_1_8_1_2_1").center.head<2>() - Vec2(36.087, 0.922)).norm(), 0, 1e-3);
+  EXPECT_EQ(shape("corridor_dynamic_9", "box_1_8_1_2_1").size, Vec3(1.8, 1, 2));
+  EXPECT_NEAR(shape("floorplan1_dynamic_6", "floorplan1_Wall_22").yaw, -0.51239, 1e-9);
+  EXPECT_NEAR(shape("floorplan2_dynamic_5", "floorplan2_Wall_12").center.x(), 5.00504, 1e-9);
+  // Start and goals: 0.8 m from every wall and 0.75 m from every person's path.
+  for (const auto& e : s.environments)
+    for (const Vec3& g : e.goals) {
+      EXPECT_GE(staticClearance(e, g), 0.8) << e.name << " " << g.transpose();
+      EXPECT_EQ(g.z(), 1.0);
+    }
+}
+
+namespace {
+// The zero-phase trajectory of a person of a loaded environment (the run's phase aside, what
+// instantiateMovingObstacles builds).
+ObstacleTrajectory unphased(const MovingObstacleSpec& m) {
+  return makePatrol(m.waypoints, m.speed_min, 0.0, m.size.z(), m.turn_rate_rad_s, m.leg_timing);
+}
+}  // namespace
+
+TEST(Scenario, AuthorsPeopleWalkAsTheirPlugin) {
+  const SuiteSpec s = loadSuite(kRoot + "/scenarios/authors.yaml");
+  const double reverse = M_PI / 0.8;  // a turn around in place at 0.8 rad/s: 3.93 s
+  // floorplan1 person3: (-14, -3) -> (-8, -3) -> (-1.5, -6): a 6 m leg of 12 s, a corner of
+  // atan(3 / 6.5) rad, a 7.16 m leg timed 14 s (0.511 m/s), a reversal, and back.
+  const MovingObstacleSpec& p3 = s.environment("floorplan1_dynamic_6").moving[2];
+  ASSERT_EQ(p3.name, "person3");
+  const ObstacleTrajectory t = unphased(p3);
+  const double corner = std::atan2(3.0, 6.5) / 0.8, leg2 = std::hypot(6.5, 3.0);
+  EXPECT_DOUBLE_EQ(t.legDuration(0), 12.0);
+  EXPECT_DOUBLE_EQ(t.legDuration(1), 14.0);
+  EXPECT_NEAR(t.period(), 2 * (12.0 + 14.0) + 2 * corner + 2 * reverse, 1e-9);
+  EXPECT_NEAR((t.position(6.0) - Vec3(-11, -3, 0.9)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((t.velocity(6.0) - Vec3(0.5, 0, 0)).norm(), 0.0, 1e-12);
+  for (const double dt : {0.01, 0.5 * corner, corner - 0.01}) {  // turning at (-8, -3)
+    EXPECT_NEAR((t.position(12.0 + dt) - Vec3(-8, -3, 0.9)).norm(), 0.0, 1e-9) << dt;
+    EXPECT_EQ(t.velocity(12.0 + dt), Vec3::Zero()) << dt;
+  }
+  const double mid = 12.0 + corner + 7.0;
+  EXPECT_NEAR((t.position(mid) - Vec3(-4.75, -4.5, 0.9)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(t.velocity(mid).norm(), leg2 / 14.0, 1e-12);
+  const double far = 12.0 + corner + 14.0;  // at (-1.5, -6), turning around
+  for (const double dt : {0.01, 0.5 * reverse, reverse - 0.01}) {
+    EXPECT_NEAR((t.position(far + dt) - Vec3(-1.5, -6, 0.9)).norm(), 0.0, 1e-9) << dt;
+    EXPECT_EQ(t.velocity(far + dt), Vec3::Zero()) << dt;
+  }
+  EXPECT_NEAR((t.velocity(far + reverse + 1.0) + Vec3(6.5, -3, 0) / 14.0).norm(), 0.0, 1e-12);
+  // corridor person4: a 1.5 m leg, 3 s each way, 3.93 s standing at each end.
+  const MovingObstacleSpec& p4 = s.environment("corridor_dynamic_9").moving[3];
+  ASSERT_EQ(p4.name, "person4");
+  EXPECT_NEAR(unphased(p4).period(), 6.0 + 2 * reverse, 1e-9);
+  // The run's trajectories: phases differ, the walk does not. Every person of every world is
+  // either standing or walking at 0.5 m/s (or its whole-second leg's speed, never slower).
+  for (const auto& e : s.environments) {
+    const auto a = instantiateMovingObstacles(e, runSeed(s.seed, e.name, 0), e.goals[0], 1.5, 40);
+    const auto b = instantiateMovingObstacles(e, runSeed(s.seed, e.name, 1), e.goals[0], 1.5, 40);
+    bool differs = false;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_NEAR(a[i].trajectory.period(), unphased(e.moving[i]).period(), 1e-9) << e.name << " " << i;
+      differs = differs || a[i].trajectory.position(0.0) != b[i].trajectory.position(0.0);
+      for (double tt = 0.05; tt < a[i].trajectory.period(); tt += 0.25) {
+        const double v = a[i].trajectory.velocity(tt).norm();
+        EXPECT_TRUE(v == 0.0 || (v >= 0.5 - 1e-12 && v < 0.52)) << e.name << " " << i << " " << tt << " " << v;
+      }
+    }
+    EXPECT_TRUE(differs) << e.name;
+  }
+}
+
 TEST(Scenario, GoodFileLoads) {
   const SuiteSpec s = loadSuite(writeSuite("good", kGoodEnv));
   EXPECT_EQ(s.environments[0].goals.size(), 2u);
