@@ -17,7 +17,7 @@ std::string speedText(double lo, double hi) {
   return s.str();
 }
 
-// The suite's `moving:` override, e.g. "every person at 0.5 m/s, turn 0.8 rad/s, legs whole_seconds".
+// The suite's `moving:` override, e.g. "every moving obstacle at 0.5 m/s, turn 0.8 rad/s".
 std::string overrideSummary(const MovingOverride& o) {
   std::ostringstream s;
   s << "every moving obstacle";
@@ -63,8 +63,8 @@ void addCheckCommand(CLI::App& app, Runner* run) {
     const std::string dir = configsDirFor(*suite, *configs);
     for (const auto& m : s.methods) loadMethod(m, dir);  // every method must resolve
     std::cout << "suite " << s.name << " (" << s.file << "): seed " << s.seed << ", " << s.runs << " runs\n";
-    std::cout << "  moving: " << (s.moving.empty() ? "as each environment says" : overrideSummary(s.moving))
-              << "\n";
+    std::cout << "  moving: "
+              << (s.moving.empty() ? "as each environment says" : overrideSummary(s.moving)) << "\n";
     int trajectories = 0;
     for (const auto& e : s.environments) {
       int trees = 0;

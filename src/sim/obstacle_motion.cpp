@@ -113,7 +113,8 @@ ObstacleTrajectory makeLoop(const std::vector<Vec2>& waypoints, double speed, do
                             double height, double turn_rate_rad_s, LegTiming leg_timing) {
   std::vector<Vec2> pts = waypoints;
   // Closing the loop makes the last point the first, where the trajectory turns towards p1.
-  if (!pts.empty() && (pts.back() - pts.front()).norm() > kMinTurnLength) pts.push_back(pts.front());
+  if (!pts.empty() && (pts.back() - pts.front()).norm() > kMinTurnLength)
+    pts.push_back(pts.front());
   return ObstacleTrajectory(pts, speed, true, offset, height, turn_rate_rad_s, leg_timing);
 }
 

@@ -132,13 +132,15 @@ MovingObstacleSpec parseMoving(const ConfigNode& n, int index) {
   m.size = n.getVec3("size", m.size);
   if ((m.size.array() <= 0).any()) n.at("size").fail("expected positive sizes");
   if (pattern == "patrol") {
-    n.expectKeys({"pattern", "name", "speed", "turn_rate_rad_s", "leg_timing", "size", "waypoints", "loop"});
+    n.expectKeys({"pattern", "name", "speed", "turn_rate_rad_s", "leg_timing", "size", "waypoints",
+                  "loop"});
     m.pattern = MovingObstacleSpec::Pattern::Patrol;
     for (const auto& w : n.at("waypoints").elements()) m.waypoints.push_back(asVec2(w));
     if (m.waypoints.size() < 2) n.at("waypoints").fail("expected at least 2 waypoints");
     m.loop = n.getBool("loop", m.loop);
   } else if (pattern == "crossing") {
-    n.expectKeys({"pattern", "name", "speed", "turn_rate_rad_s", "leg_timing", "size", "from", "to"});
+    n.expectKeys(
+        {"pattern", "name", "speed", "turn_rate_rad_s", "leg_timing", "size", "from", "to"});
     m.pattern = MovingObstacleSpec::Pattern::Crossing;
     m.waypoints = {asVec2(n.at("from")), asVec2(n.at("to"))};
     if ((m.waypoints[1] - m.waypoints[0]).norm() <= 0) n.at("to").fail("from == to");
@@ -292,8 +294,8 @@ const EnvironmentSpec& SuiteSpec::environment(const std::string& env_name) const
 
 SuiteSpec loadSuite(const std::string& path) {
   const ConfigNode root = loadConfigFile(path);
-  root.expectKeys({"name", "description", "seed", "runs", "methods", "environments", "camera", "episode",
-                   "moving"});
+  root.expectKeys({"name", "description", "seed", "runs", "methods", "environments", "camera",
+                   "episode", "moving"});
   SuiteSpec suite;
   suite.file = path;
   suite.name = root.getString("name");

@@ -125,7 +125,8 @@ void setForestDensity(EnvironmentSpec& env, double density_per_m2);  // regenera
 void setObstacleSpeed(EnvironmentSpec& env, double speed_mps);      // every moving obstacle
 void setObstacleTurnRate(EnvironmentSpec& env, double turn_rate_rad_s);  // every moving obstacle
 void setObstacleCount(EnvironmentSpec& env, int count);             // keep the first `count`
-void applyMovingOverride(EnvironmentSpec& env, const MovingOverride& moving);  // every moving obstacle
+// A suite's `moving:` block, to every moving obstacle of the environment.
+void applyMovingOverride(EnvironmentSpec& env, const MovingOverride& moving);
 
 // Names of the leg timings as written in the YAML files ("exact", "whole_seconds").
 const char* legTimingName(LegTiming timing);
