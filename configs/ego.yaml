@@ -63,5 +63,22 @@ planner:
     search_margin_m: 3.0
     min_height_m: 0.3              # the search stays between the virtual ground and ceiling
     max_height_m: 2.5
+# EGO-Planner's own grid map (plan_env grid_map, reference notes section 3) instead of the
+# authors' ViGO map: its hit/clamp probabilities, ray length, depth filter and update range.
+# Kept from the shared map, and why:
+# - robot-size inflation (see "Map inflation" above): shared by every method;
+# - every depth frame is fused (EGO fuses one frame per 20 Hz timer tick and drops about every
+#   third 30 Hz frame: a ROS timing artefact, not a design choice; every method here sees the
+#   same 30 Hz stream);
+# - EGO's reset of a 5-voxel shell outside the update box to unknown (its forgetting of old
+#   obstacles) and the virtual ceiling layer in the map (the ceiling is in `map:` above) are
+#   not reproduced; unknown space counts as free for planning in both maps.
 perception:
   mode: map_only
+  occupancy_map:
+    p_hit: 0.65                    # [grid_map/p_hit] (ViGO map: 0.70)
+    p_max: 0.90                    # [grid_map/p_max] (ViGO map: 0.97)
+    depth_min_m: 0.2               # [grid_map/depth_filter_mindist] (ViGO map: 0.5)
+    raycast_max_length_m: 4.5      # [grid_map/max_ray_length] (ViGO map: 5.0)
+    depth_filter_margin_px: 1      # [grid_map/depth_filter_margin] (ViGO map: 2)
+    local_update_range_m: [5.5, 5.5, 4.5]   # [grid_map/local_update_range_*] (ViGO map: 5, 5, 3)

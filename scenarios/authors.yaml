@@ -15,7 +15,7 @@ name: authors
 description: the authors' Gazebo worlds corridor_dynamic_9, floorplan1_dynamic_6, floorplan2_dynamic_5
 seed: 2023
 runs: 20
-methods: [ego, vigo_no_vision, vigo_no_rh, vigo]
+methods: [ego, vigo_no_vision, vigo_no_rh, vigo, vigo_plus, vigo_fake]
 environments: [authors/corridor_dynamic_9.yaml, authors/floorplan1_dynamic_6.yaml, authors/floorplan2_dynamic_5.yaml]
 camera:
   width: 640

@@ -1,13 +1,18 @@
 # The CI regression suite: run 0 of the paper suite (same seed, same environments, same
-# settings), i.e. 21 trajectories per method, 84 episodes. A few minutes on 2 cores.
+# settings, people walking as in the authors' simulator), i.e. 21 trajectories per method,
+# 126 episodes for the six methods. A few minutes on 2 cores.
 # Its committed baseline is results/ci_baseline.json; the test suite runs
 #   vigo bench scenarios/ci.yaml --check results/ci_baseline.json
 name: ci
 description: run 0 of the paper suite, for CI regression of success rates
 seed: 2023
 runs: 1
-methods: [ego, vigo_no_vision, vigo_no_rh, vigo]
+methods: [ego, vigo_no_vision, vigo_no_rh, vigo, vigo_plus, vigo_fake]
 environments: [corridor.yaml, forest.yaml, hall.yaml]
+moving:                     # as in paper.yaml
+  speed: 0.5
+  turn_rate_rad_s: 0.8
+  leg_timing: whole_seconds
 camera:
   width: 640
   height: 480

@@ -15,7 +15,7 @@ name: crowd
 description: the paper's worlds with people at 0.5-1.5 m/s turning at once (the hard benchmark)
 seed: 2023
 runs: 20
-methods: [ego, vigo_no_vision, vigo_no_rh, vigo]
+methods: [ego, vigo_no_vision, vigo_no_rh, vigo, vigo_plus, vigo_fake]
 environments: [corridor.yaml, forest.yaml, hall.yaml]
 camera:
   width: 640

@@ -21,10 +21,14 @@ MethodSpec loadMethod(const std::string& name, const std::string& configs_dir) {
   while (true) {
     const fs::path p = fs::path(configs_dir) / (current + ".yaml");
     if (!fs::exists(p)) {
-      std::string known;
+      // The method files in name order (perception.yaml is shared by every method, not one).
+      std::set<std::string> names;
       if (fs::is_directory(configs_dir))
         for (const auto& e : fs::directory_iterator(configs_dir))
-          if (e.path().extension() == ".yaml") known += (known.empty() ? "" : ", ") + e.path().stem().string();
+          if (e.path().extension() == ".yaml" && e.path().stem() != "perception")
+            names.insert(e.path().stem().string());
+      std::string known;
+      for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
       const std::string who = chain.empty() ? "method" : "base method (from " + chain.back().file() + ")";
       throw ConfigError(p.string(), 0, "", "unknown " + who + " '" + current + "': no such file (known methods: " + known + ")");
     }

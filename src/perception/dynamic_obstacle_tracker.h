@@ -13,7 +13,7 @@
 
 namespace vigo {
 
-// Defaults from the ICRA-era tracker (reference notes, section 3.1).
+// Defaults from the ICRA-era tracker (reference notes, section 3.1); the options of ours are off.
 struct DynamicObstacleTrackerConfig {
   double timestep_s{0.033};          // used when frame times give no positive step
   double overlap_threshold{0.3};     // footprint overlap / each footprint area
@@ -73,8 +73,9 @@ struct DynamicObstacleTrackerConfig {
   int history_size{20};               // centre history (continuity filter)
   int box_history_size{50};           // box history (region cleaning)
   // Frames a track survives without a detection (predicted meanwhile). The released code
-  // drops a track at its first missed frame (0); one missed frame must not reset the votes.
-  int max_missed_frames{2};
+  // drops a track at its first missed frame (0); ours (vigo_plus: 2): one missed frame must not
+  // reset the votes.
+  int max_missed_frames{0};
   double ground_thickness_m{0.0};     // dynamic boxes stand on the ground: z = h/2 + this
   // Ours (released: none): corrections of two biases of a fused box, both measured on the
   // paper suite with `track-eval --samples` (results/track_eval.md):

@@ -13,7 +13,7 @@
 
 namespace vigo {
 
-// Defaults from the ICRA-era mapRefine (reference notes, section 2).
+// Defaults from the ICRA-era mapRefine (reference notes, section 2); the options of ours are off.
 struct MapDepthFusionConfig {
   double raw_box_width_limit_upper_m{1.3};   // drop a proposal wider than this in x AND y
   double raw_box_height_limit_upper_m{2.0};  // taller proposals are clamped ...
@@ -21,10 +21,10 @@ struct MapDepthFusionConfig {
   double inflate_coefficient{1.15};          // search region = proposal enlarged by this
   double map_refine_floor_m{0.2};            // search from this height up (skips the ground)
   // How the square footprint is made from the voxel hull: "mean" of the x/y extents (the
-  // released code) or "max". A depth camera sees only the near faces of an object, so the
+  // released code) or "max" (ours). A depth camera sees only the near faces of an object, so the
   // extent along the view is underestimated; "max" is the better footprint for people, and
   // the hull is grown away from the camera to that square.
-  bool square_footprint_max{true};
+  bool square_footprint_max{false};
   // Which voxels give the footprint. "map" (released code): every occupied voxel and every
   // voxel the dynamic cleaning ever freed. Both remember the past: a moving person's trail
   // (occupied voxels not yet seen through, and the cleaned ones forever) stretches the hull
@@ -39,7 +39,7 @@ struct MapDepthFusionConfig {
   // shrinks along the walking direction (-0.065 m along it on average in the paper suite).
   // Single-frame hits are noisier; column_min_fraction trims the noise.
   enum class Voxels { Map, Observed, Hit };
-  Voxels voxels{Voxels::Observed};
+  Voxels voxels{Voxels::Map};
   // Ours: the footprint hull through the centres of the outermost voxels instead of their
   // outer faces. A surface lies anywhere in the voxel it hits, so the outer faces put every
   // edge half a voxel (0.05 m) outside the object on average, the near edge towards the

@@ -14,7 +14,8 @@
 
 namespace vigo {
 
-// Defaults are the authors' committed values (reference notes, section 4).
+// Defaults are the authors' committed values (reference notes, section 4); the options of
+// ours are off.
 struct OccupancyMapConfig {
   double resolution_m{0.1};
   double p_hit{0.70};
@@ -30,9 +31,9 @@ struct OccupancyMapConfig {
   // A ray traced back to the camera stops at the first voxel that this many other rays already
   // traversed this frame. The released map stops at 1, which leaves holes in the free space of
   // a static view (about 15% of the free voxels after 5 identical frames with a fixed pixel
-  // grid; ~0.6% with cycle_skip_offset); 2 keeps most of the saving where rays are dense (near
-  // the camera); 4 leaves ~1% holes at ~45% more cost (fixed grid); 0: never.
-  int raycast_stop_traversals{2};
+  // grid; ~0.6% with cycle_skip_offset); 2 (ours, vigo_plus) keeps most of the saving where
+  // rays are dense (near the camera); 4 leaves ~1% holes at ~45% more cost (fixed grid); 0: never.
+  int raycast_stop_traversals{1};
   // Ours (not in the released code): the pixel-skip grid moves by one pixel every frame and
   // returns after depth_skip_pixel^2 frames, so that a still camera samples other pixels, and
   // the rays that the early stop cuts short change from frame to frame. With a fixed grid a

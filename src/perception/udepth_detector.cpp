@@ -1,21 +1,21 @@
 #include "perception/udepth_detector.h"
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace vigo {
 
 UDepthDetectorConfig UDepthDetectorConfig::fromConfig(const ConfigNode& node) {
   UDepthDetectorConfig c;
   if (!node.valid()) return c;
-  node.expectKeys({"row_downsample", "column_downsample", "min_dist_m", "max_dist_m", "threshold_point",
-                   "threshold_line", "min_length_line", "min_box_area", "blur_kernel_cols",
-                   "blur_kernel_bins", "blur_sigma", "depth_continuity_px", "far_depth_factor",
-                   "ground_height_m"});
+  node.expectKeys({"row_downsample", "column_downsample", "min_dist_m", "max_dist_m",
+                   "threshold_point", "threshold_line", "min_length_line", "min_box_area",
+                   "blur_kernel_cols", "blur_kernel_bins", "blur_sigma", "depth_continuity_px",
+                   "far_depth_factor", "drop_ground", "ground_height_m"});
   c.row_downsample = node.getIntInRange("row_downsample", 1, 64, c.row_downsample);
   c.column_downsample = node.getIntInRange("column_downsample", 1, 16, c.column_downsample);
   c.min_dist_m = node.getNonNegative("min_dist_m", c.min_dist_m);
@@ -30,6 +30,7 @@ UDepthDetectorConfig UDepthDetectorConfig::fromConfig(const ConfigNode& node) {
   if (c.blur_kernel_cols % 2 == 0) node.at("blur_kernel_cols").fail("expected an odd kernel size");
   if (c.blur_kernel_bins % 2 == 0) node.at("blur_kernel_bins").fail("expected an odd kernel size");
   c.blur_sigma = node.getPositive("blur_sigma", c.blur_sigma);
+  c.drop_ground = node.getBool("drop_ground", c.drop_ground);
   c.ground_height_m = node.getDouble("ground_height_m", c.ground_height_m);
   c.depth_continuity_px = node.getIntInRange("depth_continuity_px", 0, 1000, c.depth_continuity_px);
   c.far_depth_factor = node.getInRange("far_depth_factor", 1.0, 10.0, c.far_depth_factor);
@@ -47,7 +48,8 @@ void UDepthDetector::buildUMap(const DepthFrame& frame) {
   // World height of a pixel's point: z = d * (a_u + b_v) + t_z, separable per column and row.
   const Mat3& r = frame.world_T_camera.linear();
   const float tz = static_cast<float>(frame.world_T_camera.translation().z());
-  const float ground = static_cast<float>(cfg_.ground_height_m);
+  const float ground = cfg_.drop_ground ? static_cast<float>(cfg_.ground_height_m)
+                                        : -std::numeric_limits<float>::infinity();
   std::vector<float> a_u(static_cast<std::size_t>(cols_));
   for (int c = 0; c < cols_; ++c)
     a_u[static_cast<std::size_t>(c)] = static_cast<float>(r(2, 0) * (c * cfg_.column_downsample - in.cx) / in.fx);

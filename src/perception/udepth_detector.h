@@ -26,10 +26,12 @@ struct UDepthDetectorConfig {
   double blur_sigma{10.0};
   int depth_continuity_px{15};  // an accepted pixel needs this many in-range pixels below it
   double far_depth_factor{1.3};  // far = near + factor * extent (occluded depth)
-  // Ours: pixels that see the world below this height (the floor) are left out of the u-depth
-  // map. Without it the floor fills the near depth bins of every column and the line grouping
-  // merges a person with the floor into one over-wide box (then dropped). The authors' later
-  // detector drops points below its ground_height (0.2 m) the same way.
+  // Ours (drop_ground, off in the released code): pixels that see the world below
+  // ground_height_m (the floor) are left out of the u-depth map. Without it the floor fills
+  // the near depth bins of every column and the line grouping merges a person with the floor
+  // into one over-wide box (then dropped). The authors' later detector drops points below its
+  // ground_height (0.2 m) the same way.
+  bool drop_ground{false};
   double ground_height_m{0.2};
 
   static UDepthDetectorConfig fromConfig(const ConfigNode& node);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace vigo {
 
@@ -73,12 +74,12 @@ double smoothnessCost(const ControlPoints& p, double dt, ControlPoints* grad) {
   return cost;
 }
 
-double guidePenalty(double e, double d_safe, double* de_grad) {
+double guidePenalty(double e, double d_safe, double* de_grad, GuidePenaltyShape shape) {
   if (e <= 0.0) {
     *de_grad = 0.0;
     return 0.0;
   }
-  if (e <= d_safe) {
+  if (e <= d_safe || shape == GuidePenaltyShape::kCubic) {
     *de_grad = 3.0 * e * e;
     return e * e * e;
   }
@@ -86,8 +87,8 @@ double guidePenalty(double e, double d_safe, double* de_grad) {
   return 3.0 * d_safe * e * e - 3.0 * d_safe * d_safe * e + d_safe * d_safe * d_safe;
 }
 
-double staticGuideCost(const ControlPoints& p, const std::vector<GuidePair>& pairs,
-                       double d_safe, ControlPoints* grad) {
+double staticGuideCost(const ControlPoints& p, const std::vector<GuidePair>& pairs, double d_safe,
+                       ControlPoints* grad, GuidePenaltyShape shape) {
   double cost = 0.0;
   for (const GuidePair& g : pairs) {
     if (g.index < 0 || g.index >= p.cols()) continue;
@@ -95,10 +96,15 @@ double staticGuideCost(const ControlPoints& p, const std::vector<GuidePair>& pai
     // direction (outside the obstacle), < 0 while it is still on the obstacle side.
     const double sign_dist = (p.col(g.index) - g.point).dot(g.direction);
     double dc_de;
-    cost += guidePenalty(d_safe - sign_dist, d_safe, &dc_de);
+    cost += guidePenalty(d_safe - sign_dist, d_safe, &dc_de, shape);
     if (grad != nullptr && dc_de != 0.0) grad->col(g.index) -= dc_de * g.direction;
   }
   return cost;
+}
+
+double obstacleRadius(const DynamicObstacle& o, ObstacleRadius form) {
+  return form == ObstacleRadius::kHalfDiagonal ? 0.5 * o.size.head<2>().norm()
+                                               : 0.5 * std::min(o.size.x(), o.size.y());
 }
 
 RecedingHorizonField::RecedingHorizonField(const std::vector<DynamicObstacle>& obstacles,
@@ -107,9 +113,14 @@ RecedingHorizonField::RecedingHorizonField(const std::vector<DynamicObstacle>& o
   for (const DynamicObstacle& o : obstacles) {
     Shape s;
     s.center = o.position.head<2>();
-    s.radius = 0.5 * o.size.head<2>().norm() + params.safety_distance_m;
-    s.z_lo = o.position.z() - 0.5 * o.size.z() - params.vertical_margin_m;
-    s.z_hi = o.position.z() + 0.5 * o.size.z() + params.vertical_margin_m;
+    s.radius = obstacleRadius(o, params.radius) + params.safety_distance_m;
+    if (params.vertical_band) {
+      s.z_lo = o.position.z() - 0.5 * o.size.z() - params.vertical_margin_m;
+      s.z_hi = o.position.z() + 0.5 * o.size.z() + params.vertical_margin_m;
+    } else {
+      s.z_lo = -std::numeric_limits<double>::infinity();
+      s.z_hi = std::numeric_limits<double>::infinity();
+    }
     if (!(s.radius > 0.0)) continue;
     const Vec2 reach = o.velocity.head<2>() * params.prediction_horizon_s;
     const double len = reach.norm();

@@ -30,21 +30,42 @@ struct GuidePair {
   Vec3 direction{Vec3::UnitX()};
 };
 
-// Penalty of the guide constraint as a function of the violation e = d_safe - signDist:
-// 0 for e <= 0, e^3 up to e = d_safe, then the C1 quadratic continuation
-// 3 d e^2 - 3 d^2 e + d^3 so that far-away points get a bounded push (reference notes 5.4).
-double guidePenalty(double e, double d_safe, double* de_grad);
+// Shape of the guide penalty as a function of the violation e = d_safe - signDist.
+enum class GuidePenaltyShape {
+  // max(e, 0)^3 everywhere: the paper's Eqn. 6.
+  kCubic,
+  // e^3 up to e = d_safe, then the C1 quadratic continuation 3 d e^2 - 3 d^2 e + d^3, so that
+  // far-away points get a gentler push (the released ViGO code and EGO-Planner, reference
+  // notes 5.4; in ViGO an option of ours, vigo_plus).
+  kCubicQuadratic,
+};
+
+// Penalty of the guide constraint: 0 for e <= 0, else as `shape` says.
+double guidePenalty(double e, double d_safe, double* de_grad,
+                    GuidePenaltyShape shape = GuidePenaltyShape::kCubicQuadratic);
 
 // C_static (paper Eqn. 6): sum over guide pairs of penalty(d_safe - (P_i - guide) . v).
-double staticGuideCost(const ControlPoints& p, const std::vector<GuidePair>& pairs,
-                       double d_safe, ControlPoints* grad);
+double staticGuideCost(const ControlPoints& p, const std::vector<GuidePair>& pairs, double d_safe,
+                       ControlPoints* grad,
+                       GuidePenaltyShape shape = GuidePenaltyShape::kCubicQuadratic);
+
+// How an obstacle's horizontal size enters its safe radius (r = this + safety distance).
+enum class ObstacleRadius {
+  kMinHalfWidth,  // min(w_x, w_y) / 2: the ICRA-era released code
+  kHalfDiagonal,  // |(w_x, w_y)| / 2: the circle around the whole footprint (later code)
+};
+double obstacleRadius(const DynamicObstacle& o, ObstacleRadius form);
 
 // Parameters of the receding-horizon distance field (paper Sec. III-D).
 struct RecedingHorizonParams {
   double prediction_horizon_s{2.0};  // T: apex O_k = O_0 + T v
-  double safety_distance_m{0.8};     // added to the obstacle's horizontal half-diagonal
+  double safety_distance_m{1.0};     // d_dyn, added to the obstacle radius
+  ObstacleRadius radius{ObstacleRadius::kMinHalfWidth};
   bool use_prediction{true};         // false: circle at the current position only (w/o RH)
-  double vertical_margin_m{0.5};     // points this far above/below the box are unaffected
+  // Ours: the field acts only on points within the obstacle's height plus this margin above
+  // and below. false: planar, every height (the paper's 2D circles, the released code).
+  bool vertical_band{false};
+  double vertical_margin_m{0.5};
 };
 
 // The receding-horizon distance field of a set of moving obstacles. For each obstacle the

@@ -14,12 +14,29 @@ ReguideConfig ReguideConfig::fromConfig(const ConfigNode& optimizer, const Confi
   c.a_max_mps2 = a_max;
   if (optimizer.valid()) {
     const ConfigNode& o = optimizer;
-    o.expectKeys({"weight_control", "weight_smooth", "weight_static", "weight_dynamic",
-                  "inflate_factor", "max_reguide_iterations", "lbfgs_memory",
-                  "lbfgs_max_iterations", "lbfgs_epsilon", "lbfgs_past", "lbfgs_delta",
-                  "lbfgs_max_linesearch", "static_safe_distance_m", "plan_in_z",
-                  "static_check_step_fraction", "feasibility_check_step_s",
-                  "time_refine_iterations", "time_refine_tolerance", "control_limit_ratio"});
+    o.expectKeys({"weight_control",
+                  "weight_smooth",
+                  "weight_static",
+                  "weight_dynamic",
+                  "inflate_factor",
+                  "max_reguide_iterations",
+                  "lbfgs_memory",
+                  "lbfgs_max_iterations",
+                  "lbfgs_epsilon",
+                  "lbfgs_past",
+                  "lbfgs_delta",
+                  "lbfgs_max_linesearch",
+                  "static_safe_distance_m",
+                  "plan_in_z",
+                  "static_check_step_fraction",
+                  "feasibility_check_step_s",
+                  "time_refine_iterations",
+                  "time_refine_tolerance",
+                  "control_limit_ratio",
+                  "control_limit",
+                  "static_penalty",
+                  "anchor_scaled_start",
+                  "time_scaling"});
     c.weight_control = o.getNonNegative("weight_control", c.weight_control);
     c.weight_smooth = o.getNonNegative("weight_smooth", c.weight_smooth);
     c.weight_static = o.getPositive("weight_static", c.weight_static);
@@ -38,21 +55,47 @@ ReguideConfig ReguideConfig::fromConfig(const ConfigNode& optimizer, const Confi
         o.getInRange("static_check_step_fraction", 0.05, 1.0, c.static_check_step_fraction);
     c.time_refine_iterations = o.getIntInRange("time_refine_iterations", 0, 10, c.time_refine_iterations);
     c.time_refine_tolerance = o.getNonNegative("time_refine_tolerance", c.time_refine_tolerance);
+    c.anchor_scaled_start = o.getBool("anchor_scaled_start", c.anchor_scaled_start);
+    c.time_scaling = o.getBool("time_scaling", c.time_scaling);
+    if (!c.time_scaling && (c.anchor_scaled_start || c.time_refine_iterations > 0))
+      o.fail("anchor_scaled_start and time_refine_iterations need time_scaling: true");
     c.control_limit_ratio = o.getInRange("control_limit_ratio", 0.5, 1.0, c.control_limit_ratio);
+    const std::string form =
+        o.getString("control_limit", c.control_limit == ControlLimitForm::kAxis ? "axis" : "norm");
+    if (form != "axis" && form != "norm")
+      o.at("control_limit").fail("expected 'axis' or 'norm', got '" + form + "'");
+    c.control_limit = form == "axis" ? ControlLimitForm::kAxis : ControlLimitForm::kNorm;
+    const std::string shape =
+        o.getString("static_penalty",
+                    c.static_penalty == GuidePenaltyShape::kCubic ? "cubic" : "cubic_quadratic");
+    if (shape != "cubic" && shape != "cubic_quadratic")
+      o.at("static_penalty").fail("expected 'cubic' or 'cubic_quadratic', got '" + shape + "'");
+    c.static_penalty =
+        shape == "cubic" ? GuidePenaltyShape::kCubic : GuidePenaltyShape::kCubicQuadratic;
     c.feasibility_check_step_s =
         o.getInRange("feasibility_check_step_s", 0.001, 1.0, c.feasibility_check_step_s);
   }
   if (dynamic.valid()) {
     const ConfigNode& d = dynamic;
     d.expectKeys({"enabled", "use_prediction", "prediction_horizon_s", "safety_distance_m",
-                  "vertical_margin_m", "check", "check_horizon_s", "collision_margin_m",
-                  "check_step_s"});
+                  "obstacle_radius", "vertical_band", "vertical_margin_m", "check",
+                  "check_horizon_s", "collision_margin_m", "check_step_s"});
     c.dynamic_enabled = d.getBool("enabled", c.dynamic_enabled);
     c.field.use_prediction = d.getBool("use_prediction", c.field.use_prediction);
     c.field.prediction_horizon_s = d.getPositive("prediction_horizon_s", c.field.prediction_horizon_s);
     c.field.safety_distance_m = d.getNonNegative("safety_distance_m", c.field.safety_distance_m);
+    const std::string radius = d.getString(
+        "obstacle_radius",
+        c.field.radius == ObstacleRadius::kMinHalfWidth ? "min_half_width" : "half_diagonal");
+    if (radius != "min_half_width" && radius != "half_diagonal")
+      d.at("obstacle_radius")
+          .fail("expected 'min_half_width' or 'half_diagonal', got '" + radius + "'");
+    c.field.radius =
+        radius == "min_half_width" ? ObstacleRadius::kMinHalfWidth : ObstacleRadius::kHalfDiagonal;
+    c.field.vertical_band = d.getBool("vertical_band", c.field.vertical_band);
     c.field.vertical_margin_m = d.getNonNegative("vertical_margin_m", c.field.vertical_margin_m);
-    const std::string check = d.getString("check", "predicted");
+    const std::string check = d.getString(
+        "check", c.dynamic_check == DynamicCheckMode::kCurrent ? "current" : "predicted");
     if (check == "predicted") {
       c.dynamic_check = DynamicCheckMode::kPredicted;
     } else if (check == "current") {
@@ -115,9 +158,11 @@ bool TrajectoryChecks::dynamicCollision(const BsplineTrajectory& traj,
     for (const DynamicObstacle& o : obstacles) {
       const double ahead = config.dynamic_check == DynamicCheckMode::kPredicted ? t - t_from : 0.0;
       const Vec3 c = o.position + ahead * Vec3(o.velocity.x(), o.velocity.y(), 0.0);
+      // Planar like the field unless the field has a vertical band.
       const double half_z = 0.5 * o.size.z() + config.dynamic_collision_margin_m;
-      if (std::abs(p.z() - c.z()) > half_z) continue;
-      const double radius = 0.5 * o.size.head<2>().norm() + config.dynamic_collision_margin_m;
+      if (config.field.vertical_band && std::abs(p.z() - c.z()) > half_z) continue;
+      const double radius =
+          obstacleRadius(o, config.field.radius) + config.dynamic_collision_margin_m;
       if ((p.head<2>() - c.head<2>()).norm() < radius) return true;
     }
   }
@@ -184,16 +229,19 @@ struct Objective {
     grad.setZero(3, points.cols());
     ControlPoints tmp = ControlPoints::Zero(3, points.cols());
     double cost = 0.0;
-    cost += w_control * normControlLimitCost(points, dt,
-                                             config->control_limit_ratio * config->v_max_mps,
-                                             config->control_limit_ratio * config->a_max_mps2, &tmp);
+    const double v_lim = config->control_limit_ratio * config->v_max_mps;
+    const double a_lim = config->control_limit_ratio * config->a_max_mps2;
+    cost += w_control * (config->control_limit == ControlLimitForm::kNorm
+                             ? normControlLimitCost(points, dt, v_lim, a_lim, &tmp)
+                             : controlLimitCost(points, dt, v_lim, a_lim, &tmp));
     grad += w_control * tmp;
     tmp.setZero();
     cost += config->weight_smooth * smoothnessCost(points, dt, &tmp);
     grad += config->weight_smooth * tmp;
     if (!guides->empty()) {
       tmp.setZero();
-      cost += w_static * staticGuideCost(points, *guides, config->static_safe_distance_m, &tmp);
+      cost += w_static * staticGuideCost(points, *guides, config->static_safe_distance_m, &tmp,
+                                         config->static_penalty);
       grad += w_static * tmp;
     }
     if (field != nullptr && !field->empty()) {
@@ -386,9 +434,11 @@ ReguideResult ReguideOptimizer::optimize(const ControlPoints& initial, double dt
     // down the start state (and replanning at 10 Hz would then decay the speed), so the
     // start control points are re-anchored to the start state at the new knot interval and
     // the problem is solved once more at that interval to smooth the junction.
-    double scale = BsplineTrajectory(points, obj.dt)
-                       .feasibilityScale(config_.v_max_mps, config_.a_max_mps2,
-                                         config_.feasibility_check_step_s);
+    double scale = config_.time_scaling
+                       ? BsplineTrajectory(points, obj.dt)
+                             .feasibilityScale(config_.v_max_mps, config_.a_max_mps2,
+                                               config_.feasibility_check_step_s)
+                       : 1.0;
     for (int refine = 0; refine < config_.time_refine_iterations &&
                          scale > 1.0 + config_.time_refine_tolerance;
          ++refine) {
@@ -403,7 +453,7 @@ ReguideResult ReguideOptimizer::optimize(const ControlPoints& initial, double dt
                                     config_.feasibility_check_step_s);
     }
     ControlPoints final_points = points;
-    if (scale > 1.0) anchorStart(&final_points, obj.dt * scale);
+    if (scale > 1.0 && config_.anchor_scaled_start) anchorStart(&final_points, obj.dt * scale);
     result.time_scale = obj.dt * scale / dt;
     traj = BsplineTrajectory(final_points, obj.dt * scale);
     sc = TrajectoryChecks::staticCollision(traj, map, check_step, 0.0, &flagged);

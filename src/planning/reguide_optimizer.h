@@ -19,14 +19,27 @@ namespace vigo {
 
 // Which obstacle positions the dynamic collision check compares the trajectory with.
 enum class DynamicCheckMode {
-  // Trajectory position at time t vs the obstacle's linear prediction at t (t within the
-  // check horizon). Default: it matches what the receding-horizon field is for.
-  kPredicted,
   // Trajectory positions within the check horizon vs the obstacle's current position
-  // (what the released code checks; used with the circle-only ablation).
+  // (what the released code checks; the paper's Alg. 2 does not say).
   kCurrent,
+  // Ours (vigo_plus): trajectory position at time t vs the obstacle's linear prediction at t
+  // (t within the check horizon), what the receding-horizon field is for.
+  kPredicted,
 };
 
+// Form of C_control (paper Eqn. 4).
+enum class ControlLimitForm {
+  // The norms |V_i|, |A_i| beyond the limits: the paper's "L2 norm ... when the velocity and
+  // acceleration exceed the limits". By the convex hull property the curve's speed then stays
+  // below v_max in every direction.
+  kNorm,
+  // Per axis: each component of V_i, A_i beyond +-v_max, +-a_max (the released code): diagonal
+  // flight reaches sqrt(2) v_max and the time scaling has to slow the whole trajectory down.
+  kAxis,
+};
+
+// Defaults are the paper's method (configs/vigo.yaml states each one and says where it
+// comes from); the options of ours are off.
 struct ReguideConfig {
   double v_max_mps{1.5};
   double a_max_mps2{2.0};
@@ -37,33 +50,48 @@ struct ReguideConfig {
   double inflate_factor{1.5};  // lambda of Alg. 1
   int max_reguide_iterations{8};
   int lbfgs_memory{16};
-  int lbfgs_max_iterations{100};
+  int lbfgs_max_iterations{200};
   double lbfgs_epsilon{0.01};  // stop when |g| < epsilon max(1, |x|)
-  int lbfgs_past{3};           // stop when the cost improved less than delta over `past` steps
+  int lbfgs_past{0};           // > 0: stop when the cost improved less than delta over `past` steps
   double lbfgs_delta{1e-3};
   int lbfgs_max_linesearch{40};
-  double static_safe_distance_m{0.5};  // d_safe of C_static
+  double static_safe_distance_m{1.0};  // d_safe of C_static
+  GuidePenaltyShape static_penalty{GuidePenaltyShape::kCubic};
   bool plan_in_z{false};                // false: z stays fixed (z gradient zeroed)
   bool dynamic_enabled{true};           // false: no C_dynamic and no dynamic check
   RecedingHorizonParams field;
-  DynamicCheckMode dynamic_check{DynamicCheckMode::kPredicted};
-  double dynamic_check_horizon_s{1.5};
-  // Collision in the dynamic check: horizontal centre distance below the obstacle's
-  // half-diagonal plus this margin (robot radius and a little slack).
-  double dynamic_collision_margin_m{0.45};
+  DynamicCheckMode dynamic_check{DynamicCheckMode::kCurrent};
+  // The dynamic check looks this far along the trajectory (large: to its end).
+  double dynamic_check_horizon_s{100.0};
+  // Collision in the dynamic check: horizontal centre distance below the obstacle radius
+  // (field.radius) plus this margin.
+  double dynamic_collision_margin_m{0.25};
   double dynamic_check_step_s{0.05};
   // Static check: spline samples at most this far apart (fraction of the map resolution).
   double static_check_step_fraction{0.5};
-  // C_control penalises the norm of every velocity / acceleration control point beyond this
-  // fraction of v_max / a_max. By the convex hull property of B-splines the speed and the
-  // acceleration of the curve then stay within the limits at the nominal knot interval, so
-  // the time scaling below is only a fallback for the residual of the soft penalty (the
-  // per-axis penalty let diagonal flight reach sqrt(2) v_max and forced a blanket slow-down).
-  double control_limit_ratio{0.95};
+  ControlLimitForm control_limit{ControlLimitForm::kNorm};
+  // C_control penalises velocity / acceleration control points beyond this fraction of
+  // v_max / a_max (ours below 1: with the norm form, by the convex hull property the curve
+  // then stays within the limits at the nominal knot interval, so the time scaling below is
+  // only a fallback for the residual of the soft penalty).
+  double control_limit_ratio{1.0};
+  // Uniform time scaling after the solve (the released code from late 2023 on): the knot
+  // interval grows until the sampled speed and acceleration are within v_max and a_max. false:
+  // the limits are the soft C_control alone (the paper's text; the ICRA-era code had no time
+  // re-parameterisation).
+  bool time_scaling{true};
   // Sampling step of the speed/acceleration check that sets the uniform time scaling.
   double feasibility_check_step_s{0.05};
-  // Re-solves at the scaled knot interval while the scaling exceeds 1 + tolerance.
-  int time_refine_iterations{1};
+  // After the uniform time scaling, set the first three control points back to the start
+  // state at the scaled knot interval (ours): the trajectory then starts at the current
+  // velocity instead of a scaled-down one (with 10 Hz replanning, scaling the start every time
+  // decays the speed: 10 m in free space took 18 s instead of 8). false: the whole trajectory
+  // is scaled, its start too (the released linearFeasibilityReparam).
+  bool anchor_scaled_start{true};
+  // Ours: re-solves at the scaled knot interval (start re-anchored) while the scaling exceeds
+  // 1 + tolerance, which smooths the junction that re-anchoring makes. 0: the uniform time
+  // scaling alone (the released code's linearFeasibilityReparam).
+  int time_refine_iterations{0};
   double time_refine_tolerance{0.05};
   GuidePointConfig guide;
   static ReguideConfig fromConfig(const ConfigNode& optimizer, const ConfigNode& dynamic,

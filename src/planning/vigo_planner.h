@@ -21,6 +21,8 @@
 
 namespace vigo {
 
+// Defaults are the paper's method as configs/vigo.yaml states it; the options of ours
+// (escape, obstacle memory, fallback path, yaw along the travel direction) are off.
 struct VigoPlannerConfig {
   // Limits shared by every method.
   double v_max_mps{1.5};
@@ -29,8 +31,8 @@ struct VigoPlannerConfig {
   double replan_period_s{0.1};
   double max_path_length_m{7.0};
   double flight_height_m{1.0};
-  double cruise_speed_mps{1.2};         // speed of the initial straight path (vigo.yaml: 1.4)
-  double profile_acceleration_mps2{1.0};  // its speed-up / slow-down (vigo.yaml: 1.8)
+  double cruise_speed_mps{1.4};           // speed of the initial straight path
+  double profile_acceleration_mps2{1.8};  // its speed-up / slow-down
   double knot_interval_s{0.2};
   int min_path_samples{5};
   double min_plan_distance_m{0.05};    // closer than this to the goal at rest: hover
@@ -43,7 +45,7 @@ struct VigoPlannerConfig {
   // optimizer fails while a moving obstacle is near, try local goals this far away in
   // escape_directions directions, best predicted clearance first, at most escape_attempts
   // optimizer calls. 0 directions: off (hold position as the released code does).
-  int escape_directions{12};
+  int escape_directions{0};
   double escape_distance_m{1.5};
   int escape_attempts{3};
   // Escape directions at most this far from the current heading (ours): the camera looks
@@ -54,17 +56,17 @@ struct VigoPlannerConfig {
   // stays in the planner's obstacle list for this long, at its last estimate moved by its
   // last velocity (a constant-velocity track coasting without measurements). 0: off.
   double obstacle_memory_s{0.0};
-  // Heading: toward the direction of travel (false) or toward the episode goal (true, as the
-  // authors' navigation does: "yaw fixed to the goal direction", reference notes 6.1), so
-  // that the camera keeps looking at the region the drone must cross while it detours.
-  bool yaw_to_goal{false};
+  // Heading: toward the episode goal (true, as the authors' navigation does: "yaw fixed to
+  // the goal direction", reference notes 6.1), so that the camera keeps looking at the region
+  // the drone must cross while it detours; or toward the direction of travel (false, ours).
+  bool yaw_to_goal{true};
   // Fallback path: when the optimizer cannot bend the straight initial path around the
   // static obstacles (the re-guide loop ends in static collision), plan once more from an
   // A* path (shortcut) to the local goal. The released ICRA-era code falls back to an RRT
   // path with a min-snap polynomial (only without moving obstacles); ours uses the same
   // bounded, deterministic A* as the guide points, with or without moving obstacles.
   // Without it a long wall across the way (the hall's shelves) freezes the drone.
-  bool fallback_astar{true};
+  bool fallback_astar{false};
   double fallback_clearance_m{0.3};  // room the fallback path keeps from the inflation (if it can)
   ReguideConfig optimizer;
   static VigoPlannerConfig fromConfig(const ConfigNode& node);

@@ -12,11 +12,11 @@ namespace {
 
 const Vec3 kCamera{0.0, 0.0, 1.0};
 
-MapDepthFusionConfig shippedFusion() { return test::shippedPerceptionStruct().map_depth_fusion; }
+MapDepthFusionConfig plusFusion() { return test::plusPerceptionStruct().map_depth_fusion; }
 
 // The map after `frames` identical frames of the scene, then one frame of `last` (if any).
 OccupancyMap mapOf(const std::vector<Box3>& scene, int frames, const std::vector<Box3>* last = nullptr) {
-  OccupancyMap map(test::shippedPerceptionStruct().occupancy_map, test::testWorld());
+  OccupancyMap map(test::plusPerceptionStruct().occupancy_map, test::testWorld());
   const Iso3 pose = test::levelCameraPose(kCamera, 0.0);
   for (int i = 0; i < frames; ++i) map.integrateDepthFrame(test::renderDepth(scene, pose, i / 30.0));
   if (last != nullptr) map.integrateDepthFrame(test::renderDepth(*last, pose, frames / 30.0));
@@ -40,7 +40,7 @@ TEST(FusionBias, HitVoxelsFollowAPersonThatJustMoved) {
   const std::vector<Box3> before{test::groundSlab(), test::personBox(4.5, 0.5)};
   const std::vector<Box3> after{test::groundSlab(), test::personBox(4.5, 0.7)};
   const OccupancyMap map = mapOf(before, 6, &after);
-  MapDepthFusionConfig observed = shippedFusion(), hit = shippedFusion();
+  MapDepthFusionConfig observed = plusFusion(), hit = plusFusion();
   observed.voxels = MapDepthFusionConfig::Voxels::Observed;
   hit.voxels = MapDepthFusionConfig::Voxels::Hit;
   const auto o = fuse(observed, map, Vec3(4.5, 0.6, 0.9));
@@ -57,7 +57,7 @@ TEST(FusionBias, HitVoxelsFollowAPersonThatJustMoved) {
 TEST(FusionBias, HullThroughVoxelCentresHasTheTrueWidth) {
   const std::vector<Box3> scene{test::groundSlab(), test::personBox(4.52, 0.1)};
   const OccupancyMap map = mapOf(scene, 6);
-  MapDepthFusionConfig faces = shippedFusion(), centres = shippedFusion();
+  MapDepthFusionConfig faces = plusFusion(), centres = plusFusion();
   faces.hull_through_centres = false;
   centres.hull_through_centres = true;
   const auto f = fuse(faces, map, Vec3(4.5, 0.1, 0.9));
@@ -77,7 +77,7 @@ TEST(FusionBias, SparseColumnsAndLayersAreTrimmed) {
                                 test::makeBox(Vec3(4.12, 0.45, 1.0), Vec3(4.18, 0.55, 1.15)),
                                 test::makeBox(Vec3(4.25, 0.42, 1.8), Vec3(4.3, 0.48, 1.85))};
   const OccupancyMap map = mapOf(scene, 6);
-  MapDepthFusionConfig off = shippedFusion(), on = shippedFusion();
+  MapDepthFusionConfig off = plusFusion(), on = plusFusion();
   off.column_min_fraction = 0.0;
   on.column_min_fraction = 0.5;
   off.hull_through_centres = on.hull_through_centres = true;
@@ -120,7 +120,7 @@ namespace {
 // 1 m/s: the voxel hull is quantised and lags; the footprint from the frame's points is where
 // the person is now, its near edge on the visible face.
 TEST(FusionBias, PointFootprintIsWhereThePersonIsNow) {
-  OccupancyMap map(test::shippedPerceptionStruct().occupancy_map, test::testWorld());
+  OccupancyMap map(test::plusPerceptionStruct().occupancy_map, test::testWorld());
   const Iso3 pose = test::levelCameraPose(kCamera, 0.0);
   const int frames = 12;
   const double y_now = 0.37 + (frames - 1) / 30.0;
@@ -131,7 +131,7 @@ TEST(FusionBias, PointFootprintIsWhereThePersonIsNow) {
   }
   RegionProposal p = proposalAround(Vec3(4.5, y_now, 0.9));
   p.u_min = 0, p.u_max = now.intrinsics.width - 1, p.v_min = 0, p.v_max = now.intrinsics.height - 1;
-  MapDepthFusionConfig voxels = shippedFusion(), points = shippedFusion();
+  MapDepthFusionConfig voxels = plusFusion(), points = plusFusion();
   voxels.footprint_from_points = false;
   points.footprint_from_points = true;
   const MapDepthFusion vf(voxels), pf(points);

@@ -12,7 +12,7 @@ namespace {
 // five identical frames (occupied and seen in the last one); the proposal is the merged
 // box of both, wider than the raw width limit in x and in y.
 struct PersonBeforeWall {
-  PersonBeforeWall() : map(test::shippedPerceptionStruct().occupancy_map, test::testWorld()) {
+  PersonBeforeWall() : map(test::plusPerceptionStruct().occupancy_map, test::testWorld()) {
     const std::vector<Box3> scene{test::groundSlab(),
                                   test::makeBox(Vec3(5.5, -3, 0), Vec3(5.7, 3, 2.5)),
                                   test::personBox(4.5, 0.5)};
@@ -21,7 +21,7 @@ struct PersonBeforeWall {
     merged.world_box = test::makeBox(Vec3(4.2, -0.5, 0.0), Vec3(5.8, 1.5, 2.5));
   }
   std::vector<FusedObstacle> fuse(bool split) const {
-    MapDepthFusionConfig c = test::shippedPerceptionStruct().map_depth_fusion;
+    MapDepthFusionConfig c = test::plusPerceptionStruct().map_depth_fusion;
     c.split_components = split;
     return MapDepthFusion(c).refine({merged}, map, nullptr, camera);
   }
@@ -40,7 +40,7 @@ TEST(MapDepthFusion, SplittingFindsThePersonWithItsOwnHeight) {
   const auto fused = s.fuse(true);
   // The wall's piece reaches the edge of the search region: dropped. The person remains (with,
   // from the current frame's hits, a stray column of its grazed side face: not person-shaped).
-  const DynamicObstacleFilter filter(test::shippedPerceptionStruct().dynamic_filter);
+  const DynamicObstacleFilter filter(test::plusPerceptionStruct().dynamic_filter);
   std::vector<Box3> people;
   for (const FusedObstacle& f : fused)
     if (filter.isPersonShaped(f.box)) people.push_back(f.box);

@@ -60,11 +60,11 @@ TEST(OccupancyMap, WallFillsExactlyItsVoxelsAndClearsTheSpaceInFront) {
   EXPECT_GT(occupied, 1000);
 }
 
-// With the shipped early ray stop, a static view leaves a few voxels in front of the wall
-// unobserved (rays merge into earlier rays); they must stay a small minority. (A fixed pixel
-// grid leaves ~15% after 5 identical frames; the cycled grid and order ~0.6%.)
+// With our early ray stop (vigo_plus: 2 traversals, cycled grid), a static view leaves a few voxels
+// in front of the wall unobserved (rays merge into earlier rays); they must stay a small minority.
+// (A fixed pixel grid leaves ~15% after 5 identical frames; the cycled grid and order ~0.6%.)
 TEST(OccupancyMap, EarlyRayStopKeepsNearlyAllFreeSpace) {
-  WallScene s(test::shippedPerceptionStruct().occupancy_map);
+  WallScene s(test::plusPerceptionStruct().occupancy_map);
   s.frames(5);
   int free = 0, total = 0;
   for (double y = -1.95; y <= 1.95; y += 0.1)
@@ -139,7 +139,7 @@ TEST(OccupancyMap, ObstacleThatMovesAwayIsClearedByRays) {
   EXPECT_TRUE(s.map.isOccupied(Vec3(5.05, 0, 1.55)));
 }
 
-// The shipped early ray stop with a camera that does not move (a hovering drone): the voxels
+// Our early ray stop (vigo_plus) with a camera that does not move (a hovering drone): the voxels
 // a person leaves must still be cleared. Traced in the same order every frame, the rays would
 // stop at the same voxels every frame, and some of the person's voxels would never be
 // traversed again (ghosts in the static map); cycle_skip_offset moves the pixel grid and the
@@ -165,16 +165,16 @@ int ghostVoxelsAfterAPersonLeaves(const OccupancyMapConfig& cfg, const Vec3& per
   return occupied_in_person();
 }
 
-TEST(OccupancyMap, PersonThatLeavesIsClearedWithTheShippedRayStopAndAStillCamera) {
-  const OccupancyMapConfig shipped = test::shippedPerceptionStruct().occupancy_map;
-  ASSERT_TRUE(shipped.cycle_skip_offset);
-  ASSERT_GT(shipped.raycast_stop_traversals, 0);
-  OccupancyMapConfig fixed_grid = shipped;
+TEST(OccupancyMap, PersonThatLeavesIsClearedWithOurRayStopAndAStillCamera) {
+  const OccupancyMapConfig plus = test::plusPerceptionStruct().occupancy_map;
+  ASSERT_TRUE(plus.cycle_skip_offset);
+  ASSERT_GT(plus.raycast_stop_traversals, 0);
+  OccupancyMapConfig fixed_grid = plus;
   fixed_grid.cycle_skip_offset = false;
   int fixed_total = 0;
   for (const Vec3& corner : {Vec3(3.05, -0.25, 0), Vec3(3.05, 0.35, 0), Vec3(3.55, -0.85, 0),
                             Vec3(4.05, 0.45, 0), Vec3(2.85, -0.55, 0)}) {
-    EXPECT_EQ(ghostVoxelsAfterAPersonLeaves(shipped, corner), 0) << corner.transpose();
+    EXPECT_EQ(ghostVoxelsAfterAPersonLeaves(plus, corner), 0) << corner.transpose();
     fixed_total += ghostVoxelsAfterAPersonLeaves(fixed_grid, corner);
   }
   // The scene does show the problem: a fixed grid leaves ghosts.

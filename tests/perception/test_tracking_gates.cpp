@@ -146,15 +146,15 @@ TEST(EdgeConsistency, TranslationPassesGrowthAtOneSideDoesNot) {
 }
 
 // A person-shaped box growing steadily at one side moves its centre at 0.6 m/s along the
-// diagonal for a second: with the shipped filter it is confirmed dynamic without the gate,
+// diagonal for a second: with vigo_plus's filter it is confirmed dynamic without the gate,
 // with it never.
 TEST(EdgeConsistency, OneSidedGrowthIsNeverConfirmedDynamic) {
-  const PerceptionConfig shipped = test::shippedPerceptionStruct();
-  ASSERT_GT(shipped.dynamic_filter.edge_consistency_thresh, 0.0);
-  for (const double thresh : {0.0, shipped.dynamic_filter.edge_consistency_thresh}) {
-    DynamicObstacleFilterConfig fc = shipped.dynamic_filter;
+  const PerceptionConfig plus = test::plusPerceptionStruct();
+  ASSERT_GT(plus.dynamic_filter.edge_consistency_thresh, 0.0);
+  for (const double thresh : {0.0, plus.dynamic_filter.edge_consistency_thresh}) {
+    DynamicObstacleFilterConfig fc = plus.dynamic_filter;
     fc.edge_consistency_thresh = thresh;
-    DynamicObstacleTracker tracker(shipped.tracker, fc);
+    DynamicObstacleTracker tracker(plus.tracker, fc);
     int dynamic_frames = 0;
     for (int i = 0; i < 60; ++i) {
       const double w = std::min(1.1, 0.3 + 0.6 * std::sqrt(2.0) * i * kDt);
@@ -177,18 +177,18 @@ TEST(EdgeConsistency, OneSidedGrowthIsNeverConfirmedDynamic) {
 // filtered centre of a person walking towards the camera is the true one, and its velocity
 // is not biased by the shrinking offset.
 TEST(ReportedPosition, CorrectsLatencyAndSurfaceBias) {
-  const PerceptionConfig shipped = test::shippedPerceptionStruct();
-  DynamicObstacleTrackerConfig tc = shipped.tracker;
+  const PerceptionConfig plus = test::plusPerceptionStruct();
+  DynamicObstacleTrackerConfig tc = plus.tracker;
   tc.latency_compensation_s = 0.05;
   tc.surface_offset_m = 0.03;
-  tc.surface_offset_per_m2 = 0.02;  // four times the shipped value: a clear test
+  tc.surface_offset_per_m2 = 0.02;  // four times vigo_plus's value: a clear test
   // The measured centre m of a person at distance x: m + offset(m) = x (the tracker measures
   // the offset at the distance it sees).
   const auto measured = [&](double x) {
     const double c = tc.surface_offset_per_m2;
     return (-1.0 + std::sqrt(1.0 - 4.0 * c * (tc.surface_offset_m - x))) / (2.0 * c);
   };
-  DynamicObstacleTracker tracker(tc, shipped.dynamic_filter);
+  DynamicObstacleTracker tracker(tc, plus.dynamic_filter);
   const Vec3 camera(0.0, 0.0, 1.0);
   // A person walks at 1 m/s straight towards the camera from 5 m; its footprint's centre is
   // measured too near by the offset, as the point footprint's is.
@@ -212,7 +212,7 @@ TEST(ReportedPosition, CorrectsLatencyAndSurfaceBias) {
   // Without the offset the same person is seen too near and, as the offset shrinks, too slow.
   DynamicObstacleTrackerConfig none = tc;
   none.surface_offset_m = none.surface_offset_per_m2 = 0.0;
-  DynamicObstacleTracker biased(none, shipped.dynamic_filter);
+  DynamicObstacleTracker biased(none, plus.dynamic_filter);
   for (int i = 0; i < 90; ++i) {
     const double x = 5.0 - i * kDt;
     biased.update({test::personBox(measured(x), 0.0)}, i * kDt, camera);
@@ -221,7 +221,7 @@ TEST(ReportedPosition, CorrectsLatencyAndSurfaceBias) {
   EXPECT_LT(biased.tracks().front().box.center.x(), x - 0.04);
   EXPECT_GT(biased.tracks().front().reported_velocity.x(), -0.95);
   // Released values: the reported position is the filtered centre.
-  DynamicObstacleTracker released(DynamicObstacleTrackerConfig{}, shipped.dynamic_filter);
+  DynamicObstacleTracker released(DynamicObstacleTrackerConfig{}, plus.dynamic_filter);
   for (int i = 0; i < 60; ++i) released.update({test::personBox(3.0, -1.0 + i * kDt)}, i * kDt, camera);
   ASSERT_FALSE(released.dynamicObstacles().empty());
   EXPECT_EQ(released.dynamicObstacles().front().position.head<2>(),
@@ -232,10 +232,10 @@ TEST(ReportedPosition, CorrectsLatencyAndSurfaceBias) {
 // A person-shaped box walking at 1 m/s is confirmed dynamic; the same box with its proposal
 // cut by the image's side (the flag the vision pipeline sets from image_border_px) never is.
 TEST(ImageBorder, ABoxCutByTheViewIsNeverConfirmedDynamic) {
-  const PerceptionConfig shipped = test::shippedPerceptionStruct();
-  ASSERT_GT(shipped.dynamic_filter.image_border_px, 0);
+  const PerceptionConfig plus = test::plusPerceptionStruct();
+  ASSERT_GT(plus.dynamic_filter.image_border_px, 0);
   for (const bool cut : {false, true}) {
-    DynamicObstacleTracker tracker(shipped.tracker, shipped.dynamic_filter);
+    DynamicObstacleTracker tracker(plus.tracker, plus.dynamic_filter);
     const std::vector<bool> flags{cut};
     int dynamic_frames = 0;
     for (int i = 0; i < 60; ++i) {
@@ -253,11 +253,11 @@ TEST(ImageBorder, ABoxCutByTheViewIsNeverConfirmedDynamic) {
 // The change detector follows an instant reversal within 5 frames, sooner than the
 // velocity-consistency gate alone, with one restart.
 TEST(ChangeDetector, ReversalIsFollowedWithinFiveFrames) {
-  const DynamicObstacleTrackerConfig shipped = test::shippedPerceptionStruct().tracker;
-  ASSERT_GE(shipped.change_frames, 2);
-  DynamicObstacleTrackerConfig gate_only = shipped;
+  const DynamicObstacleTrackerConfig plus = test::plusPerceptionStruct().tracker;
+  ASSERT_GE(plus.change_frames, 2);
+  DynamicObstacleTrackerConfig gate_only = plus;
   gate_only.change_frames = 0;
-  const auto [detector, detector_restarts] = followNoisyReversal(shipped);
+  const auto [detector, detector_restarts] = followNoisyReversal(plus);
   const auto [gate, gate_restarts] = followNoisyReversal(gate_only);
   std::printf("velocity within 0.3 m/s of a reversal after %d frames (detector), %d (gate only)\n",
               detector, gate);
@@ -270,9 +270,9 @@ TEST(ChangeDetector, ReversalIsFollowedWithinFiveFrames) {
 // A person reversing between two frames (0.6 of a frame after one): the detector places the
 // change at that time, and the velocity it restarts from is the new one, not a blend.
 TEST(ChangeDetector, RestartsFromTheNewVelocityAtAReversalBetweenFrames) {
-  const DynamicObstacleTrackerConfig shipped = test::shippedPerceptionStruct().tracker;
+  const DynamicObstacleTrackerConfig plus = test::plusPerceptionStruct().tracker;
   for (const double fraction : {0.1, 0.6, 0.9}) {
-    DynamicObstacleTracker tracker(shipped, DynamicObstacleFilterConfig{});
+    DynamicObstacleTracker tracker(plus, DynamicObstacleFilterConfig{});
     const double speed = 1.2, turn = (60 + fraction) * kDt;
     int restart_frame = -1;
     for (int i = 0; i < 80 && restart_frame < 0; ++i) {
@@ -292,7 +292,7 @@ TEST(ChangeDetector, RestartsFromTheNewVelocityAtAReversalBetweenFrames) {
 
 // Ten seconds of steady walking with 1 cm centre noise never restart the velocity.
 TEST(ChangeDetector, SteadyNoisyWalkingNeverRestarts) {
-  DynamicObstacleTrackerConfig tc = test::shippedPerceptionStruct().tracker;
+  DynamicObstacleTrackerConfig tc = test::plusPerceptionStruct().tracker;
   tc.surface_offset_m = tc.surface_offset_per_m2 = 0.0;  // unbiased centres
   DynamicObstacleTracker tracker(tc, DynamicObstacleFilterConfig{});
   CentreNoise noise(11, 0.01);
@@ -311,13 +311,13 @@ TEST(ChangeDetector, SteadyNoisyWalkingNeverRestarts) {
 // down), then stays half hidden. No restart, and the reported velocity holds the walking
 // velocity while the size changes; with size_window 0 it follows the slowed centre.
 TEST(SizeJump, ReportedVelocityHoldsWhileThePersonIsHidden) {
-  const DynamicObstacleTrackerConfig shipped = test::shippedPerceptionStruct().tracker;
-  ASSERT_GT(shipped.size_window, 0);
-  DynamicObstacleTrackerConfig off = shipped;
+  const DynamicObstacleTrackerConfig plus = test::plusPerceptionStruct().tracker;
+  ASSERT_GT(plus.size_window, 0);
+  DynamicObstacleTrackerConfig off = plus;
   off.size_window = 0;
   double worst[2] = {0.0, 0.0};
   for (int c = 0; c < 2; ++c) {
-    DynamicObstacleTracker tracker(c == 0 ? shipped : off, DynamicObstacleFilterConfig{});
+    DynamicObstacleTracker tracker(c == 0 ? plus : off, DynamicObstacleFilterConfig{});
     for (int i = 0; i < 80; ++i) {
       const double y = -1.0 + i * kDt;  // true centre
       const double hidden = std::clamp((i - 50) / 10.0, 0.0, 1.0) * 0.3;

@@ -77,17 +77,24 @@ TEST(CostTerms, StaticGuideGradientInAllBranches) {
       const double sd = rng.uniform(-1.5, 1.0);
       pairs.push_back(GuidePair{i, Vec3(p.col(i) - sd * dir), dir});
     }
-    const CostFn f = [&](const ControlPoints& q, ControlPoints* g) {
-      return staticGuideCost(q, pairs, d_safe, g);
-    };
-    if (f(p, nullptr) == 0.0) continue;
-    EXPECT_LT(gradientError(f, p), 1e-5) << "case " << k;
+    for (const GuidePenaltyShape shape :
+         {GuidePenaltyShape::kCubic, GuidePenaltyShape::kCubicQuadratic}) {
+      const CostFn f = [&](const ControlPoints& q, ControlPoints* g) {
+        return staticGuideCost(q, pairs, d_safe, g, shape);
+      };
+      if (f(p, nullptr) == 0.0) continue;
+      EXPECT_LT(gradientError(f, p), 1e-5) << "case " << k;
+    }
   }
   // The penalty is C1 at e = d_safe and zero for satisfied constraints.
   double g1, g2;
   EXPECT_NEAR(guidePenalty(d_safe - 1e-9, d_safe, &g1), guidePenalty(d_safe + 1e-9, d_safe, &g2), 1e-8);
   EXPECT_NEAR(g1, g2, 1e-7);
   EXPECT_EQ(guidePenalty(-0.1, d_safe, &g1), 0.0);
+  // The paper's Eqn. 6 is the cubic everywhere; the continuation is gentler beyond d_safe.
+  EXPECT_DOUBLE_EQ(guidePenalty(1.5, d_safe, &g1, GuidePenaltyShape::kCubic), 1.5 * 1.5 * 1.5);
+  EXPECT_DOUBLE_EQ(g1, 3.0 * 1.5 * 1.5);
+  EXPECT_LT(guidePenalty(1.5, d_safe, &g2, GuidePenaltyShape::kCubicQuadratic), 1.5 * 1.5 * 1.5);
 }
 
 // Distance from p to the boundary of the convex hull of circle(c, r) and apex, by sampling.
@@ -125,6 +132,8 @@ TEST(RecedingHorizonField, PenetrationIsTheDepthIntoTheCone) {
   RecedingHorizonParams params;
   params.prediction_horizon_s = 2.0;
   params.safety_distance_m = 0.5;
+  params.radius = ObstacleRadius::kHalfDiagonal;
+  params.vertical_band = true;
   const DynamicObstacle o = walker(Vec3(1, 2, 0.9), Vec3(1.0, 0.5, 0));
   const RecedingHorizonField field({o}, params);
   ASSERT_EQ(field.size(), 1u);
@@ -146,8 +155,17 @@ TEST(RecedingHorizonField, PenetrationIsTheDepthIntoTheCone) {
   const Vec2 dir = (apex - c).normalized();
   EXPECT_LT(field.penetration(0, Vec3(apex.x() + 0.1 * dir.x(), apex.y() + 0.1 * dir.y(), 1.0), nullptr), 0.0);
   EXPECT_GT(field.penetration(0, Vec3(apex.x() - 0.1 * dir.x(), apex.y() - 0.1 * dir.y(), 1.0), nullptr), 0.0);
-  // Far above the obstacle: unaffected.
+  // Far above the obstacle: unaffected with the vertical band (ours), affected without it
+  // (the paper's planar field).
   EXPECT_LT(field.penetration(0, Vec3(1, 2, 3.5), nullptr), 0.0);
+  RecedingHorizonParams planar = params;
+  planar.vertical_band = false;
+  EXPECT_NEAR(RecedingHorizonField({o}, planar).penetration(0, Vec3(1, 2, 3.5), nullptr), r, 1e-12);
+  // The ICRA-era radius: the obstacle's smaller half width plus the safety distance.
+  RecedingHorizonParams released = planar;
+  released.radius = ObstacleRadius::kMinHalfWidth;
+  EXPECT_NEAR(RecedingHorizonField({o}, released).penetration(0, Vec3(1, 2, 1.0), nullptr),
+              0.25 + 0.5, 1e-12);
 }
 
 TEST(RecedingHorizonField, CircleOnlyIgnoresThePrediction) {

@@ -7,6 +7,7 @@
 #include "grid_map.h"
 #include "planning/reguide_optimizer.h"
 #include "planning/vigo_planner.h"
+#include "shipped_methods.h"
 
 namespace vigo {
 namespace {
@@ -18,7 +19,11 @@ struct Pillar {
   double r;
 };
 
+// The paper's method (the struct defaults are configs/vigo.yaml's values) and ours.
 VigoPlannerConfig defaultConfig() { return VigoPlannerConfig{}; }
+VigoPlannerConfig plusConfig() {
+  return VigoPlannerConfig::fromConfig(testing::shippedPlannerYaml("vigo_plus"));
+}
 
 ControlPoints initial(const Vec3& from, const Vec3& to, const VigoPlannerConfig& cfg) {
   BsplineState s;
@@ -73,7 +78,17 @@ double maxConePenetration(const BsplineTrajectory& traj, const RecedingHorizonFi
   return worst;
 }
 
-TEST(ReguideOptimizer, PersonWalkingAcrossBendsAwayFromThePredictedCone) {
+struct ConeResult {
+  double pen_rh{0.0}, pen_circle{0.0}, pen_rh_now{0.0}, pen_circle_now{0.0}, y_at_4{0.0};
+};
+
+// One solve with the receding-horizon field and one with the current circle only (the
+// "w/o RH" ablation: use_prediction false; its check compares with the current position, as
+// vigo's does already), both judged against the predicted cone.
+// The initial path: straight, at 1.2 m/s, speeding up at 1 m/s^2.
+ConeResult personWalkingAcross(VigoPlannerConfig rh) {
+  rh.cruise_speed_mps = 1.2;
+  rh.profile_acceleration_mps2 = 1.0;
   GridMap map(Vec3(-2, -6, 0), Vec3(16, 12, 3), 0.1, 0.3);  // empty
   DynamicObstacle person;
   person.id = 3;
@@ -81,8 +96,7 @@ TEST(ReguideOptimizer, PersonWalkingAcrossBendsAwayFromThePredictedCone) {
   person.velocity = Vec3(0.0, 1.0, 0.0);
   person.size = Vec3(0.5, 0.5, 1.8);
 
-  VigoPlannerConfig rh = defaultConfig();
-  VigoPlannerConfig circle = defaultConfig();
+  VigoPlannerConfig circle = rh;
   circle.optimizer.field.use_prediction = false;
   circle.optimizer.dynamic_check = DynamicCheckMode::kCurrent;
   const ControlPoints init = initial(Vec3(0, 0, 1), Vec3(8, 0, 1), rh);
@@ -90,35 +104,47 @@ TEST(ReguideOptimizer, PersonWalkingAcrossBendsAwayFromThePredictedCone) {
   const ReguideResult with_rh = ReguideOptimizer(rh.optimizer).optimize(init, rh.knot_interval_s, map, {person});
   const ReguideResult only_circle =
       ReguideOptimizer(circle.optimizer).optimize(init, circle.knot_interval_s, map, {person});
-  ASSERT_TRUE(with_rh.success) << with_rh.failure;
-  ASSERT_TRUE(only_circle.success) << only_circle.failure;
+  EXPECT_TRUE(with_rh.success) << with_rh.failure;
+  EXPECT_TRUE(only_circle.success) << only_circle.failure;
 
   // Judge both against the receding-horizon region (the predicted cone).
   const RecedingHorizonField cone({person}, rh.optimizer.field);
   const RecedingHorizonField now({person}, circle.optimizer.field);
-  const double pen_rh = maxConePenetration(with_rh.trajectory, cone);
-  const double pen_circle = maxConePenetration(only_circle.trajectory, cone);
-  EXPECT_GT(pen_circle, 0.2) << "the circle-only trajectory should cut through the cone";
-  // The cubic penalty is soft: a small residual depth remains, far below the circle-only one.
-  EXPECT_LT(pen_rh, 0.15) << "the RH trajectory should keep out of the cone";
-  EXPECT_LT(pen_rh, 0.6 * pen_circle) << pen_rh << " vs " << pen_circle;
-  // Both keep out of the current circle.
-  EXPECT_LT(maxConePenetration(with_rh.trajectory, now), 0.1);
-  EXPECT_LT(maxConePenetration(only_circle.trajectory, now), 0.1);
-  // The RH trajectory bends away from the predicted positions where it crosses their line.
-  double y_at_4 = 0.0;
+  ConeResult r;
+  r.pen_rh = maxConePenetration(with_rh.trajectory, cone);
+  r.pen_circle = maxConePenetration(only_circle.trajectory, cone);
+  r.pen_rh_now = maxConePenetration(with_rh.trajectory, now);
+  r.pen_circle_now = maxConePenetration(only_circle.trajectory, now);
+  // Where the trajectory crosses the person's line.
   for (int k = 0; k <= 1000; ++k) {
     const Vec3 p = with_rh.trajectory.position(with_rh.trajectory.duration() * k / 1000);
-    if (std::abs(p.x() - 4.0) < 0.02) y_at_4 = p.y();
+    if (std::abs(p.x() - 4.0) < 0.02) r.y_at_4 = p.y();
   }
-  EXPECT_GT(std::abs(y_at_4), 0.25);
+  std::printf("cone depth: RH %.3f, circle only %.3f; RH crosses the person's line at y = %.2f\n",
+              r.pen_rh, r.pen_circle, r.y_at_4);
+  return r;
+}
+
+TEST(ReguideOptimizer, PersonWalkingAcrossBendsAwayFromThePredictedCone) {
+  // The paper's method (its check looks at the current position only, so the cone cost does
+  // the work) and ours (the time-aligned check also raises the dynamic weight).
+  for (const VigoPlannerConfig& cfg : {defaultConfig(), plusConfig()}) {
+    const ConeResult r = personWalkingAcross(cfg);
+    EXPECT_GT(r.pen_circle, 0.2) << "the circle-only trajectory should cut through the cone";
+    // The cubic penalty is soft: a small residual depth remains, far below the circle-only one.
+    EXPECT_LT(r.pen_rh, 0.15) << "the RH trajectory should keep out of the cone";
+    EXPECT_LT(r.pen_rh, 0.6 * r.pen_circle);
+    EXPECT_LT(r.pen_rh_now, 0.1);  // both keep out of the current circle
+    EXPECT_LT(r.pen_circle_now, 0.1);
+    EXPECT_GT(std::abs(r.y_at_4), 0.25);  // bends away where it crosses the person's line
+  }
 }
 
 // C_control keeps the limits at the nominal knot interval: a diagonal path at the cruise
 // speed (per-axis components below v_max, norm not) and a start moving across the path need
 // no blanket slow-down, and the result is within the limits.
 TEST(ReguideOptimizer, ControlCostKeepsTheLimitsWithoutSlowingDown) {
-  const VigoPlannerConfig cfg = defaultConfig();
+  const VigoPlannerConfig cfg = plusConfig();
   GridMap map(Vec3(-10, -10, 0), Vec3(20, 20, 3), 0.1, 0.3);
   const ReguideOptimizer opt(cfg.optimizer);
   BsplineState s;

@@ -3,19 +3,23 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <utility>
 
 #include "core/rng.h"
 #include "grid_map.h"
 #include "planning/vigo_planner.h"
+#include "shipped_methods.h"
 
 namespace vigo {
 namespace {
 
 using testing::GridMap;
 
-// The planner section of the method file configs/vigo.yaml.
-ConfigNode vigoYaml() { return loadConfigFile(std::string(VIGO_SOURCE_DIR) + "/configs/vigo.yaml").at("planner"); }
+// The planner sections of configs/vigo.yaml (the paper's method) and of vigo_plus.yaml (with
+// our options, which the tests of those options use).
+ConfigNode vigoYaml() { return testing::shippedPlannerYaml("vigo"); }
+ConfigNode vigoPlusYaml() { return testing::shippedPlannerYaml("vigo_plus"); }
 
 struct Pillar {
   Vec2 c;
@@ -128,14 +132,24 @@ TEST(VigoPlanner, ReachesAGoal15mAwayThroughPillars) {
   }
 }
 
+// The paper's method at the authors' walking speed (0.5 m/s), ours also at 1 m/s. (The paper's
+// method at 1 m/s comes within ~0.47 m: its collision check compares the trajectory with the
+// person's current position only, so the re-guide loop never raises the dynamic weight while
+// the crossing is still ahead, and the soft cone cost alone leaves the trajectory in the cone.)
 TEST(VigoPlanner, AvoidsAPersonWalkingAcross) {
-  const auto planner = makeVigoPlanner(vigoYaml());
   const GridMap map = forestMap({});
-  const DynamicObstacle walker = person(1, Vec3(5.0, -3.0, 0.9), Vec3(0.0, 1.0, 0.0));
-  const Outcome o = fly(*planner, map, Vec3(0, 0, 1), Vec3(10, 0, 1), {walker}, 30.0);
-  EXPECT_TRUE(o.reached) << planner->lastFailure();
-  // Person half-diagonal 0.35 m plus the vehicle's 0.25 m.
-  EXPECT_GT(o.min_person_distance, 0.6);
+  for (const double speed : {0.5, 1.0}) {
+    for (const char* method : {"vigo", "vigo_plus"}) {
+      if (speed > 0.5 && std::string(method) == "vigo") continue;
+      const auto planner = makeVigoPlanner(testing::shippedPlannerYaml(method));
+      const DynamicObstacle walker = person(1, Vec3(5.0, -3.0 * speed, 0.9), Vec3(0.0, speed, 0.0));
+      const Outcome o = fly(*planner, map, Vec3(0, 0, 1), Vec3(10, 0, 1), {walker}, 30.0);
+      std::printf("%s, person at %.1f m/s: closest %.2f m\n", method, speed, o.min_person_distance);
+      EXPECT_TRUE(o.reached) << method << ": " << planner->lastFailure();
+      // Person half-diagonal 0.35 m plus the vehicle's 0.25 m.
+      EXPECT_GT(o.min_person_distance, 0.6) << method << " at " << speed << " m/s";
+    }
+  }
 }
 
 // Free space, ideal vehicle: the drone must get up to speed at once and fly near the cruise
@@ -211,7 +225,7 @@ TEST(VigoPlanner, FallbackPathGetsAroundALongShelf) {
   GridMap map(Vec3(-3, -8, 0), Vec3(16, 14, 3), 0.1, 0.3);
   map.addBox(Box3{Vec3(5, -1.5, 1.5), Vec3(6.0, 0.6, 3.0)});
   const Vec3 start(7, -3.5, 1), goal(3, 2, 1);
-  VigoPlannerConfig with = VigoPlannerConfig::fromConfig(vigoYaml());
+  VigoPlannerConfig with = VigoPlannerConfig::fromConfig(vigoPlusYaml());
   ASSERT_TRUE(with.fallback_astar);
   VigoPlanner planner(with);
   const Outcome out = fly(planner, map, start, goal, {}, 25.0);
@@ -231,7 +245,7 @@ TEST(VigoPlanner, EscapesAPersonWalkingAtItWhenPlanningFails) {
   GridMap map(Vec3(-6, -6, 0), Vec3(22, 12, 3), 0.1, 0.3);
   map.addBox(Box3{Vec3(3, 0, 1.5), Vec3(0.4, 12.0, 3.0)});  // wall across the whole map
   const DynamicObstacle walker = person(1, Vec3(-5.0, 0.0, 0.9), Vec3(1.0, 0.0, 0.0));
-  VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoYaml());
+  VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
   VigoPlanner escaping(cfg);
   const Outcome o = fly(escaping, map, Vec3(0, 0, 1), Vec3(8, 0, 1), {walker}, 6.0);
   EXPECT_FALSE(o.reached);
@@ -256,7 +270,7 @@ TEST(VigoPlanner, EscapesOnlyWithinTheBearingLimitOfItsHeading) {
   }
   // Bearing (deg, from the +x heading) of the end of the first escape; NaN without one.
   auto escapeBearing = [&](double max_bearing_deg) {
-    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoYaml());
+    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
     cfg.escape_max_bearing_deg = max_bearing_deg;
     VigoPlanner planner(cfg);
     VehicleState s;
@@ -278,7 +292,7 @@ TEST(VigoPlanner, EscapesOnlyWithinTheBearingLimitOfItsHeading) {
   EXPECT_GT(all, 100.0);  // unlimited: backwards, away from both cones
   const double limited = escapeBearing(100.0);
   EXPECT_TRUE(std::isnan(limited) || limited <= 100.0 + 1e-6) << limited;
-  EXPECT_EQ(VigoPlannerConfig::fromConfig(vigoYaml()).escape_max_bearing_deg, 100.0);
+  EXPECT_EQ(VigoPlannerConfig::fromConfig(vigoPlusYaml()).escape_max_bearing_deg, 100.0);
 }
 
 // A person crossing the way is in view for the first second only (it leaves the camera's
@@ -287,7 +301,7 @@ TEST(VigoPlanner, EscapesOnlyWithinTheBearingLimitOfItsHeading) {
 TEST(VigoPlanner, RemembersAPersonThatLeftTheView) {
   const GridMap map = forestMap({});
   const DynamicObstacle walker = person(1, Vec3(5.0, -3.5, 0.9), Vec3(0.0, 0.9, 0.0));
-  VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoYaml());
+  VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
   ASSERT_GT(cfg.obstacle_memory_s, 0.0);
   VigoPlanner remembering(cfg);
   const Outcome o = fly(remembering, map, Vec3(0, 0, 1), Vec3(10, 0, 1), {walker}, 30.0, 3.0);
@@ -309,6 +323,32 @@ TEST(VigoPlannerConfig, ShippedConfigParses) {
   EXPECT_EQ(c.optimizer.lbfgs_memory, 16);
   EXPECT_TRUE(c.optimizer.dynamic_enabled);
   EXPECT_TRUE(c.optimizer.field.use_prediction);
+  // The paper's method: every option of ours is off.
+  EXPECT_EQ(c.escape_directions, 0);
+  EXPECT_EQ(c.obstacle_memory_s, 0.0);
+  EXPECT_FALSE(c.fallback_astar);
+  EXPECT_TRUE(c.yaw_to_goal);
+  EXPECT_EQ(c.optimizer.static_penalty, GuidePenaltyShape::kCubic);
+  EXPECT_EQ(c.optimizer.dynamic_check, DynamicCheckMode::kCurrent);
+  EXPECT_EQ(c.optimizer.time_refine_iterations, 0);
+  EXPECT_DOUBLE_EQ(c.optimizer.control_limit_ratio, 1.0);
+  EXPECT_FALSE(c.optimizer.field.vertical_band);
+  EXPECT_EQ(c.optimizer.field.radius, ObstacleRadius::kMinHalfWidth);
+  // The struct's defaults are the same method (one statement of each value, in vigo.yaml).
+  const VigoPlannerConfig d;
+  EXPECT_EQ(d.escape_directions, c.escape_directions);
+  EXPECT_EQ(d.fallback_astar, c.fallback_astar);
+  EXPECT_EQ(d.yaw_to_goal, c.yaw_to_goal);
+  EXPECT_EQ(d.cruise_speed_mps, c.cruise_speed_mps);
+  EXPECT_EQ(d.optimizer.static_safe_distance_m, c.optimizer.static_safe_distance_m);
+  EXPECT_EQ(d.optimizer.lbfgs_max_iterations, c.optimizer.lbfgs_max_iterations);
+  EXPECT_EQ(d.optimizer.field.safety_distance_m, c.optimizer.field.safety_distance_m);
+  // vigo_plus switches them on.
+  const VigoPlannerConfig p = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+  EXPECT_GT(p.escape_directions, 0);
+  EXPECT_GT(p.obstacle_memory_s, 0.0);
+  EXPECT_TRUE(p.fallback_astar);
+  EXPECT_EQ(p.optimizer.dynamic_check, DynamicCheckMode::kPredicted);
 }
 
 TEST(VigoPlannerConfig, AblationSwitches) {

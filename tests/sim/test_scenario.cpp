@@ -58,7 +58,15 @@ TEST(Scenario, ShippedPaperSuiteLoads) {
   EXPECT_EQ(s.runs, 20);
   ASSERT_EQ(s.environments.size(), 3u);
   for (const auto& e : s.environments) EXPECT_EQ(e.numTrajectories(), 7) << e.name;
-  EXPECT_EQ(s.methods.size(), 4u);
+  EXPECT_EQ(s.methods, (std::vector<std::string>{"ego", "vigo_no_vision", "vigo_no_rh", "vigo",
+                                                 "vigo_plus", "vigo_fake"}));
+  // People walk as in the authors' simulator: 0.5 m/s, turning in place at 0.8 rad/s.
+  for (const auto& e : s.environments)
+    for (const auto& m : e.moving) {
+      EXPECT_EQ(m.speed_min, 0.5) << e.name << " " << m.name;
+      EXPECT_EQ(m.speed_max, 0.5) << e.name << " " << m.name;
+      EXPECT_EQ(m.turn_rate_rad_s, 0.8) << e.name << " " << m.name;
+    }
   const auto& forest = s.environment("forest");
   int trees = 0;
   for (const auto& sh : forest.shapes) trees += sh.name.rfind("tree_", 0) == 0;
