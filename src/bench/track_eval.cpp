@@ -6,28 +6,6 @@
 
 namespace vigo {
 
-std::vector<bool> obstaclesInView(const DepthFrame& frame, const std::vector<DynamicObstacle>& truth,
-                                  double range_m) {
-  std::vector<bool> out;
-  const CameraIntrinsics& k = frame.intrinsics;
-  const Iso3 cam_T_world = frame.world_T_camera.inverse();
-  for (const auto& o : truth) {
-    const Vec3 p = cam_T_world * o.position;
-    bool visible = false;
-    if (p.z() > 0.2 && p.z() < range_m) {
-      const int u = static_cast<int>(std::lround(k.cx + k.fx * p.x() / p.z()));
-      const int v = static_cast<int>(std::lround(k.cy + k.fy * p.y() / p.z()));
-      if (u >= 0 && u < k.width && v >= 0 && v < k.height) {
-        const float z = frame.at(u, v);
-        // The pixel sees the obstacle's front face (within its half depth) or nothing closer.
-        visible = z > 0.0f && z > p.z() - 0.5 * o.size.head<2>().norm() - 0.3;
-      }
-    }
-    out.push_back(visible);
-  }
-  return out;
-}
-
 namespace {
 // Pools two evaluations: means weighted by their sample counts, false tracks added (track ids
 // restart in every episode, so distinct ids are counted per episode).

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bench/episode_runner.h"
+#include "bench/visibility.h"  // obstaclesInView
 #include "perception/track_evaluator.h"
 
 namespace vigo {
@@ -20,11 +21,6 @@ struct TrackEvalOptions {
   // breaking the errors down); null = none.
   std::ostream* samples{nullptr};
 };
-
-// A true obstacle is in view when its centre projects into the image within the range and the
-// rendered depth at that pixel shows it (not hidden behind static geometry).
-std::vector<bool> obstaclesInView(const DepthFrame& frame, const std::vector<DynamicObstacle>& truth,
-                                  double range_m);
 
 struct TrackEvalReport {
   TrackEvalResult total;
