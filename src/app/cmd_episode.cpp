@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
+#include "bench/episode_facts.h"
 #include "bench/episode_map.h"
 #include "bench/episode_runner.h"
 #include "bench/episode_video.h"
@@ -86,12 +87,14 @@ void addEpisodeCommand(CLI::App& app, Runner* run) {
     j["replans"] = r.replans;
     j["planner_failures"] = r.planner_failures;
     j["digest"] = r.digest;
+    j["facts"] = factsToJson(r.facts);
     nlohmann::ordered_json t;
     t["wall_ms"] = r.timings.wall_ms;
     t["render_ms"] = r.timings.render_ms;
     t["perception_ms"] = r.timings.perception_ms;
     t["planning_ms"] = r.timings.planning_ms;
     t["physics_ms"] = r.timings.physics_ms;
+    t["facts_ms"] = r.timings.facts_ms;
     t["frames"] = r.timings.frames;
     t["sim_seconds_per_wall_second"] = r.timings.wall_ms > 0 ? r.flight_time_s / (r.timings.wall_ms / 1000.0) : 0.0;
     j["timings"] = t;

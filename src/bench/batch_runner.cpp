@@ -14,6 +14,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "bench/episode_facts.h"
+
 namespace vigo {
 
 std::vector<EpisodeTask> planEpisodes(const SuiteSpec& suite, const std::vector<std::string>& methods,
@@ -45,9 +47,10 @@ std::string serializeResult(const EpisodeResult& r) {
   j["replans"] = r.replans;
   j["planner_failures"] = r.planner_failures;
   j["digest"] = r.digest;
+  j["facts"] = factsToJson(r.facts);
   const EpisodeTimings& t = r.timings;
   j["timings"] = {t.render_ms, t.perception_ms, t.planning_ms, t.physics_ms, t.wall_ms,
-                  t.frames, t.plan_median_ms, t.plan_p99_ms};
+                  t.frames, t.plan_median_ms, t.plan_p99_ms, t.facts_ms};
   return j.dump();
 }
 
@@ -68,8 +71,9 @@ EpisodeResult deserializeResult(const std::string& line) {
   r.replans = j.at("replans");
   r.planner_failures = j.at("planner_failures");
   r.digest = j.at("digest");
+  if (j.contains("facts")) r.facts = factsFromJson(j.at("facts"));
   const auto& t = j.at("timings");
-  r.timings = EpisodeTimings{t[0], t[1], t[2], t[3], t[4], t[5], t[6], t[7]};
+  r.timings = EpisodeTimings{t[0], t[1], t[2], t[3], t[4], t[5], t[6], t[7], t.size() > 8 ? t[8].get<double>() : 0.0};
   return r;
 }
 

@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 
+#include "bench/episode_facts.h"
 #include "sensors/depth_camera.h"
 #include "sim/world.h"
 
@@ -100,6 +101,9 @@ EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string&
   double hold_since = 0.0;
   Setpoint hold_sp;
   std::vector<double> plan_ms;
+  std::vector<std::string> mover_names;
+  for (const auto& m : world.movers()) mover_names.push_back(m.name);
+  FactsRecorder facts(mover_names);
 
   bool finished = false;
   bool frame_fresh = false;  // a frame was rendered since the last planner tick
@@ -126,6 +130,9 @@ EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string&
       perception->processFrame(in);
       obstacles = perception->dynamicObstacles();
       result.timings.perception_ms += msSince(t0);
+      t0 = Clock::now();
+      facts.addFrame(frame, in.true_moving_obstacles, obstacles);
+      result.timings.facts_ms += msSince(t0);
       if (options.on_perception) options.on_perception(in, *perception);
     }
 
@@ -168,6 +175,7 @@ EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string&
         hold_sp = Setpoint{};
         hold_sp.position = state.position;
         hold_sp.yaw = state.yaw();
+        facts.holdBegan(t, state.position, world.movingObstaclesAt(t));
       }
       sp = hold_sp;
       if (t - hold_since > ep.freeze_timeout_s) {
@@ -177,10 +185,12 @@ EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string&
         s << "no valid trajectory for " << ep.freeze_timeout_s << " s" << (why.empty() ? "" : ": " + why);
         result.reason = s.str();
         result.flight_time_s = t;
+        facts.ended(EndEvent::NoPathTimeout);
         finished = true;
         break;
       }
     } else {
+      if (holding) facts.holdEnded();
       holding = false;
     }
     if (options.trace && (k % std::max(1L, std::lround(odom_period / dt))) == 0)
@@ -195,11 +205,17 @@ EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string&
       result.outcome = Outcome::Collision;
       result.reason = "contact with " + *contact;
       result.flight_time_s = t1;
+      // Geom names are unique in a MuJoCo model; a moving obstacle's geom bears its name.
+      int mover = -1;
+      for (std::size_t i = 0; i < mover_names.size() && mover < 0; ++i)
+        if (mover_names[i] == *contact) mover = static_cast<int>(i);
+      facts.ended(mover >= 0 ? EndEvent::MovingContact : EndEvent::StaticContact, mover);
       finished = true;
     } else if ((world.vehicleState().position - target).norm() <= ep.goal_tolerance_m) {
       result.outcome = Outcome::Success;
       result.reason = "goal reached";
       result.flight_time_s = t1;
+      facts.ended(EndEvent::GoalReached);
       finished = true;
     }
   }
@@ -207,6 +223,7 @@ EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string&
     result.outcome = Outcome::Freeze;
     result.reason = "time limit reached";
     result.flight_time_s = ep.time_limit_s;
+    facts.ended(EndEvent::TimeLimit);
   }
   const VehicleState end = world.vehicleState();
   path_length += (end.position - last_pos).norm();
@@ -220,6 +237,7 @@ EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string&
   result.replans = ps.replans;
   result.planner_failures = ps.failures;
   result.digest = digest.hex();
+  result.facts = facts.facts();
   result.timings.plan_median_ms = percentile(ps.plan_wall_ms, 0.5);
   result.timings.plan_p99_ms = percentile(ps.plan_wall_ms, 0.99);
   result.timings.wall_ms = msSince(wall0);

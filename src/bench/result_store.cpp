@@ -22,7 +22,11 @@ namespace {
 // "VIGO" in ASCII: what marks a file as ours before any table is read.
 constexpr std::int64_t kApplicationId = 0x5649474F;
 // Bump when the schema changes; older files are then refused rather than misread.
-constexpr std::int64_t kSchemaVersion = 1;
+// Version 2 added the failure facts (episodes.end_event ... hold_mover_clearance_m, the
+// episode_movers table, timings.facts_ms). Version 1 files are still read (their facts are
+// unknown) but never written: a resume or a merge into one is refused.
+constexpr std::int64_t kSchemaVersion = 2;
+constexpr std::int64_t kOldestReadableVersion = 1;
 
 [[noreturn]] void fail(const fs::path& file, const std::string& reason) {
   throw StoreError(file, reason);
@@ -178,7 +182,24 @@ CREATE TABLE episodes (
   replans INTEGER NOT NULL,
   planner_failures INTEGER NOT NULL,
   digest TEXT NOT NULL,
+  end_event INTEGER CHECK (end_event IS NULL OR end_event IN (0, 1, 2, 3, 4)),
+  contact_mover INTEGER,
+  hold_start_s REAL,
+  hold_mover INTEGER,
+  hold_mover_clearance_m REAL,
   UNIQUE (experiment_id, method_id, env, run, goal)
+);
+CREATE TABLE episode_movers (
+  episode_id INTEGER NOT NULL REFERENCES episodes(id) ON DELETE CASCADE,
+  mover INTEGER NOT NULL,
+  name TEXT NOT NULL,
+  first_in_view_s REAL,
+  last_in_view_s REAL,
+  first_dynamic_s REAL,
+  last_dynamic_s REAL,
+  in_view_last_frame INTEGER NOT NULL,
+  dynamic_last_frame INTEGER NOT NULL,
+  PRIMARY KEY (episode_id, mover)
 );
 CREATE TABLE timings (
   episode_id INTEGER PRIMARY KEY REFERENCES episodes(id) ON DELETE CASCADE,
@@ -189,26 +210,39 @@ CREATE TABLE timings (
   wall_ms REAL,
   frames INTEGER,
   plan_median_ms REAL,
-  plan_p99_ms REAL
+  plan_p99_ms REAL,
+  facts_ms REAL
 );
 CREATE VIEW episodes_readable AS
   SELECT e.id, m.name AS method, e.env, e.run, e.goal, e.seed, n.description AS outcome,
          e.reason, e.flight_time_s, e.path_length_m, e.min_clearance_static_m,
-         e.min_clearance_dynamic_m, e.replans, e.planner_failures, e.digest
+         e.min_clearance_dynamic_m, e.replans, e.planner_failures, e.digest,
+         x.description AS end_event, e.contact_mover, e.hold_start_s, e.hold_mover,
+         e.hold_mover_clearance_m
   FROM episodes e JOIN methods m ON m.id = e.method_id
-  LEFT JOIN enums n ON n.name = 'outcome' AND n.value = e.outcome;
+  LEFT JOIN enums n ON n.name = 'outcome' AND n.value = e.outcome
+  LEFT JOIN enums x ON x.name = 'end_event' AND x.value = e.end_event;
 )sql";
 
 const char* const kRequiredTables[] = {"experiments", "methods", "enums", "episodes", "timings"};
+const char* const kRequiredTablesV2[] = {"episode_movers"};
 
 // Episode columns in the order readEpisode() expects; the key lookup and the listing share it.
-#define VIGO_EPISODE_SELECT                                                                \
-  "SELECT m.name, e.env, e.run, e.goal, e.seed, e.outcome, e.reason, e.flight_time_s, "    \
-  "e.path_length_m, e.min_clearance_static_m, e.min_clearance_dynamic_m, e.replans, "      \
-  "e.planner_failures, e.digest, t.episode_id IS NOT NULL, t.render_ms, t.perception_ms, " \
-  "t.planning_ms, t.physics_ms, t.wall_ms, t.frames, t.plan_median_ms, t.plan_p99_ms "     \
-  "FROM episodes e JOIN methods m ON m.id = e.method_id "                                  \
-  "LEFT JOIN timings t ON t.episode_id = e.id "
+// A version 1 file has no facts: NULLs stand for them.
+std::string episodeSelect(std::int64_t schema_version) {
+  return std::string(
+             "SELECT m.name, e.env, e.run, e.goal, e.seed, e.outcome, e.reason, e.flight_time_s, "
+             "e.path_length_m, e.min_clearance_static_m, e.min_clearance_dynamic_m, e.replans, "
+             "e.planner_failures, e.digest, t.episode_id IS NOT NULL, t.render_ms, t.perception_ms, "
+             "t.planning_ms, t.physics_ms, t.wall_ms, t.frames, t.plan_median_ms, t.plan_p99_ms, ") +
+         (schema_version >= 2
+              ? "e.end_event, e.contact_mover, e.hold_start_s, e.hold_mover, e.hold_mover_clearance_m, "
+                "t.facts_ms, "
+              : "NULL, NULL, NULL, NULL, NULL, NULL, ") +
+         "e.id FROM episodes e JOIN methods m ON m.id = e.method_id "
+         "LEFT JOIN timings t ON t.episode_id = e.id ";
+}
+constexpr int kEpisodeIdColumn = 29;
 
 std::uint64_t parseSeed(const fs::path& file, const std::string& text, const std::string& where) {
   try {
@@ -249,6 +283,21 @@ EpisodeResult readEpisode(const Statement& s, const fs::path& file, bool include
     r.timings.frames = s.integer(20);
     r.timings.plan_median_ms = s.real(21);
     r.timings.plan_p99_ms = s.real(22);
+    r.timings.facts_ms = s.isNull(28) ? 0.0 : s.real(28);
+  }
+  // The facts: NULL end_event = not recorded (a version 1 file, or an episode merged from one).
+  // The movers' rows are read apart (readMovers).
+  if (!s.isNull(23)) {
+    const int end = s.integer(23);
+    if (end < 0 || end > 4)
+      fail(file, "damaged: end_event value " + std::to_string(end) + " of episode " +
+                     toString(episodeId(r.key)));
+    r.facts.recorded = true;
+    r.facts.end = static_cast<EndEvent>(end);
+    r.facts.contact_mover = s.isNull(24) ? -1 : s.integer(24);
+    r.facts.hold_start_s = s.real(25);
+    r.facts.hold_mover = s.isNull(26) ? -1 : s.integer(26);
+    r.facts.hold_mover_clearance_m = s.real(27);
   }
   return r;
 }
@@ -266,7 +315,8 @@ std::string currentUtcDate() {
 enum class FileKind { Empty, Ours };
 
 // Decide what an opened file is using reads only, so that a refused file is never modified.
-FileKind inspect(sqlite3* db, const fs::path& file) {
+// For one of ours, `version` is its schema version (kOldestReadableVersion..kSchemaVersion).
+FileKind inspect(sqlite3* db, const fs::path& file, std::int64_t* version = nullptr) {
   std::int64_t application_id = 0;
   try {
     // The first read of the header: random bytes fail here with "file is not a database".
@@ -289,15 +339,19 @@ FileKind inspect(sqlite3* db, const fs::path& file) {
   }
 
   if (application_id == kApplicationId) {
-    if (user_version != kSchemaVersion)
+    if (user_version < kOldestReadableVersion || user_version > kSchemaVersion)
       fail(file, "ViGO bench database of schema version " + std::to_string(user_version) +
-                     ", this program reads version " + std::to_string(kSchemaVersion));
-    for (const char* table : kRequiredTables) {
+                     ", this program reads versions " + std::to_string(kOldestReadableVersion) +
+                     " to " + std::to_string(kSchemaVersion));
+    std::vector<const char*> required(std::begin(kRequiredTables), std::end(kRequiredTables));
+    if (user_version >= 2) required.insert(required.end(), std::begin(kRequiredTablesV2), std::end(kRequiredTablesV2));
+    for (const char* table : required) {
       bool found = false;
       for (const auto& o : objects) found = found || o == table;
       if (!found)
         fail(file, std::string("damaged ViGO bench database: table '") + table + "' is missing");
     }
+    if (version) *version = user_version;
     return FileKind::Ours;
   }
   // A valid SQLite file with nothing in it (e.g. left by a creation that was killed before its
@@ -390,6 +444,38 @@ std::string deterministicDifference(const EpisodeResult& a, const EpisodeResult&
         text("digest", a.digest, b.digest)}) {
     if (!d.empty()) return d;
   }
+  // The failure facts (deterministic too).
+  const EpisodeFacts& fa = a.facts;
+  const EpisodeFacts& fb = b.facts;
+  if (fa.recorded != fb.recorded)
+    return std::string("facts (") + (fa.recorded ? "recorded" : "not recorded") + " vs " +
+           (fb.recorded ? "recorded" : "not recorded") + ")";
+  if (!fa.recorded) return {};
+  for (const std::string& d :
+       {text("end_event", endEventName(fa.end), endEventName(fb.end)),
+        integer("contact_mover", fa.contact_mover, fb.contact_mover),
+        real("hold_start_s", fa.hold_start_s, fb.hold_start_s),
+        integer("hold_mover", fa.hold_mover, fb.hold_mover),
+        real("hold_mover_clearance_m", fa.hold_mover_clearance_m, fb.hold_mover_clearance_m),
+        integer("number of movers", static_cast<long long>(fa.movers.size()),
+                static_cast<long long>(fb.movers.size()))}) {
+    if (!d.empty()) return d;
+  }
+  for (std::size_t i = 0; i < fa.movers.size(); ++i) {
+    const MoverFacts& x = fa.movers[i];
+    const MoverFacts& y = fb.movers[i];
+    const std::string m = "movers[" + std::to_string(i) + "].";
+    for (const std::string& d :
+         {text((m + "name").c_str(), x.name, y.name),
+          real((m + "first_in_view_s").c_str(), x.first_in_view_s, y.first_in_view_s),
+          real((m + "last_in_view_s").c_str(), x.last_in_view_s, y.last_in_view_s),
+          real((m + "first_dynamic_s").c_str(), x.first_dynamic_s, y.first_dynamic_s),
+          real((m + "last_dynamic_s").c_str(), x.last_dynamic_s, y.last_dynamic_s),
+          integer((m + "in_view_last_frame").c_str(), x.in_view_last_frame, y.in_view_last_frame),
+          integer((m + "dynamic_last_frame").c_str(), x.dynamic_last_frame, y.dynamic_last_frame)}) {
+      if (!d.empty()) return d;
+    }
+  }
   return {};
 }
 
@@ -399,6 +485,7 @@ struct ResultStore::Impl {
   sqlite3* db{nullptr};
   bool read_only{false};
   std::int64_t experiment_id{0};
+  std::int64_t schema_version{kSchemaVersion};
 
   Impl() = default;
   Impl(const Impl&) = delete;
@@ -447,6 +534,14 @@ struct ResultStore::Impl {
         s.reset();
       }
     }
+    {
+      Statement s(db, path, "INSERT INTO enums(name, value, description) VALUES ('end_event', ?, ?)");
+      for (EndEvent e : {EndEvent::GoalReached, EndEvent::StaticContact, EndEvent::MovingContact,
+                         EndEvent::NoPathTimeout, EndEvent::TimeLimit}) {
+        s.bind(1, static_cast<int>(e)).bind(2, std::string(endEventName(e))).run();
+        s.reset();
+      }
+    }
     Statement s(
         db, path,
         "INSERT INTO experiments(suite_name, suite_digest, seed, code_version, host, date, config) "
@@ -462,6 +557,38 @@ struct ResultStore::Impl {
     // The markers go last, in the same transaction: a file carries them only with a full schema.
     exec(db, path, ("PRAGMA application_id = " + std::to_string(kApplicationId)).c_str());
     exec(db, path, ("PRAGMA user_version = " + std::to_string(kSchemaVersion)).c_str());
+  }
+
+  // The movers' facts of episodes read with episodeSelect(): `ids` parallel to `results`.
+  void readMovers(std::vector<EpisodeResult>& results, const std::vector<std::int64_t>& ids) {
+    if (schema_version < 2 || results.empty()) return;
+    std::map<std::int64_t, std::size_t> index;
+    for (std::size_t i = 0; i < ids.size(); ++i) index[ids[i]] = i;
+    const bool one = ids.size() == 1;
+    Statement s(db, path,
+                one ? "SELECT episode_id, mover, name, first_in_view_s, last_in_view_s, first_dynamic_s, "
+                      "last_dynamic_s, in_view_last_frame, dynamic_last_frame FROM episode_movers "
+                      "WHERE episode_id = ? ORDER BY mover"
+                    : "SELECT episode_id, mover, name, first_in_view_s, last_in_view_s, first_dynamic_s, "
+                      "last_dynamic_s, in_view_last_frame, dynamic_last_frame FROM episode_movers "
+                      "ORDER BY episode_id, mover");
+    if (one) s.bind(1, ids[0]);
+    while (s.step()) {
+      auto it = index.find(s.int64(0));
+      if (it == index.end()) continue;
+      EpisodeResult& r = results[it->second];
+      if (s.integer(1) != static_cast<int>(r.facts.movers.size()))
+        fail(path, "damaged: mover rows of episode " + toString(episodeId(r.key)) + " are not numbered 0, 1, ...");
+      MoverFacts m;
+      m.name = s.text(2);
+      m.first_in_view_s = s.real(3);
+      m.last_in_view_s = s.real(4);
+      m.first_dynamic_s = s.real(5);
+      m.last_dynamic_s = s.real(6);
+      m.in_view_last_frame = s.integer(7) != 0;
+      m.dynamic_last_frame = s.integer(8) != 0;
+      r.facts.movers.push_back(std::move(m));
+    }
   }
 
   std::optional<std::int64_t> methodId(const std::string& name) {
@@ -482,17 +609,19 @@ struct ResultStore::Impl {
       fail(path, "episode " + toString(episodeId(r.key)) + ": invalid outcome value " +
                      std::to_string(outcome));
     {
-      Statement s(db, path,
-                  VIGO_EPISODE_SELECT
-                  "WHERE e.experiment_id = ? AND e.method_id = ? AND e.env = ? AND e.run = ? AND "
-                  "e.goal = ?");
+      const std::string sql = episodeSelect(schema_version) +
+                              "WHERE e.experiment_id = ? AND e.method_id = ? AND e.env = ? AND "
+                              "e.run = ? AND e.goal = ?";
+      Statement s(db, path, sql.c_str());
       s.bind(1, experiment_id)
           .bind(2, *method)
           .bind(3, r.key.env)
           .bind(4, r.key.run)
           .bind(5, r.key.goal);
       if (s.step()) {
-        std::string diff = deterministicDifference(readEpisode(s, path, false), r);
+        std::vector<EpisodeResult> stored{readEpisode(s, path, false)};
+        readMovers(stored, {s.int64(kEpisodeIdColumn)});
+        std::string diff = deterministicDifference(stored[0], r);
         if (diff.empty()) return false;
         fail(path, "episode " + toString(episodeId(r.key)) + " is already stored and differs in " +
                        diff + " (stored vs new)");
@@ -502,7 +631,8 @@ struct ResultStore::Impl {
         db, path,
         "INSERT INTO episodes(experiment_id, method_id, env, run, goal, seed, outcome, reason, "
         "flight_time_s, path_length_m, min_clearance_static_m, min_clearance_dynamic_m, replans, "
-        "planner_failures, digest) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+        "planner_failures, digest, end_event, contact_mover, hold_start_s, hold_mover, "
+        "hold_mover_clearance_m) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     e.bind(1, experiment_id)
         .bind(2, *method)
         .bind(3, r.key.env)
@@ -517,14 +647,41 @@ struct ResultStore::Impl {
         .bind(12, r.min_clearance_dynamic_m)
         .bind(13, r.replans)
         .bind(14, r.planner_failures)
-        .bind(15, r.digest)
-        .run();
+        .bind(15, r.digest);
+    // Facts not recorded (an episode merged from a version 1 file) stay NULL: unknown.
+    const EpisodeFacts& f = r.facts;
+    if (f.recorded) {
+      e.bind(16, static_cast<int>(f.end)).bind(18, f.hold_start_s).bind(20, f.hold_mover_clearance_m);
+      if (f.contact_mover >= 0) e.bind(17, f.contact_mover);
+      if (f.hold_mover >= 0) e.bind(19, f.hold_mover);
+    }
+    e.run();
     std::int64_t episode_id = sqlite3_last_insert_rowid(db);
+    if (f.recorded && !f.movers.empty()) {
+      Statement ms(db, path,
+                   "INSERT INTO episode_movers(episode_id, mover, name, first_in_view_s, last_in_view_s, "
+                   "first_dynamic_s, last_dynamic_s, in_view_last_frame, dynamic_last_frame) "
+                   "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      for (std::size_t i = 0; i < f.movers.size(); ++i) {
+        const MoverFacts& m = f.movers[i];
+        ms.bind(1, episode_id)
+            .bind(2, static_cast<int>(i))
+            .bind(3, m.name)
+            .bind(4, m.first_in_view_s)
+            .bind(5, m.last_in_view_s)
+            .bind(6, m.first_dynamic_s)
+            .bind(7, m.last_dynamic_s)
+            .bind(8, m.in_view_last_frame ? 1 : 0)
+            .bind(9, m.dynamic_last_frame ? 1 : 0)
+            .run();
+        ms.reset();
+      }
+    }
     const EpisodeTimings& t = r.timings;
     Statement ts(db, path,
                  "INSERT INTO timings(episode_id, render_ms, perception_ms, planning_ms, "
                  "physics_ms, wall_ms, "
-                 "frames, plan_median_ms, plan_p99_ms) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+                 "frames, plan_median_ms, plan_p99_ms, facts_ms) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     ts.bind(1, episode_id)
         .bind(2, t.render_ms)
         .bind(3, t.perception_ms)
@@ -534,6 +691,7 @@ struct ResultStore::Impl {
         .bind(7, t.frames)
         .bind(8, t.plan_median_ms)
         .bind(9, t.plan_p99_ms)
+        .bind(10, t.facts_ms)
         .run();
     return true;
   }
@@ -561,8 +719,14 @@ std::unique_ptr<ResultStore::Impl> ResultStore::Impl::openExisting(const fs::pat
   if (writable && ::access(directoryOf(path).c_str(), W_OK) != 0)
     fail(path, "directory " + directoryOf(path).string() +
                    " is not writable (the rollback journal goes there)");
-  if (inspect(impl->db, path) == FileKind::Empty && !writable)
+  const FileKind kind = inspect(impl->db, path, &impl->schema_version);
+  if (kind == FileKind::Empty && !writable)
     fail(path, "empty database, no ViGO bench results in it");
+  if (kind == FileKind::Ours && writable && impl->schema_version < kSchemaVersion)
+    fail(path, "ViGO bench database of schema version " + std::to_string(impl->schema_version) +
+                   ", made before the failure facts of version " + std::to_string(kSchemaVersion) +
+                   ": this program reads it (vigo table, vigo failures with class 'unknown') "
+                   "but does not add to it; run the benchmark into a new database");
   Impl::configure(*impl);
   return impl;
 }
@@ -673,12 +837,17 @@ std::size_t ResultStore::addEpisodesInOneTransaction(const std::vector<EpisodeRe
 
 std::vector<EpisodeResult> ResultStore::episodes(bool include_timings) const {
   // BINARY collation on names: the same order as std::string comparison of EpisodeId.
-  Statement s(impl_->db, impl_->path,
-              VIGO_EPISODE_SELECT
-              "WHERE e.experiment_id = ? ORDER BY m.name, e.env, e.run, e.goal");
+  const std::string sql =
+      episodeSelect(impl_->schema_version) + "WHERE e.experiment_id = ? ORDER BY m.name, e.env, e.run, e.goal";
+  Statement s(impl_->db, impl_->path, sql.c_str());
   s.bind(1, impl_->experiment_id);
   std::vector<EpisodeResult> out;
-  while (s.step()) out.push_back(readEpisode(s, impl_->path, include_timings));
+  std::vector<std::int64_t> ids;
+  while (s.step()) {
+    out.push_back(readEpisode(s, impl_->path, include_timings));
+    ids.push_back(s.int64(kEpisodeIdColumn));
+  }
+  impl_->readMovers(out, ids);
   return out;
 }
 

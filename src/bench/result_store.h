@@ -2,17 +2,26 @@
 // (experiments, methods with their settings, episodes, enums) with the timings in a table of
 // their own, because they are the only non-deterministic fields.
 //
-// Schema (version 1; PRAGMA application_id = 0x5649474F "VIGO", PRAGMA user_version = 1):
+// Schema (version 2; PRAGMA application_id = 0x5649474F "VIGO", PRAGMA user_version = 2):
 //   experiments(id, suite_name, suite_digest, seed, code_version, host, date, config)
 //   methods(id, name UNIQUE, settings)
-//   enums(name, value, description)            -- ('outcome', 0 success / 1 collision / 2 freeze)
+//   enums(name, value, description)            -- ('outcome', 0 success / 1 collision / 2 freeze),
+//                                                 ('end_event', 0 goal_reached / 1 static_contact /
+//                                                  2 moving_contact / 3 no_path_timeout / 4 time_limit)
 //   episodes(id, experiment_id, method_id, env, run, goal, seed, outcome, reason,
 //            flight_time_s, path_length_m, min_clearance_static_m, min_clearance_dynamic_m,
 //            replans, planner_failures, digest,
+//            end_event, contact_mover, hold_start_s, hold_mover, hold_mover_clearance_m,
 //            UNIQUE(experiment_id, method_id, env, run, goal))
+//   episode_movers(episode_id, mover, name, first_in_view_s, last_in_view_s, first_dynamic_s,
+//            last_dynamic_s, in_view_last_frame, dynamic_last_frame, PRIMARY KEY(episode_id, mover))
+//                                               -- one row per moving obstacle (EpisodeFacts)
 //   timings(episode_id, render_ms, perception_ms, planning_ms, physics_ms, wall_ms, frames,
-//           plan_median_ms, plan_p99_ms)
-//   view episodes_readable: episodes joined with method and outcome names, for the sqlite3 shell.
+//           plan_median_ms, plan_p99_ms, facts_ms)
+//   view episodes_readable: episodes joined with method, outcome and end event names, for the
+//   sqlite3 shell.
+// The failure facts (end_event ... and episode_movers) are NULL / absent when not recorded.
+// Version 1 (no failure facts) is read, with the facts unknown, but never written to.
 // Seeds are stored as decimal TEXT because SQLite integers are signed 64-bit.
 //
 // Durability: rollback journal with synchronous=FULL, and one transaction per episode (the

@@ -68,7 +68,33 @@ EpisodeResult episode(const std::string& method, const std::string& env, int run
   r.planner_failures = goal % 2;
   r.digest =
       "digest-" + method + "-" + env + "-" + std::to_string(run) + "-" + std::to_string(goal);
-  r.timings = EpisodeTimings{1.5, 2.5, 3.5, 4.5, 12.25, 100 + run, 0.75, 1.25};
+  r.timings = EpisodeTimings{1.5, 2.5, 3.5, 4.5, 12.25, 100 + run, 0.75, 1.25, 0.125};
+  // Failure facts: recorded for every episode but those of run 3 (as if merged from a version 1
+  // file); two people, one seen and confirmed, one never (NaN = never, stored as NULL).
+  r.facts.recorded = run != 3;
+  if (r.facts.recorded) {
+    r.facts.end = r.outcome == Outcome::Success   ? EndEvent::GoalReached
+                  : r.outcome == Outcome::Freeze ? EndEvent::NoPathTimeout
+                  : goal % 2 == 0                ? EndEvent::MovingContact
+                                                 : EndEvent::StaticContact;
+    r.facts.contact_mover = r.facts.end == EndEvent::MovingContact ? 1 : -1;
+    if (r.outcome == Outcome::Freeze) {
+      r.facts.hold_start_s = 4.0 + 1.0 / 3.0;
+      r.facts.hold_mover = 0;
+      r.facts.hold_mover_clearance_m = 2.0 / 3.0;
+    }
+    MoverFacts a;
+    a.name = "person_0";
+    a.first_in_view_s = 0.1 * goal;
+    a.last_in_view_s = 1.0 / 3.0 + goal;
+    a.first_dynamic_s = 0.2 * goal;
+    a.last_dynamic_s = 0.9 + goal;
+    a.in_view_last_frame = true;
+    MoverFacts b;
+    b.name = "walker";
+    b.dynamic_last_frame = goal == 4;
+    r.facts.movers = {a, b};
+  }
   return r;
 }
 
@@ -179,7 +205,8 @@ TEST_F(result_store, FileIsMarkedWithApplicationIdAndSchemaVersion) {
     return v;
   };
   EXPECT_EQ(pragma("PRAGMA application_id"), 0x5649474F);
-  EXPECT_EQ(pragma("PRAGMA user_version"), 1);
+  EXPECT_EQ(pragma("PRAGMA user_version"), 2);
+  EXPECT_EQ(pragma("SELECT count(*) FROM enums WHERE name = 'end_event'"), 5);
   EXPECT_EQ(pragma("SELECT count(*) FROM enums WHERE name = 'outcome'"), 3);
   EXPECT_EQ(pragma("SELECT value FROM enums WHERE name = 'outcome' AND description = 'freeze'"), 2);
   sqlite3_close(db);
@@ -290,10 +317,68 @@ TEST_F(result_store, ForeignSqliteFileIsRefusedAndUnchanged) {
 TEST_F(result_store, WrongSchemaVersionIsRefused) {
   const fs::path p = file("bench.sqlite");
   ResultStore::createOrOpen(p, experiment());
-  sqlExec(p, "PRAGMA user_version = 2;");
+  sqlExec(p, "PRAGMA user_version = 3;");
   const std::string before = readBytes(p);
   std::string msg = storeErrorOf([&] { ResultStore::createOrOpen(p, experiment()); });
-  EXPECT_NE(msg.find("schema version 2"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("schema version 3"), std::string::npos) << msg;
+  EXPECT_NE(storeErrorOf([&] { ResultStore::openReadOnly(p); }).find("schema version 3"), std::string::npos);
+  EXPECT_EQ(readBytes(p), before);
+}
+
+// The schema of version 1 (before the failure facts), as the previous program wrote it.
+const char* const kSchemaV1 = R"sql(
+CREATE TABLE experiments (id INTEGER PRIMARY KEY AUTOINCREMENT, suite_name TEXT NOT NULL,
+  suite_digest TEXT NOT NULL, seed TEXT NOT NULL, code_version TEXT NOT NULL, host TEXT NOT NULL,
+  date TEXT NOT NULL, config TEXT NOT NULL);
+CREATE TABLE methods (id INTEGER PRIMARY KEY AUTOINCREMENT, name TEXT NOT NULL UNIQUE, settings TEXT NOT NULL);
+CREATE TABLE enums (name TEXT NOT NULL, value INTEGER NOT NULL, description TEXT NOT NULL,
+  PRIMARY KEY (name, value));
+CREATE TABLE episodes (id INTEGER PRIMARY KEY AUTOINCREMENT,
+  experiment_id INTEGER NOT NULL REFERENCES experiments(id) ON DELETE CASCADE,
+  method_id INTEGER NOT NULL REFERENCES methods(id) ON DELETE CASCADE,
+  env TEXT NOT NULL, run INTEGER NOT NULL, goal INTEGER NOT NULL, seed TEXT NOT NULL,
+  outcome INTEGER NOT NULL CHECK (outcome IN (0, 1, 2)), reason TEXT NOT NULL,
+  flight_time_s REAL, path_length_m REAL, min_clearance_static_m REAL, min_clearance_dynamic_m REAL,
+  replans INTEGER NOT NULL, planner_failures INTEGER NOT NULL, digest TEXT NOT NULL,
+  UNIQUE (experiment_id, method_id, env, run, goal));
+CREATE TABLE timings (episode_id INTEGER PRIMARY KEY REFERENCES episodes(id) ON DELETE CASCADE,
+  render_ms REAL, perception_ms REAL, planning_ms REAL, physics_ms REAL, wall_ms REAL, frames INTEGER,
+  plan_median_ms REAL, plan_p99_ms REAL);
+INSERT INTO enums VALUES ('outcome', 0, 'success'), ('outcome', 1, 'collision'), ('outcome', 2, 'freeze');
+INSERT INTO experiments(suite_name, suite_digest, seed, code_version, host, date, config)
+  VALUES ('paper', 'd1g35t', '11400714819323198485', '0.1.0-abc', 'testhost', '2026-01-01T00:00:00Z',
+          'suite: scenarios/paper.yaml' || char(10) || 'runs: 1' || char(10));
+INSERT INTO methods(name, settings) VALUES ('vigo', '');
+INSERT INTO episodes(experiment_id, method_id, env, run, goal, seed, outcome, reason, flight_time_s,
+  path_length_m, min_clearance_static_m, min_clearance_dynamic_m, replans, planner_failures, digest)
+  VALUES (1, 1, 'forest', 0, 1, '1', 1, 'contact with person_1', 3.5, 4.0, 0.5, 0.0, 10, 0, 'abc'),
+         (1, 1, 'forest', 0, 2, '2', 0, 'goal reached', 5.5, 6.0, 0.5, 1.0, 12, 0, 'def');
+INSERT INTO timings VALUES (1, 1, 2, 3, 4, 5, 60, 0.5, 0.9);
+PRAGMA application_id = 1447642959;
+PRAGMA user_version = 1;
+)sql";
+
+TEST_F(result_store, Version1DatabaseIsReadWithUnknownFactsButNeverWritten) {
+  const fs::path p = file("old.sqlite");
+  sqlExec(p, kSchemaV1);
+  const std::string before = readBytes(p);
+  ResultStore store = ResultStore::openReadOnly(p);
+  const std::vector<EpisodeResult> eps = store.episodes(true);
+  ASSERT_EQ(eps.size(), 2u);
+  EXPECT_EQ(eps[0].outcome, Outcome::Collision);
+  EXPECT_EQ(eps[0].reason, "contact with person_1");
+  EXPECT_FALSE(eps[0].facts.recorded);
+  EXPECT_TRUE(eps[0].facts.movers.empty());
+  EXPECT_EQ(eps[0].timings.frames, 60);
+  EXPECT_EQ(eps[0].timings.facts_ms, 0.0);
+  ExperimentInfo info = store.experiment();
+  const std::string msg = storeErrorOf([&] { ResultStore::createOrOpen(p, info); });
+  EXPECT_NE(msg.find(p.string()), std::string::npos) << msg;
+  EXPECT_NE(msg.find("schema version 1"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("failure facts"), std::string::npos) << msg;
+  // Merged into a new file, the episodes keep their facts unknown.
+  EXPECT_EQ(mergeStores(file("new.sqlite"), {p}).total, 2u);
+  EXPECT_FALSE(ResultStore::openReadOnly(file("new.sqlite")).episodes(false)[0].facts.recorded);
   EXPECT_EQ(readBytes(p), before);
 }
 
@@ -526,6 +611,74 @@ TEST_F(result_store, MergeRefusesConflictingDuplicates) {
             }).find("not a ViGO bench database"),
             std::string::npos);
   EXPECT_EQ(readBytes(file("foreign.sqlite")), before);
+}
+
+TEST_F(result_store, FailureFactsSurviveTheRoundTrip) {
+  const fs::path p = file("bench.sqlite");
+  EpisodeResult hit = episode("vigo", "forest", 0, 4);  // collision with mover 1, facts recorded
+  EpisodeResult freeze = episode("vigo", "forest", 0, 2);
+  EpisodeResult unknown = episode("vigo", "forest", 3, 1);
+  ASSERT_EQ(hit.facts.end, EndEvent::MovingContact);
+  ASSERT_EQ(freeze.facts.end, EndEvent::NoPathTimeout);
+  ASSERT_FALSE(unknown.facts.recorded);
+  fillStore(p, experiment(), {hit, freeze, unknown});
+  const std::vector<EpisodeResult> back = ResultStore::openReadOnly(p).episodes(true);
+  ASSERT_EQ(back.size(), 3u);
+  expectSameEpisodes(back, {freeze, hit, unknown}, false);  // (method, env, run, goal) order
+  const EpisodeFacts& f = back[1].facts;
+  EXPECT_TRUE(f.recorded);
+  EXPECT_EQ(f.end, EndEvent::MovingContact);
+  EXPECT_EQ(f.contact_mover, 1);
+  EXPECT_TRUE(std::isnan(f.hold_start_s));
+  EXPECT_EQ(f.hold_mover, -1);
+  ASSERT_EQ(f.movers.size(), 2u);
+  EXPECT_EQ(f.movers[0].name, "person_0");
+  EXPECT_EQ(f.movers[0].last_in_view_s, 1.0 / 3.0 + 4);  // exact
+  EXPECT_TRUE(f.movers[0].in_view_last_frame);
+  EXPECT_FALSE(f.movers[0].dynamic_last_frame);
+  EXPECT_EQ(f.movers[1].name, "walker");
+  EXPECT_TRUE(std::isnan(f.movers[1].first_in_view_s));
+  EXPECT_TRUE(f.movers[1].dynamic_last_frame);
+  EXPECT_EQ(back[0].facts.end, EndEvent::NoPathTimeout);
+  EXPECT_EQ(back[0].facts.hold_start_s, 4.0 + 1.0 / 3.0);
+  EXPECT_EQ(back[0].facts.hold_mover, 0);
+  EXPECT_EQ(back[0].facts.hold_mover_clearance_m, 2.0 / 3.0);
+  EXPECT_FALSE(back[2].facts.recorded);
+  EXPECT_TRUE(back[2].facts.movers.empty());
+  EXPECT_EQ(back[1].timings.facts_ms, 0.125);
+
+  // A stored episode whose facts differ is refused, naming the field.
+  ResultStore store = ResultStore::createOrOpen(p, experiment());
+  EpisodeResult other = hit;
+  other.facts.movers[0].first_dynamic_s = kNever;
+  std::string msg = storeErrorOf([&] { store.addEpisode(other); });
+  EXPECT_NE(msg.find("movers[0].first_dynamic_s"), std::string::npos) << msg;
+  other = hit;
+  other.facts.recorded = false;
+  EXPECT_NE(storeErrorOf([&] { store.addEpisode(other); }).find("facts (recorded vs not recorded)"),
+            std::string::npos);
+  EXPECT_FALSE(store.addEpisode(hit));  // identical facts: nothing written
+}
+
+TEST_F(result_store, MergeComparesTheFailureFacts) {
+  EpisodeResult r = episode("vigo", "forest", 0, 4);  // a collision with mover 1
+  fillStore(file("a.sqlite"), experiment(), {r});
+  r.facts.movers[1].dynamic_last_frame = false;
+  fillStore(file("b.sqlite"), experiment(), {r});
+  std::string msg = storeErrorOf([&] { mergeStores(file("out.sqlite"), {file("a.sqlite"), file("b.sqlite")}); });
+  EXPECT_NE(msg.find("vigo/forest/run 0/goal 4"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("movers[1].dynamic_last_frame"), std::string::npos) << msg;
+  r.facts.movers[1].dynamic_last_frame = true;
+  r.facts.contact_mover = 0;
+  fillStore(file("c.sqlite"), experiment(), {r});
+  EXPECT_NE(storeErrorOf([&] { mergeStores(file("out.sqlite"), {file("a.sqlite"), file("c.sqlite")}); })
+                .find("contact_mover (1 vs 0)"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(file("out.sqlite")));
+  // Identical facts merge.
+  EXPECT_EQ(mergeStores(file("out.sqlite"), {file("a.sqlite"), file("a.sqlite")}).total, 1u);
+  expectSameEpisodes(ResultStore::openReadOnly(file("out.sqlite")).episodes(false),
+                     ResultStore::openReadOnly(file("a.sqlite")).episodes(false), false);
 }
 
 }  // namespace
