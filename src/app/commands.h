@@ -16,6 +16,7 @@ void addRenderCommand(CLI::App& app, Runner* run);
 void addEpisodeCommand(CLI::App& app, Runner* run);
 void addBenchCommand(CLI::App& app, Runner* run);
 void addTableCommand(CLI::App& app, Runner* run);
+void addFailuresCommand(CLI::App& app, Runner* run);
 void addMergeCommand(CLI::App& app, Runner* run);
 void addTrackEvalCommand(CLI::App& app, Runner* run);
 void addSweepCommand(CLI::App& app, Runner* run);

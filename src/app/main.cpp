@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   vigo::app::addEpisodeCommand(app, &runners["episode"]);
   vigo::app::addBenchCommand(app, &runners["bench"]);
   vigo::app::addTableCommand(app, &runners["table"]);
+  vigo::app::addFailuresCommand(app, &runners["failures"]);
   vigo::app::addMergeCommand(app, &runners["merge"]);
   vigo::app::addTrackEvalCommand(app, &runners["track-eval"]);
   vigo::app::addSweepCommand(app, &runners["sweep"]);

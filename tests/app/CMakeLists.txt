@@ -7,6 +7,7 @@ endforeach()
 # The end-to-end tests run the `vigo` program itself.
 add_dependencies(test_cli vigo)
 add_dependencies(test_bench_cli vigo)
+add_dependencies(test_failures_cli vigo)
 # The plotting scripts are tested on a database that `vigo bench` makes.
 add_dependencies(test_plot_scripts vigo)
 

@@ -7,6 +7,7 @@
 
 #include "bench/episode_facts.h"
 #include "bench/episode_runner.h"
+#include "bench/failure_breakdown.h"
 
 namespace vigo {
 
@@ -58,6 +59,7 @@ TEST(EpisodeFacts, TheStraightFollowerHitsAPersonItSawButNeverConfirmed) {
   EXPECT_EQ(w.first_in_view_s, 0.0);  // in view from the first frame
   EXPECT_TRUE(std::isnan(w.first_dynamic_s)) << "perception 'none' has no dynamic obstacles";
   EXPECT_FALSE(w.dynamic_last_frame);
+  EXPECT_EQ(classifyEpisode(r), FailureClass::SeenUnconfirmed);
   EXPECT_LT(r.timings.facts_ms, 0.05 * r.timings.wall_ms);
 }
 
@@ -71,6 +73,7 @@ TEST(EpisodeFacts, WithGroundTruthPerceptionThePersonIsTrackedAtTheContact) {
   EXPECT_TRUE(w.dynamic_last_frame);
   EXPECT_LE(w.last_dynamic_s, r.flight_time_s);
   EXPECT_GT(w.last_dynamic_s, r.flight_time_s - 0.05);  // the last frame, at 30 Hz
+  EXPECT_EQ(classifyEpisode(r), FailureClass::Tracked);
 }
 
 TEST(EpisodeFacts, StaticContactSuccessAndFreezeAreRecorded) {
@@ -80,6 +83,7 @@ TEST(EpisodeFacts, StaticContactSuccessAndFreezeAreRecorded) {
   EXPECT_EQ(wall.facts.contact_mover, -1);
   ASSERT_EQ(wall.facts.movers.size(), 1u);
   EXPECT_EQ(wall.facts.movers[0].name, "person_1");
+  EXPECT_EQ(classifyEpisode(wall), FailureClass::Static);
 
   const EpisodeResult ok = fly("course", 0, 2, false);
   ASSERT_EQ(ok.outcome, Outcome::Success);
@@ -94,6 +98,7 @@ TEST(EpisodeFacts, StaticContactSuccessAndFreezeAreRecorded) {
   EXPECT_EQ(frozen.facts.hold_start_s, 0.0);
   EXPECT_EQ(frozen.facts.hold_mover, 0);
   EXPECT_GT(frozen.facts.hold_mover_clearance_m, 3.0);  // person_1 walks at x = 10.5
+  EXPECT_EQ(classifyEpisode(frozen), FailureClass::FreezeStatic);
 }
 
 }  // namespace vigo
