@@ -33,13 +33,15 @@ def import_pyplot():
 
 APPLICATION_ID = 0x5649474F  # "VIGO", see src/bench/result_store.h
 REQUIRED_TABLES = ("experiments", "methods", "enums", "episodes", "timings")
-PAPER_ORDER = ("ego", "vigo_no_vision", "vigo_no_rh", "vigo")
+PAPER_ORDER = ("ego", "vigo_no_vision", "vigo_no_rh", "vigo", "vigo_fake")
 # Table II of the paper (percent of 420 trajectories): collision, freeze, success.
 PAPER_TABLE_II = {
     "ego": (31.67, 2.14, 66.19),
     "vigo_no_vision": (34.52, 0.95, 64.53),
     "vigo_no_rh": (7.14, 4.76, 88.10),
     "vigo": (1.43, 5.95, 92.62),
+    # The paper's simulated ViGO used the authors' ground-truth detector: vigo_fake's reference.
+    "vigo_fake": (1.43, 5.95, 92.62),
 }
 OUTCOMES = ((1, "collision", "#d62728"), (2, "freeze", "#ff7f0e"), (0, "success", "#2ca02c"))
 
@@ -124,7 +126,7 @@ def plot_overall(rows, out_dir):
 
         handles.append(Patch(facecolor="white", hatch="//", edgecolor="black"))
         labels.append("paper (Table II)")
-    ax.legend(handles, labels, loc="lower right", fontsize=8, framealpha=0.9)
+    ax.legend(handles, labels, loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=8, framealpha=0.9)
     fig.tight_layout()
     path = os.path.join(out_dir, "rates_overall.png")
     fig.savefig(path, dpi=110)

@@ -13,8 +13,11 @@ const std::vector<PaperTableRow>& paperTableII() {
 }
 
 const PaperTableRow* paperTableIIRow(const std::string& method) {
+  // The paper's simulated ViGO took its moving obstacles from the authors' ground-truth "fake
+  // detector": its row is the reference of vigo_fake as much as of vigo (vision detector).
+  const std::string name = method == "vigo_fake" ? "vigo" : method;
   for (const auto& row : paperTableII())
-    if (row.method == method) return &row;
+    if (row.method == name) return &row;
   return nullptr;
 }
 

@@ -23,7 +23,8 @@ struct PaperTableRow {
 
 // The four rows in the paper's order (ego, vigo_no_vision, vigo_no_rh, vigo).
 const std::vector<PaperTableRow>& paperTableII();
-// The row of a method, or nullptr if the paper does not report it.
+// The row of a method, or nullptr if the paper does not report it (vigo_fake, ViGO with the
+// authors' simulated detector, gets ViGO's row: the paper's simulation used that detector).
 const PaperTableRow* paperTableIIRow(const std::string& method);
 
 }  // namespace vigo

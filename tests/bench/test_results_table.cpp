@@ -167,6 +167,9 @@ TEST(results_table, PaperCountsReproduceThePrintedCells) {
   // The one cell of the paper that does not follow from its count.
   EXPECT_EQ(formatCell(271, 420), "64.52 % (271)");
   EXPECT_EQ(paperTableIIRow("vigo_no_vision")->success_text, "64.53 %");
+  // The paper's simulated ViGO used the authors' ground-truth detector: vigo_fake's reference.
+  EXPECT_EQ(paperTableIIRow("vigo_fake"), paperTableIIRow("vigo"));
+  EXPECT_EQ(paperTableIIRow("vigo_plus"), nullptr);
   // Ties round half up in integers, independent of printf.
   EXPECT_EQ(formatCell(1, 800), "0.13 % (1)");
   EXPECT_EQ(formatCell(0, 0), "0.00 % (0)");
