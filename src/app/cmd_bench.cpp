@@ -62,8 +62,8 @@ void addBenchCommand(CLI::App& app, Runner* run) {
   auto o = std::make_shared<Opts>();
   cmd->add_option("suite", o->suite, "Suite YAML file")->capture_default_str();
   cmd->add_option("--methods", o->methods, "Comma-separated method names (default: the suite's methods)");
-  cmd->add_option("--runs", o->runs, "Number of runs (default: the suite's)")->check(CLI::PositiveNumber);
-  cmd->add_option("--jobs,-j", o->jobs, "Worker processes")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--runs", o->runs, "Number of runs (default: the suite's)")->check(CLI::Range(1, 100000));
+  cmd->add_option("--jobs,-j", o->jobs, "Worker processes")->check(CLI::Range(1, 256))->capture_default_str();
   cmd->add_option("--db", o->db, "Results database (default: results/<suite>.sqlite)");
   cmd->add_option("--shard", o->shard, "Run only shard K of N (K/N, 1-based), for job arrays")->capture_default_str();
   cmd->add_flag("--resume", o->resume, "Continue an existing database: run only the missing episodes");

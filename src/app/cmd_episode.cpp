@@ -26,7 +26,7 @@ void addEpisodeCommand(CLI::App& app, Runner* run) {
   cmd->add_option("suite", o->suite, "Suite YAML file")->required();
   cmd->add_option("--env", o->env, "Environment name")->required();
   cmd->add_option("--goal", o->goal, "Goal index G (1..7): the drone flies from goal G-1 to goal G")->required();
-  cmd->add_option("--run", o->run, "Run index (seeds the moving obstacles and the noise)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--run", o->run, "Run index (seeds the moving obstacles and the noise)")->check(CLI::Range(0, 100000));
   cmd->add_option("--method", o->method, "Method name: configs/<name>.yaml")->capture_default_str();
   cmd->add_option("--configs", o->configs, "Directory of method configs (default: configs/ beside scenarios/)");
   cmd->add_option("--dump", o->dump, "Write depth frames (16-bit PNG, mm) and the flown trajectory (CSV) to this directory");

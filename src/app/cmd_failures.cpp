@@ -48,7 +48,7 @@ void addFailuresCommand(CLI::App& app, Runner* run) {
   cmd->add_option("--format", o->format, "md or json")->check(CLI::IsMember({"md", "json"}))->capture_default_str();
   cmd->add_option("--person-radius", o->person_radius_m,
                   "freeze_blocked_by_person: a moving obstacle within this clearance (m) of the drone when the hold began")
-      ->check(CLI::NonNegativeNumber)
+      ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
   *run = [=] {
     if (!fs::exists(o->db)) throw std::invalid_argument(o->db + ": no such database");

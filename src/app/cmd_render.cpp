@@ -39,7 +39,7 @@ void addRenderCommand(CLI::App& app, Runner* run) {
   cmd->add_option("--env", o->env, "Environment name")->required();
   cmd->add_option("--pose", o->pose, "Drone body pose x,y,z,yaw (m, m, m, rad); the camera sits at the suite's camera offset")->required();
   cmd->add_option("--out", o->out, "Output PNG file")->required();
-  cmd->add_option("--run", o->run, "Run index: moving obstacles are placed as at time 0 of this run")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--run", o->run, "Run index: moving obstacles are placed as at time 0 of this run")->check(CLI::Range(0, 100000));
   cmd->add_option("--noise", o->noise, "Override the suite's noise model: none or d435i")->check(CLI::IsMember({"none", "d435i"}));
   *run = [=] {
     const std::vector<double> p = parseNumbers(o->pose, 4, "--pose");

@@ -30,7 +30,7 @@ void addSweepCommand(CLI::App& app, Runner* run) {
   auto o = std::make_shared<Opts>();
   cmd->add_option("sweep", o->sweep, "Sweep YAML file (e.g. scenarios/sweeps/obstacle_speed.yaml)")->required();
   cmd->add_option("--out", o->out, "Output directory (default: results/sweeps/<name>)");
-  cmd->add_option("--jobs,-j", o->jobs, "Worker processes")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--jobs,-j", o->jobs, "Worker processes")->check(CLI::Range(1, 256))->capture_default_str();
   cmd->add_flag("--resume", o->resume, "Continue the databases of an interrupted sweep");
   cmd->add_option("--configs", o->configs, "Directory of method configs");
   *run = [=] {

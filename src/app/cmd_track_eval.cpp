@@ -23,7 +23,7 @@ void addTrackEvalCommand(CLI::App& app, Runner* run) {
   auto o = std::make_shared<Opts>();
   cmd->add_option("suite", o->suite, "Suite YAML file")->required();
   cmd->add_option("--env", o->env, "Only this environment (default: all)");
-  cmd->add_option("--runs", o->runs, "Runs per environment")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--runs", o->runs, "Runs per environment")->check(CLI::Range(1, 100000))->capture_default_str();
   cmd->add_option("--method", o->method, "Method whose perception is evaluated")->capture_default_str();
   cmd->add_option("--format", o->format, "md or json")->check(CLI::IsMember({"md", "json"}))->capture_default_str();
   cmd->add_option("--configs", o->configs, "Directory of method configs");

@@ -4,6 +4,7 @@
 
 #include "app/commands.h"
 #include "core/config.h"
+#include "bench/code_version.h"
 #include "bench/result_store.h"
 #include "bench/results_table.h"
 #include "sim/mujoco_support.h"
@@ -13,6 +14,8 @@ int main(int argc, char** argv) {
       "ViGO bench: a deterministic headless simulator and benchmark of vision-aided UAV "
       "navigation among static and moving obstacles (ViGO, ICRA 2023).\n"
       "Every result is a function of the suite file, the method configs and the seed."};
+  // The code version that every results database records (project version + git commit).
+  app.set_version_flag("--version", vigo::codeVersion());
   app.require_subcommand(1);
   std::map<std::string, vigo::app::Runner> runners;
   vigo::app::addCheckCommand(app, &runners["check"]);
@@ -28,7 +31,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version exit 0; every other command-line error is bad input (exit 2).
+    return app.exit(e) == 0 ? 0 : 2;
   }
   try {
     for (auto* sub : app.get_subcommands()) return runners.at(sub->get_name())();

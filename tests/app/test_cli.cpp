@@ -99,6 +99,12 @@ TEST(Cli, EpisodeDumpWritesFramesAndTrajectory) {
   EXPECT_NE(readFile(dir + "/trajectory.csv").find("t,x,y,z"), std::string::npos);
 }
 
+TEST(Cli, VersionIsTheCodeVersionOfTheDatabases) {
+  const CmdResult r = run("--version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.out.rfind("0.1.0+", 0), 0u) << r.out;
+}
+
 TEST(Cli, BadInputFailsWithAClearMessage) {
   struct Case {
     std::string args;
@@ -114,10 +120,14 @@ TEST(Cli, BadInputFailsWithAClearMessage) {
       {"episode " + kTiny, {"--env"}},
       {"track-eval " + kTiny + " --turn-rate -1", {"--turn-rate", "not in range 0"}},
       {"track-eval " + kTiny + " --obstacle-speed 0", {"--obstacle-speed", "not in range 0.01"}},
+      {"bench " + kTiny + " --jobs 0", {"--jobs", "not in range 1 to 256"}},
+      {"bench " + kTiny + " --jobs -3", {"--jobs", "not in range 1 to 256"}},
+      {"bench " + kTiny + " --runs 0", {"--runs", "not in range 1 to 100000"}},
+      {"bench --no-such-option", {"--no-such-option"}},
   };
   for (const auto& c : cases) {
     const CmdResult r = run(c.args);
-    EXPECT_NE(r.code, 0) << c.args;
+    EXPECT_EQ(r.code, 2) << c.args << " -> " << r.out;
     for (const auto& e : c.expect) EXPECT_NE(r.out.find(e), std::string::npos) << c.args << " -> " << r.out;
   }
 }
