@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "sensors/depth_convert.h"
 #include "sim/mujoco_support.h"
 
 namespace vigo {
@@ -109,31 +110,30 @@ void DepthCamera::render(DepthFrame* frame) {
   mjr_setBuffer(mjFB_OFFSCREEN, &con_);
   mjv_updateScene(m, d, &opt_, nullptr, &cam_, mjCAT_STATIC | mjCAT_DYNAMIC, &scn_);
   const mjrRect vp{0, 0, spec_.width, spec_.height};
+  // Depth only: the colour buffer is never read, so it is neither cleared nor written (a
+  // quarter of llvmpipe's work). Depth values depend only on the geometry, so they are the
+  // same bits as with colour on. The mask is restored for other cameras (the chase view).
+  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
   mjr_render(vp, &scn_, &con_);
-  mjr_readPixels(nullptr, raw_.data(), vp, &con_);
+  // The 24-bit buffer as integers (Mesa's copy path; mjr_readPixels asks for floats, which
+  // costs a second pass), converted exactly as the float read-back would be.
+  glReadPixels(0, 0, spec_.width, spec_.height, GL_DEPTH_COMPONENT, GL_UNSIGNED_INT, raw_.data());
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
 
   frame->time_s = d->time;
   frame->intrinsics = intr_;
   frame->world_T_camera = world_.cameraPose();
-  frame->depth_m.resize(raw_.size());
-  // Buffer value to z-depth: z = n f / (f - d (f - n)); d == 1 means nothing was hit.
-  const double n = scn_.camera[0].frustum_near, f = scn_.camera[0].frustum_far;
-  const int w = spec_.width, h = spec_.height;
-  const float zmin = static_cast<float>(spec_.min_range_m), zmax = static_cast<float>(spec_.max_range_m);
-  for (int row = 0; row < h; ++row) {
-    const float* src = raw_.data() + static_cast<std::size_t>(h - 1 - row) * w;  // rows come bottom-up
-    float* dst = frame->depth_m.data() + static_cast<std::size_t>(row) * w;
-    for (int col = 0; col < w; ++col) {
-      const double b = src[col];
-      float z = 0.0f;
-      if (b < 1.0) {
-        z = static_cast<float>(n * f / (f - b * (f - n)));
-        if (z < zmin || z > zmax) z = 0.0f;
-      }
-      dst[col] = z;
-    }
-  }
-  applyDepthNoise(frame->depth_m, spec_.fx, spec_.min_range_m, spec_.max_range_m, noise_, rng_);
+  // Buffer value to z-depth: z = n f / (f - d (f - n)); d == 1 means nothing was hit. Then
+  // the stereo noise, from this camera's generator.
+  DepthConversion conv;
+  conv.width = spec_.width;
+  conv.height = spec_.height;
+  conv.near_m = scn_.camera[0].frustum_near;
+  conv.far_m = scn_.camera[0].frustum_far;
+  conv.min_range_m = static_cast<float>(spec_.min_range_m);
+  conv.max_range_m = static_cast<float>(spec_.max_range_m);
+  conv.fx = spec_.fx;
+  depthBufferToMetres(raw_.data(), conv, noise_, rng_, frame->depth_m);
 }
 
 }  // namespace vigo

@@ -37,7 +37,7 @@ class DepthCamera {
   mjrContext con_;
   mjvCamera cam_;
   mjvOption opt_;
-  std::vector<float> raw_;
+  std::vector<std::uint32_t> raw_;  // the depth buffer as read back (24-bit values)
 };
 
 // Write a depth frame as a 16-bit PNG in millimetres (0 = invalid).

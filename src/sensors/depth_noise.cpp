@@ -10,8 +10,8 @@ namespace {
 // Standard normal quantiles at the centres of 4096 equal-probability bins. Drawing a bin
 // index from 12 random bits gives a normal variate at a fraction of Box-Muller's cost; five
 // draws come from one 64-bit word. Quantisation is far below the depth noise itself.
-constexpr int kBits = 12;
-constexpr int kBins = 1 << kBits;
+constexpr int kBits = kDepthNoiseBits;
+constexpr int kBins = kDepthNoiseBins;
 
 double inverseNormalCdf(double p) {
   // Bisection on the CDF expressed with erfc (bounded: 200 halvings).
@@ -34,6 +34,8 @@ const std::array<float, kBins>& normalTable() {
 }
 
 }  // namespace
+
+const float* depthNoiseNormalTable() { return normalTable().data(); }
 
 void applyDepthNoise(std::vector<float>& depth_m, double f_px, double min_range, double max_range,
                      const DepthNoiseConfig& config, Rng& rng) {

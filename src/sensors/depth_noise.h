@@ -20,6 +20,13 @@ inline double stereoDepthSigma(double z, double f_px, const DepthNoiseConfig& c)
   return z * z * c.subpixel_px / (f_px * c.baseline_m);
 }
 
+// The noise draws a standard normal variate as one of 4096 equal-probability bin centres,
+// indexed by 12 random bits; five draws come from one 64-bit word of the generator.
+constexpr int kDepthNoiseBits = 12;
+constexpr int kDepthNoiseBins = 1 << kDepthNoiseBits;
+constexpr int kDepthNoiseDrawsPerWord = 64 / kDepthNoiseBits;
+const float* depthNoiseNormalTable();  // kDepthNoiseBins quantiles
+
 // Perturb a depth image in place; invalid pixels (0) stay invalid. Pixels leaving
 // [min_range, max_range] become invalid.
 void applyDepthNoise(std::vector<float>& depth_m, double f_px, double min_range, double max_range,
