@@ -1,5 +1,7 @@
 #include "perception/occupancy_map.h"
 
+#include <immintrin.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -21,7 +23,145 @@ Vec3 positiveVec3(const ConfigNode& node, const std::string& key, const Vec3& fa
   return v;
 }
 
+
+// Everything the end point of a pixel's ray depends on, for one row of the image.
+struct RayEndParams {
+  double depth_min, depth_max, free_depth;
+  double max_len_g, short_sq_g, eps;
+  double cg[3], hi_g[3];
+  double rd[3];  // the row's direction part b c1 + c2
+  int nx1, ny1, nz1;
+};
+
+// Kinds of sampled pixels.
+enum : std::uint8_t { kRayNone = 0, kRayHit = 1, kRayMiss = 2, kRaySlow = 3 };
+
+// The end point of one pixel's ray in grid units and its voxel (the released map's rules):
+// an invalid or too distant depth is a free ray of free_depth, a too near one no ray; the ray
+// is clipped to the raycast length (then it counts no hit); an end outside the map moves onto
+// its boundary along the ray and counts no hit. Scalars, with the operations of the Eigen
+// expressions ray = z * (a c0 + row_dir), end = cam + ray.
+inline std::uint8_t rayEndScalar(double dm, const Vec3& cd, const RayEndParams& p, double end[3],
+                                 int v[3]) {
+  double z;
+  bool hit = true;
+  if (dm <= 0.0 || dm > p.depth_max) {
+    z = p.free_depth;  // invalid or too far: a free ray
+    hit = false;
+  } else if (dm < p.depth_min) {
+    return kRayNone;
+  } else {
+    z = dm;
+  }
+  double r[3] = {z * (cd.x() + p.rd[0]), z * (cd.y() + p.rd[1]), z * (cd.z() + p.rd[2])};
+  // Below short_sq_g (the margin is far above rounding) a ray is surely not longer than
+  // max_len_g, so its exact length, ray.norm(), is needed only near and beyond the limit.
+  if (r[0] * r[0] + r[1] * r[1] + r[2] * r[2] > p.short_sq_g) {
+    const double len = Vec3(r[0], r[1], r[2]).norm();
+    if (len > p.max_len_g) {
+      const double f = p.max_len_g / len;
+      for (double& rk : r) rk *= f;
+      hit = false;
+    }
+  }
+  for (int k = 0; k < 3; ++k) end[k] = p.cg[k] + r[k];
+  // Points outside the map are moved onto its boundary along the ray and count no hit.
+  if (end[0] < p.eps || end[1] < p.eps || end[2] < p.eps || end[0] > p.hi_g[0] ||
+      end[1] > p.hi_g[1] || end[2] > p.hi_g[2]) {
+    double t = 1.0;
+    for (int k = 0; k < 3; ++k) {
+      if (end[k] < p.eps)
+        t = std::min(t, (p.eps - p.cg[k]) / r[k]);
+      else if (end[k] > p.hi_g[k])
+        t = std::min(t, (p.hi_g[k] - p.cg[k]) / r[k]);
+    }
+    if (t < 1.0) {
+      const double tc = std::max(0.0, t);
+      for (int k = 0; k < 3; ++k) end[k] = p.cg[k] + tc * r[k];
+      hit = false;
+    }
+  }
+  // Both points are inside the grid (non-negative), so truncation is floor.
+  v[0] = std::min(static_cast<int>(end[0]), p.nx1);
+  v[1] = std::min(static_cast<int>(end[1]), p.ny1);
+  v[2] = std::min(static_cast<int>(end[2]), p.nz1);
+  return hit ? kRayHit : kRayMiss;
+}
+
+// rayEndScalar for four pixels at a time, with the same IEEE operations in the same order (no
+// FMA; Eigen's norm is sqrt((x x + y y) + z z)). Lanes whose end leaves the map are marked
+// kRaySlow and left to rayEndScalar.
+__attribute__((target("avx2"))) void rayEndsAvx2(const float* depth, int n, const double* cdx,
+                                                 const double* cdy, const double* cdz,
+                                                 const RayEndParams& p, double* ex, double* ey,
+                                                 double* ez, int* vx, int* vy, int* vz,
+                                                 std::uint8_t* kind) {
+  const __m256d zero = _mm256_setzero_pd(), dmin = _mm256_set1_pd(p.depth_min);
+  const __m256d dmax = _mm256_set1_pd(p.depth_max), freed = _mm256_set1_pd(p.free_depth);
+  const __m256d short_sq = _mm256_set1_pd(p.short_sq_g), max_len = _mm256_set1_pd(p.max_len_g);
+  const __m256d eps = _mm256_set1_pd(p.eps);
+  const __m256d rd0 = _mm256_set1_pd(p.rd[0]), rd1 = _mm256_set1_pd(p.rd[1]),
+                rd2 = _mm256_set1_pd(p.rd[2]);
+  const __m256d cg0 = _mm256_set1_pd(p.cg[0]), cg1 = _mm256_set1_pd(p.cg[1]),
+                cg2 = _mm256_set1_pd(p.cg[2]);
+  const __m256d hi0 = _mm256_set1_pd(p.hi_g[0]), hi1 = _mm256_set1_pd(p.hi_g[1]),
+                hi2 = _mm256_set1_pd(p.hi_g[2]);
+  const __m128i nx1 = _mm_set1_epi32(p.nx1), ny1 = _mm_set1_epi32(p.ny1),
+                nz1 = _mm_set1_epi32(p.nz1);
+  int j = 0;
+  for (; j + 4 <= n; j += 4) {
+    const __m256d dm = _mm256_cvtps_pd(_mm_loadu_ps(depth + j));
+    const __m256d is_free =
+        _mm256_or_pd(_mm256_cmp_pd(dm, zero, _CMP_LE_OQ), _mm256_cmp_pd(dm, dmax, _CMP_GT_OQ));
+    const __m256d is_near = _mm256_andnot_pd(is_free, _mm256_cmp_pd(dm, dmin, _CMP_LT_OQ));
+    const __m256d z = _mm256_blendv_pd(dm, freed, is_free);
+    __m256d r0 = _mm256_mul_pd(z, _mm256_add_pd(_mm256_loadu_pd(cdx + j), rd0));
+    __m256d r1 = _mm256_mul_pd(z, _mm256_add_pd(_mm256_loadu_pd(cdy + j), rd1));
+    __m256d r2 = _mm256_mul_pd(z, _mm256_add_pd(_mm256_loadu_pd(cdz + j), rd2));
+    const __m256d sq = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(r0, r0), _mm256_mul_pd(r1, r1)),
+                                     _mm256_mul_pd(r2, r2));
+    const __m256d is_long = _mm256_cmp_pd(sq, short_sq, _CMP_GT_OQ);
+    __m256d clip = _mm256_setzero_pd();
+    if (_mm256_movemask_pd(is_long)) {  // the exact length only where it may matter
+      const __m256d len = _mm256_sqrt_pd(sq);
+      clip = _mm256_and_pd(is_long, _mm256_cmp_pd(len, max_len, _CMP_GT_OQ));
+      const __m256d f = _mm256_div_pd(max_len, len);
+      r0 = _mm256_blendv_pd(r0, _mm256_mul_pd(r0, f), clip);
+      r1 = _mm256_blendv_pd(r1, _mm256_mul_pd(r1, f), clip);
+      r2 = _mm256_blendv_pd(r2, _mm256_mul_pd(r2, f), clip);
+    }
+    const __m256d e0 = _mm256_add_pd(cg0, r0), e1 = _mm256_add_pd(cg1, r1),
+                  e2 = _mm256_add_pd(cg2, r2);
+    const __m256d oob = _mm256_or_pd(
+        _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(e0, eps, _CMP_LT_OQ), _mm256_cmp_pd(e1, eps, _CMP_LT_OQ)),
+                     _mm256_or_pd(_mm256_cmp_pd(e2, eps, _CMP_LT_OQ), _mm256_cmp_pd(e0, hi0, _CMP_GT_OQ))),
+        _mm256_or_pd(_mm256_cmp_pd(e1, hi1, _CMP_GT_OQ), _mm256_cmp_pd(e2, hi2, _CMP_GT_OQ)));
+    _mm256_storeu_pd(ex + j, e0);
+    _mm256_storeu_pd(ey + j, e1);
+    _mm256_storeu_pd(ez + j, e2);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(vx + j), _mm_min_epi32(_mm256_cvttpd_epi32(e0), nx1));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(vy + j), _mm_min_epi32(_mm256_cvttpd_epi32(e1), ny1));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(vz + j), _mm_min_epi32(_mm256_cvttpd_epi32(e2), nz1));
+    const int m_near = _mm256_movemask_pd(is_near), m_oob = _mm256_movemask_pd(oob);
+    const int m_miss = _mm256_movemask_pd(_mm256_or_pd(is_free, clip));
+    for (int l = 0; l < 4; ++l) {
+      const int b = 1 << l;
+      kind[j + l] = (m_near & b) ? kRayNone : (m_oob & b) ? kRaySlow : (m_miss & b) ? kRayMiss : kRayHit;
+    }
+  }
+  for (; j < n; ++j) kind[j] = kRaySlow;
+}
+
+bool g_simd_allowed = true;
+
+bool haveAvx2() {
+  static const bool yes = __builtin_cpu_supports("avx2");
+  return yes && g_simd_allowed;
+}
+
 }  // namespace
+
+void OccupancyMap::setSimdAllowed(bool allowed) { g_simd_allowed = allowed; }
 
 OccupancyMapConfig OccupancyMapConfig::fromConfig(const ConfigNode& node) {
   OccupancyMapConfig c;
@@ -273,84 +413,89 @@ void OccupancyMap::integrateDepthFrame(const DepthFrame& frame) {
   column_dirs_.clear();
   for (int u = margin + du; u < in.width - margin; u += skip)
     column_dirs_.push_back(((u - in.cx) / in.fx) * c0);
+  const int n_cols = static_cast<int>(column_dirs_.size());
+  const bool avx2 = haveAvx2();
+  if (avx2) {
+    col_x_.resize(n_cols);
+    col_y_.resize(n_cols);
+    col_z_.resize(n_cols);
+    for (int j = 0; j < n_cols; ++j) {
+      col_x_[j] = column_dirs_[j].x();
+      col_y_[j] = column_dirs_[j].y();
+      col_z_[j] = column_dirs_[j].z();
+    }
+  }
+  row_depth_.resize(n_cols);
+  end_x_.resize(n_cols);
+  end_y_.resize(n_cols);
+  end_z_.resize(n_cols);
+  voxel_x_.resize(n_cols);
+  voxel_y_.resize(n_cols);
+  voxel_z_.resize(n_cols);
+  ray_kind_.resize(n_cols);
 
-  // Everything the pixel loop reads, in locals (stores into the scratch grid and the voxel
-  // list cannot then force reloads).
-  const double max_len_g = cfg_.raycast_max_length_m / res_;
-  // Below this squared length (the margin is far above rounding) a ray is surely not longer
-  // than max_len_g, so its exact length, ray.norm(), is needed only near and beyond the limit.
-  const double short_sq_g = max_len_g * max_len_g * (1.0 - 1e-9);
-  const double free_depth = cfg_.raycast_max_length_m + 0.1;
-  const double depth_min = cfg_.depth_min_m, depth_max = cfg_.depth_max_m;
-  const double eps = 1e-4;
-  const double cg[3] = {cam_g.x(), cam_g.y(), cam_g.z()};
-  const double hi_g[3] = {dims_.x() - eps, dims_.y() - eps, dims_.z() - eps};
-  const int nx1 = dims_.x() - 1, ny1 = dims_.y() - 1, nz1 = dims_.z() - 1;
+  RayEndParams p;
+  p.max_len_g = cfg_.raycast_max_length_m / res_;
+  p.short_sq_g = p.max_len_g * p.max_len_g * (1.0 - 1e-9);
+  p.free_depth = cfg_.raycast_max_length_m + 0.1;
+  p.depth_min = cfg_.depth_min_m;
+  p.depth_max = cfg_.depth_max_m;
+  p.eps = 1e-4;
+  for (int k = 0; k < 3; ++k) {
+    p.cg[k] = cam_g[k];
+    p.hi_g[k] = dims_[k] - p.eps;
+  }
+  p.nx1 = dims_.x() - 1;
+  p.ny1 = dims_.y() - 1;
+  p.nz1 = dims_.z() - 1;
   const int s1 = scratch_stride_[1], s2 = scratch_stride_[2];
   const int so = scratch_origin_.x() + scratch_origin_.y() * s1 + scratch_origin_.z() * s2;
   ScratchVoxel* const scratch = scratch_.data();
   const Vec3* const column_dirs = column_dirs_.data();
   const int u_first = margin + du, v_first = margin + dv;
-  const int n_cols = static_cast<int>(column_dirs_.size());
   const int n_rows = std::max(0, (in.height - margin - v_first + skip - 1) / skip);
 
   for (int kv = 0; kv < n_rows; ++kv) {
     const int v = v_first + (reverse_rows ? n_rows - 1 - kv : kv) * skip;
     const double b = (v - in.cy) / in.fy;
     const Vec3 row_dir = b * c1 + c2;
-    const double rd[3] = {row_dir.x(), row_dir.y(), row_dir.z()};
+    p.rd[0] = row_dir.x(), p.rd[1] = row_dir.y(), p.rd[2] = row_dir.z();
     const float* depth_row = &frame.depth_m[static_cast<std::size_t>(v) * in.width];
+    // First every pixel's ray end (independent of each other), then the counting and tracing
+    // in the pixel order, which the early stop of the traversal depends on.
+    float* const samples = row_depth_.data();
+    for (int j = 0; j < n_cols; ++j) samples[j] = depth_row[u_first + j * skip];
+    if (avx2)
+      rayEndsAvx2(samples, n_cols, col_x_.data(), col_y_.data(), col_z_.data(), p, end_x_.data(),
+                  end_y_.data(), end_z_.data(), voxel_x_.data(), voxel_y_.data(), voxel_z_.data(),
+                  ray_kind_.data());
+    else
+      std::fill(ray_kind_.begin(), ray_kind_.end(), kRaySlow);
+    const int scratch_last = static_cast<int>(scratch_.size()) - 1;
     for (int ku = 0; ku < n_cols; ++ku) {
       const int j = reverse_cols ? n_cols - 1 - ku : ku;
-      const double dm = depth_row[u_first + j * skip];
-      double z;
-      bool hit = true;
-      if (dm <= 0.0 || dm > depth_max) {
-        z = free_depth;  // invalid or too far: a free ray
-        hit = false;
-      } else if (dm < depth_min) {
-        continue;
+      if (avx2 && ku + 8 < n_cols) {  // the scratch voxel of the ray 8 pixels ahead
+        const int a = reverse_cols ? j - 8 : j + 8;
+        const int sa = voxel_x_[a] + voxel_y_[a] * s1 + voxel_z_[a] * s2 - so;
+        __builtin_prefetch(scratch + std::clamp(sa, 0, scratch_last), 1);
+      }
+      std::uint8_t kind = ray_kind_[j];
+      double end[3];
+      int x, y, zi;
+      if (kind == kRaySlow) {
+        int vox[3];
+        kind = rayEndScalar(samples[j], column_dirs[j], p, end, vox);
+        x = vox[0], y = vox[1], zi = vox[2];
       } else {
-        z = dm;
+        end[0] = end_x_[j], end[1] = end_y_[j], end[2] = end_z_[j];
+        x = voxel_x_[j], y = voxel_y_[j], zi = voxel_z_[j];
       }
-      // Scalars, with the operations of the Eigen expressions ray = z * (a c0 + row_dir),
-      // clipped to the raycast length, end = cam + ray.
-      const Vec3& cd = column_dirs[j];
-      double r[3] = {z * (cd.x() + rd[0]), z * (cd.y() + rd[1]), z * (cd.z() + rd[2])};
-      if (r[0] * r[0] + r[1] * r[1] + r[2] * r[2] > short_sq_g) {
-        const double len = Vec3(r[0], r[1], r[2]).norm();
-        if (len > max_len_g) {
-          const double f = max_len_g / len;
-          for (double& rk : r) rk *= f;
-          hit = false;
-        }
-      }
-      double end[3] = {cg[0] + r[0], cg[1] + r[1], cg[2] + r[2]};
-      // Points outside the map are moved onto its boundary along the ray and count no hit.
-      if (end[0] < eps || end[1] < eps || end[2] < eps || end[0] > hi_g[0] || end[1] > hi_g[1] ||
-          end[2] > hi_g[2]) {
-        double t = 1.0;
-        for (int k = 0; k < 3; ++k) {
-          if (end[k] < eps)
-            t = std::min(t, (eps - cg[k]) / r[k]);
-          else if (end[k] > hi_g[k])
-            t = std::min(t, (hi_g[k] - cg[k]) / r[k]);
-        }
-        if (t < 1.0) {
-          const double tc = std::max(0.0, t);
-          for (int k = 0; k < 3; ++k) end[k] = cg[k] + tc * r[k];
-          hit = false;
-        }
-      }
-      // The end voxel counts a hit or a miss. Both points are inside the grid (non-negative),
-      // so truncation is floor.
-      const int x = std::min(static_cast<int>(end[0]), nx1);
-      const int y = std::min(static_cast<int>(end[1]), ny1);
-      const int zi = std::min(static_cast<int>(end[2]), nz1);
+      if (kind == kRayNone) continue;
+      // The end voxel counts a hit or a miss.
       const int si = x + y * s1 + zi * s2 - so;
       ScratchVoxel& e = scratch[si];
       if (e.empty()) listVoxel(si, x, y, zi);
-      if (hit) {
+      if (kind == kRayHit) {
         if (e.hits != ScratchVoxel::kMaxHits) ++e.hits;
       } else if (e.misses != ScratchVoxel::kMaxMisses) {
         ++e.misses;
@@ -358,7 +503,7 @@ void OccupancyMap::integrateDepthFrame(const DepthFrame& frame) {
       // Several rays ending in one voxel: count each, trace only the first.
       if (e.ended) continue;
       e.ended = 1;
-      traverseRay(cg, end, x, y, zi, si);
+      traverseRay(p.cg, end, x, y, zi, si);
     }
   }
   applyUpdates();
@@ -366,7 +511,14 @@ void OccupancyMap::integrateDepthFrame(const DepthFrame& frame) {
 
 void OccupancyMap::applyUpdates() {
   const int nx = dims_.x(), nxy = dims_.x() * dims_.y();
-  for (const auto& [si, wi] : touched_) {
+  const std::size_t n = touched_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    // The world arrays are large and the touched voxels scattered: fetch ahead.
+    if (i + 16 < n && touched_[i + 16].second >= 0) {
+      __builtin_prefetch(&log_odds_[touched_[i + 16].second], 1);
+      __builtin_prefetch(&hit_frame_[touched_[i + 16].second], 1);
+    }
+    const auto [si, wi] = touched_[i];
     const ScratchVoxel sv = scratch_[si];
     scratch_[si] = ScratchVoxel{};  // the scratch grid is all zero between frames
     if (wi < 0) continue;

@@ -84,6 +84,10 @@ class OccupancyMap : public StaticMapView {
   // the box misses the map.
   bool indexRange(const Vec3& box_min, const Vec3& box_max, Index3& lo, Index3& hi) const;
 
+  // The ray ends of a row are computed 4 pixels at a time with AVX2 when the CPU has it (the
+  // same bits as the scalar code); false forces the scalar code (tests compare the two).
+  static void setSimdAllowed(bool allowed);
+
   // Number of voxels that received a log-odds update in the last frame (for benchmarks).
   std::size_t lastUpdatedVoxelCount() const { return last_updated_; }
   const OccupancyMapConfig& config() const { return cfg_; }
@@ -129,6 +133,13 @@ class OccupancyMap : public StaticMapView {
   Index3 update_lo_{Index3::Zero()}, update_hi_{Index3::Zero()};  // local update box, inclusive
   Index3 camera_voxel_{Index3::Zero()};
   std::vector<Vec3> column_dirs_;  // per sampled image column: (u - cx) / fx * rotation x / res
+  // Per-row work arrays (kept between frames): the column directions by axis, the row's
+  // sampled depths, and every sampled pixel's ray end, voxel and kind.
+  std::vector<double> col_x_, col_y_, col_z_;
+  std::vector<float> row_depth_;
+  std::vector<double> end_x_, end_y_, end_z_;
+  std::vector<int> voxel_x_, voxel_y_, voxel_z_;
+  std::vector<std::uint8_t> ray_kind_;
   std::uint32_t frame_id_{0};
   std::size_t last_updated_{0};
 };

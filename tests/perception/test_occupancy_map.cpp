@@ -183,3 +183,48 @@ TEST(OccupancyMap, PersonThatLeavesIsClearedWithOurRayStopAndAStillCamera) {
 
 }  // namespace
 }  // namespace vigo
+
+namespace vigo {
+
+// The AVX2 ray ends give the same map as the scalar code, voxel for voxel, for both ray stop
+// settings and the moving pixel grid, on a noisy flight that looks out of the map's side and
+// top (ends moved onto the boundary) and past the raycast length.
+TEST(OccupancyMap, SimdRayEndsGiveTheScalarMapBitForBit) {
+  for (const bool ours : {false, true}) {
+    OccupancyMapConfig c = test::shippedPerceptionStruct().occupancy_map;
+    if (ours) {
+      c.raycast_stop_traversals = 2;
+      c.cycle_skip_offset = true;
+    }
+    const Box3 world = test::makeBox(Vec3(-2, -3, 0), Vec3(12, 3, 2.5));
+    OccupancyMap simd(c, world), scalar(c, world);
+    const std::vector<Box3> boxes{test::makeBox(Vec3(6.0, -1.0, 0), Vec3(6.4, -0.6, 2.0)),
+                                  test::makeBox(Vec3(9.0, 0.5, 0), Vec3(9.5, 1.0, 1.8)),
+                                  test::makeBox(Vec3(-2, -3.5, -0.5), Vec3(14, 3.5, 0))};
+    test::DepthNoise noise;
+    noise.enabled = true;
+    Rng rng(3);
+    for (int i = 0; i < 12; ++i) {
+      const DepthFrame f = test::renderDepth(
+          boxes, test::levelCameraPose(Vec3(0.3 * i, 0.1 * i - 0.5, 1.0 + 0.1 * i), 0.25 * i - 1.0),
+          i / 30.0, test::d435Intrinsics(), noise, &rng);
+      OccupancyMap::setSimdAllowed(true);
+      simd.integrateDepthFrame(f);
+      OccupancyMap::setSimdAllowed(false);
+      scalar.integrateDepthFrame(f);
+      OccupancyMap::setSimdAllowed(true);
+      ASSERT_EQ(simd.lastUpdatedVoxelCount(), scalar.lastUpdatedVoxelCount()) << i;
+    }
+    const Index3 d = simd.dims();
+    for (int li = 0; li < d.x() * d.y() * d.z(); ++li) {
+      ASSERT_EQ(simd.isOccupiedAt(li), scalar.isOccupiedAt(li)) << li;
+      ASSERT_EQ(simd.hitInLastFrame(li), scalar.hitInLastFrame(li)) << li;
+      const Index3 g(li % d.x(), (li / d.x()) % d.y(), li / (d.x() * d.y()));
+      const Vec3 p = simd.voxelCenter(g);
+      ASSERT_EQ(simd.isUnknown(p), scalar.isUnknown(p)) << li;
+      ASSERT_EQ(simd.isInflatedOccupied(p), scalar.isInflatedOccupied(p)) << li;
+    }
+  }
+}
+
+}  // namespace vigo
