@@ -112,19 +112,24 @@ void addBenchCommand(CLI::App& app, Runner* run) {
     BatchOptions opts;
     opts.jobs = o->jobs;
     const auto t0 = std::chrono::steady_clock::now();  // progress display only
-    std::size_t started_done = 0;
-    bool first = true;
     const bool tty = isatty(2);
     auto last_print = t0;
-    opts.on_result = [&](const BatchProgress& p, const EpisodeResult&) {
-      if (first) started_done = p.done - 1, first = false;
+    // The time left from the expected duration of the episodes left (display only).
+    std::vector<EpisodeTask> remaining;
+    {
+      const std::set<EpisodeId> done = store.completedEpisodes();
+      for (const EpisodeTask& t : tasks)
+        if (!done.count(EpisodeId{t.method, t.env, t.run, t.goal})) remaining.push_back(t);
+    }
+    BatchEta eta(remaining);
+    opts.on_result = [&](const BatchProgress& p, const EpisodeResult& r) {
+      eta.finished(r.key.env, r.key.method, r.timings.wall_ms);
       if (o->quiet) return;
       const auto now = std::chrono::steady_clock::now();
       const double el = std::chrono::duration<double>(now - t0).count();
       if (!tty && p.done != p.total && std::chrono::duration<double>(now - last_print).count() < 10.0) return;
       last_print = now;
-      const double rate = (p.done - started_done) / std::max(el, 1e-9);
-      const double left = rate > 0 ? (p.total - p.done) / rate : 0;
+      const double left = eta.secondsLeft(o->jobs);
       std::cerr << (tty ? "\r" : "") << "[" << p.done << "/" << p.total << "] success " << p.success
                 << "  collision " << p.collision << "  freeze " << p.freeze << "  elapsed "
                 << formatDuration(el) << "  left " << formatDuration(left) << (tty ? "   " : "\n") << std::flush;

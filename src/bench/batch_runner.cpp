@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iomanip>
@@ -13,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "bench/episode_facts.h"
 
@@ -29,6 +31,39 @@ std::vector<EpisodeTask> planEpisodes(const SuiteSpec& suite, const std::vector<
   for (std::size_t i = 0; i < all.size(); ++i)
     if (static_cast<int>(i % static_cast<std::size_t>(shard_count)) == shard_index - 1) mine.push_back(all[i]);
   return mine;
+}
+
+BatchEta::BatchEta(const std::vector<EpisodeTask>& remaining) {
+  for (const EpisodeTask& t : remaining) ++left_[{t.env, t.method}];
+}
+
+void BatchEta::finished(const std::string& env, const std::string& method, double wall_ms) {
+  auto it = left_.find({env, method});
+  if (it != left_.end() && it->second > 0) --it->second;
+  for (Stat* s : {&by_pair_[{env, method}], &by_method_[method], &by_env_[env], &all_}) {
+    s->sum_ms += wall_ms;
+    ++s->count;
+  }
+}
+
+double BatchEta::secondsLeft(int jobs) const {
+  if (all_.count == 0) return 0.0;
+  double ms = 0.0;
+  long episodes = 0;
+  for (const auto& [key, n] : left_) {
+    if (n <= 0) continue;
+    double mean = -1.0;
+    if (auto p = by_pair_.find(key); p != by_pair_.end()) mean = p->second.mean();
+    if (mean < 0)
+      if (auto m = by_method_.find(key.second); m != by_method_.end()) mean = m->second.mean();
+    if (mean < 0)
+      if (auto e = by_env_.find(key.first); e != by_env_.end()) mean = e->second.mean();
+    if (mean < 0) mean = all_.mean();
+    ms += n * mean;
+    episodes += n;
+  }
+  const long workers = std::max<long>(1, std::min<long>(jobs, episodes));
+  return ms / 1000.0 / static_cast<double>(workers);
 }
 
 std::string serializeResult(const EpisodeResult& r) {
@@ -128,6 +163,17 @@ namespace {
   _exit(code);
 }
 
+// llvmpipe (Mesa's software rasterizer behind OSMesa) starts one rasterizer thread per core
+// in every process. With a worker process per core they only compete for the cores: the CI
+// suite took 66 s with them and 43 s without (--jobs 2 on 2 cores). So when the workers fill
+// the cores, each renders in its own thread (LP_NUM_THREADS=0, read once when the process
+// creates its first context), unless the user set LP_NUM_THREADS. The depth bytes are the
+// same with any number of rasterizer threads.
+bool renderInWorkerThread(int jobs) {
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  return static_cast<unsigned>(jobs) >= cores && std::getenv("LP_NUM_THREADS") == nullptr;
+}
+
 struct Worker {
   pid_t pid{-1};
   int to_child{-1};
@@ -171,6 +217,7 @@ std::size_t runBatch(const EpisodeRunner& runner, const std::vector<EpisodeTask>
     if (pid == 0) {
       close(down[1]);
       close(up[0]);
+      if (renderInWorkerThread(jobs)) setenv("LP_NUM_THREADS", "0", 1);
       signal(SIGINT, SIG_IGN);  // the parent decides when to stop
       workerMain(runner, tasks, down[0], up[1]);
     }

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,31 @@ std::vector<EpisodeTask> planEpisodes(const SuiteSpec& suite, const std::vector<
 struct BatchProgress {
   std::size_t done{0}, total{0};
   std::size_t success{0}, collision{0}, freeze{0};
+};
+
+// The time left of a batch, for the progress line only (never in a decision): the expected
+// duration of every episode not yet finished, from the mean wall time of the finished ones of
+// the same environment and method (else of the method, else of the environment, else of
+// all), shared among the worker processes. The suite runs environment by environment, and
+// episodes differ in length by environment and method, so the mean rate of the episodes so
+// far is a poor guide to the rest.
+class BatchEta {
+ public:
+  explicit BatchEta(const std::vector<EpisodeTask>& remaining);
+  void finished(const std::string& env, const std::string& method, double wall_ms);
+  // Seconds left with `jobs` workers; 0 when nothing has finished yet or nothing is left.
+  double secondsLeft(int jobs) const;
+
+ private:
+  struct Stat {
+    double sum_ms{0.0};
+    long count{0};
+    double mean() const { return count > 0 ? sum_ms / count : -1.0; }
+  };
+  std::map<std::pair<std::string, std::string>, long> left_;  // (env, method) -> episodes left
+  std::map<std::pair<std::string, std::string>, Stat> by_pair_;
+  std::map<std::string, Stat> by_method_, by_env_;
+  Stat all_;
 };
 
 struct BatchOptions {
