@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace vigo {
@@ -88,9 +89,23 @@ inline std::uint8_t rayEndScalar(double dm, const Vec3& cd, const RayEndParams& 
   return hit ? kRayHit : kRayMiss;
 }
 
+// One axis of rayEndScalar's boundary step: t = std::min(t, (bound - cg) / r) where the end
+// leaves the map on that side (std::min(t, x) = x < t ? x : t = minpd(x, t)); lanes that
+// leave on neither side compare +inf.
+__attribute__((target("avx2"))) inline __m256d leaveAxisT(__m256d lo, __m256d up, __m256d cg,
+                                                          __m256d hi, __m256d r, __m256d eps,
+                                                          __m256d inf, __m256d t) {
+  const int any_lo = _mm256_movemask_pd(lo), any_up = _mm256_movemask_pd(up);
+  if ((any_lo | any_up) == 0) return t;  // no lane leaves on this axis (the common case)
+  __m256d x = inf;
+  if (any_up) x = _mm256_blendv_pd(x, _mm256_div_pd(_mm256_sub_pd(hi, cg), r), up);
+  if (any_lo) x = _mm256_blendv_pd(x, _mm256_div_pd(_mm256_sub_pd(eps, cg), r), lo);
+  return _mm256_min_pd(x, t);
+}
+
 // rayEndScalar for four pixels at a time, with the same IEEE operations in the same order (no
-// FMA; Eigen's norm is sqrt((x x + y y) + z z)). Lanes whose end leaves the map are marked
-// kRaySlow and left to rayEndScalar.
+// FMA; Eigen's norm is sqrt((x x + y y) + z z)). The last n % 4 pixels are marked kRaySlow
+// and left to rayEndScalar.
 __attribute__((target("avx2"))) void rayEndsAvx2(const float* depth, int n, const double* cdx,
                                                  const double* cdy, const double* cdz,
                                                  const RayEndParams& p, double* ex, double* ey,
@@ -130,24 +145,43 @@ __attribute__((target("avx2"))) void rayEndsAvx2(const float* depth, int n, cons
       r1 = _mm256_blendv_pd(r1, _mm256_mul_pd(r1, f), clip);
       r2 = _mm256_blendv_pd(r2, _mm256_mul_pd(r2, f), clip);
     }
-    const __m256d e0 = _mm256_add_pd(cg0, r0), e1 = _mm256_add_pd(cg1, r1),
-                  e2 = _mm256_add_pd(cg2, r2);
-    const __m256d oob = _mm256_or_pd(
-        _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(e0, eps, _CMP_LT_OQ), _mm256_cmp_pd(e1, eps, _CMP_LT_OQ)),
-                     _mm256_or_pd(_mm256_cmp_pd(e2, eps, _CMP_LT_OQ), _mm256_cmp_pd(e0, hi0, _CMP_GT_OQ))),
-        _mm256_or_pd(_mm256_cmp_pd(e1, hi1, _CMP_GT_OQ), _mm256_cmp_pd(e2, hi2, _CMP_GT_OQ)));
+    __m256d e0 = _mm256_add_pd(cg0, r0), e1 = _mm256_add_pd(cg1, r1), e2 = _mm256_add_pd(cg2, r2);
+    const __m256d lo0 = _mm256_cmp_pd(e0, eps, _CMP_LT_OQ), lo1 = _mm256_cmp_pd(e1, eps, _CMP_LT_OQ),
+                  lo2 = _mm256_cmp_pd(e2, eps, _CMP_LT_OQ);
+    const __m256d up0 = _mm256_cmp_pd(e0, hi0, _CMP_GT_OQ), up1 = _mm256_cmp_pd(e1, hi1, _CMP_GT_OQ),
+                  up2 = _mm256_cmp_pd(e2, hi2, _CMP_GT_OQ);
+    const __m256d oob = _mm256_or_pd(_mm256_or_pd(_mm256_or_pd(lo0, lo1), _mm256_or_pd(lo2, up0)),
+                                     _mm256_or_pd(up1, up2));
+    __m256d moved = _mm256_setzero_pd();
+    if (_mm256_movemask_pd(oob)) {
+      // Onto the map's boundary along the ray: t = min(1, t per leaving axis), then
+      // std::max(0, t) = 0 < t ? t : 0 = maxpd(t, 0).
+      __m256d t = _mm256_set1_pd(1.0);
+      const __m256d inf = _mm256_set1_pd(std::numeric_limits<double>::infinity());
+      t = leaveAxisT(lo0, up0, cg0, hi0, r0, eps, inf, t);
+      t = leaveAxisT(lo1, up1, cg1, hi1, r1, eps, inf, t);
+      t = leaveAxisT(lo2, up2, cg2, hi2, r2, eps, inf, t);
+      moved = _mm256_and_pd(oob, _mm256_cmp_pd(t, _mm256_set1_pd(1.0), _CMP_LT_OQ));
+      const __m256d tc = _mm256_max_pd(t, _mm256_setzero_pd());
+      e0 = _mm256_blendv_pd(e0, _mm256_add_pd(cg0, _mm256_mul_pd(tc, r0)), moved);
+      e1 = _mm256_blendv_pd(e1, _mm256_add_pd(cg1, _mm256_mul_pd(tc, r1)), moved);
+      e2 = _mm256_blendv_pd(e2, _mm256_add_pd(cg2, _mm256_mul_pd(tc, r2)), moved);
+    }
     _mm256_storeu_pd(ex + j, e0);
     _mm256_storeu_pd(ey + j, e1);
     _mm256_storeu_pd(ez + j, e2);
     _mm_storeu_si128(reinterpret_cast<__m128i*>(vx + j), _mm_min_epi32(_mm256_cvttpd_epi32(e0), nx1));
     _mm_storeu_si128(reinterpret_cast<__m128i*>(vy + j), _mm_min_epi32(_mm256_cvttpd_epi32(e1), ny1));
     _mm_storeu_si128(reinterpret_cast<__m128i*>(vz + j), _mm_min_epi32(_mm256_cvttpd_epi32(e2), nz1));
-    const int m_near = _mm256_movemask_pd(is_near), m_oob = _mm256_movemask_pd(oob);
-    const int m_miss = _mm256_movemask_pd(_mm256_or_pd(is_free, clip));
-    for (int l = 0; l < 4; ++l) {
-      const int b = 1 << l;
-      kind[j + l] = (m_near & b) ? kRayNone : (m_oob & b) ? kRaySlow : (m_miss & b) ? kRayMiss : kRayHit;
-    }
+    // The kinds as bytes: none where too near, else miss where free, clipped or moved,
+    // else hit.
+    const __m256d miss = _mm256_or_pd(_mm256_or_pd(is_free, clip), moved);
+    const __m256d kd = _mm256_blendv_pd(
+        _mm256_blendv_pd(_mm256_set1_pd(kRayHit), _mm256_set1_pd(kRayMiss), miss),
+        _mm256_setzero_pd(), is_near);
+    const __m128i k32 = _mm256_cvttpd_epi32(kd);
+    const int k8 = _mm_cvtsi128_si32(_mm_packus_epi16(_mm_packus_epi32(k32, k32), k32));
+    std::memcpy(kind + j, &k8, 4);
   }
   for (; j < n; ++j) kind[j] = kRaySlow;
 }
@@ -514,10 +548,7 @@ void OccupancyMap::applyUpdates() {
   const std::size_t n = touched_.size();
   for (std::size_t i = 0; i < n; ++i) {
     // The world arrays are large and the touched voxels scattered: fetch ahead.
-    if (i + 16 < n && touched_[i + 16].second >= 0) {
-      __builtin_prefetch(&log_odds_[touched_[i + 16].second], 1);
-      __builtin_prefetch(&hit_frame_[touched_[i + 16].second], 1);
-    }
+    if (i + 16 < n) __builtin_prefetch(log_odds_.data() + std::max(0, touched_[i + 16].second), 1);
     const auto [si, wi] = touched_[i];
     const ScratchVoxel sv = scratch_[si];
     scratch_[si] = ScratchVoxel{};  // the scratch grid is all zero between frames

@@ -9,6 +9,50 @@
 
 namespace vigo {
 
+namespace {
+
+struct UMapRow {
+  float lo, hi, tz, ground, inv_bw, last_bin_f;
+  int step, ncols;
+};
+
+// The u-map cell of every column of one image row (-1: left out), in a branch-free loop that
+// the compiler vectorises: 8 columns at a time with AVX2 (no FMA: the same float operations,
+// so the same cells), 4 otherwise.
+#define VIGO_UMAP_ROW_CELLS_BODY                                                              \
+  const float lo = p.lo, hi = p.hi, tz = p.tz, ground = p.ground, inv_bw = p.inv_bw;         \
+  const float last_bin_f = p.last_bin_f;                                                     \
+  const int step = p.step, ncols = p.ncols;                                                  \
+  for (int c = 0; c < ncols; ++c) {                                                          \
+    const float d = row[c * step];                                                           \
+    /* Bitwise & (no short-circuit): the same tests, without branches. */                    \
+    const bool keep = (d > lo) & (d < hi) & !(d * (a_u[c] + b_v) + tz < ground);             \
+    /* min(last bin, trunc(x)) for a kept d (x > 0); clamped below so that any d converts. */ \
+    const float x = (d - lo) * inv_bw;                                                       \
+    const float xc = x < last_bin_f ? x : last_bin_f;                                        \
+    const int b = static_cast<int>(xc > -1.0f ? xc : -1.0f);                                 \
+    cell_of[c] = keep ? b * ncols + c : -1;                                                  \
+  }
+
+void umapRowCellsDefault(const float* __restrict row, const float* __restrict a_u, float b_v,
+                         const UMapRow& p, int* __restrict cell_of) {
+  VIGO_UMAP_ROW_CELLS_BODY
+}
+
+__attribute__((target("avx2"))) void umapRowCellsAvx2(const float* __restrict row,
+                                                      const float* __restrict a_u, float b_v,
+                                                      const UMapRow& p, int* __restrict cell_of) {
+  VIGO_UMAP_ROW_CELLS_BODY
+}
+#undef VIGO_UMAP_ROW_CELLS_BODY
+
+bool haveAvx2() {
+  static const bool yes = __builtin_cpu_supports("avx2");
+  return yes;
+}
+
+}  // namespace
+
 UDepthDetectorConfig UDepthDetectorConfig::fromConfig(const ConfigNode& node) {
   UDepthDetectorConfig c;
   if (!node.valid()) return c;
@@ -59,20 +103,12 @@ void UDepthDetector::buildUMap(const DepthFrame& frame) {
   cell_of.resize(static_cast<std::size_t>(cols_));
   const int step = cfg_.column_downsample, ncols = cols_;
   const float last_bin_f = static_cast<float>(bins_ - 1);
+  const UMapRow row_params{lo, hi, tz, ground, inv_bw, last_bin_f, step, ncols};
+  const auto cells = haveAvx2() ? umapRowCellsAvx2 : umapRowCellsDefault;
   for (int v = 0; v < in.height; ++v) {
     const float* row = &frame.depth_m[static_cast<std::size_t>(v) * in.width];
     const float b_v = static_cast<float>(r(2, 1) * (v - in.cy) / in.fy + r(2, 2));
-    for (int c = 0; c < ncols; ++c) {
-      const float d = row[c * step];
-      // Bitwise & (no short-circuit): the same tests, without branches.
-      const bool keep =
-          (d > lo) & (d < hi) & !(d * (a_u[static_cast<std::size_t>(c)] + b_v) + tz < ground);
-      // min(last bin, trunc(x)) for a kept d (x > 0); clamped below so that any d converts.
-      const float x = (d - lo) * inv_bw;
-      const float xc = x < last_bin_f ? x : last_bin_f;
-      const int b = static_cast<int>(xc > -1.0f ? xc : -1.0f);
-      cell_of[static_cast<std::size_t>(c)] = keep ? b * ncols + c : -1;
-    }
+    cells(row, a_u.data(), b_v, row_params, cell_of.data());
     for (int c = 0; c < ncols; ++c) {
       const int i = cell_of[static_cast<std::size_t>(c)];
       if (i < 0) continue;
