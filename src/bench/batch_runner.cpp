@@ -6,7 +6,6 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iomanip>
@@ -14,7 +13,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #include "bench/episode_facts.h"
 
@@ -163,17 +161,6 @@ namespace {
   _exit(code);
 }
 
-// llvmpipe (Mesa's software rasterizer behind OSMesa) starts one rasterizer thread per core
-// in every process. With a worker process per core they only compete for the cores: the CI
-// suite took 66 s with them and 43 s without (--jobs 2 on 2 cores). So when the workers fill
-// the cores, each renders in its own thread (LP_NUM_THREADS=0, read once when the process
-// creates its first context), unless the user set LP_NUM_THREADS. The depth bytes are the
-// same with any number of rasterizer threads.
-bool renderInWorkerThread(int jobs) {
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  return static_cast<unsigned>(jobs) >= cores && std::getenv("LP_NUM_THREADS") == nullptr;
-}
-
 struct Worker {
   pid_t pid{-1};
   int to_child{-1};
@@ -217,7 +204,6 @@ std::size_t runBatch(const EpisodeRunner& runner, const std::vector<EpisodeTask>
     if (pid == 0) {
       close(down[1]);
       close(up[0]);
-      if (renderInWorkerThread(jobs)) setenv("LP_NUM_THREADS", "0", 1);
       signal(SIGINT, SIG_IGN);  // the parent decides when to stop
       workerMain(runner, tasks, down[0], up[1]);
     }

@@ -39,6 +39,13 @@ void destroyContext() {
 void ensureContext(int width, int height) {
   OsMesaContext& c = osmesa();
   if (!c.ctx) {
+    // llvmpipe rasterizes in one thread per core by default; for a 640x480 depth frame the
+    // hand-off costs more than it gains (bench_depth 1.38 -> 1.08 ms with one process on 2
+    // idle cores), and with a worker process per core the threads only compete for the cores
+    // (CI suite, --jobs 2: 66 s -> 43 s). So unless the user set LP_NUM_THREADS, render in the
+    // calling thread. Read once, when the first context is created; the depth bytes do not
+    // depend on it.
+    setenv("LP_NUM_THREADS", "0", 0);
     c.ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
     if (!c.ctx) throw MujocoError("OSMesaCreateContextExt failed: no off-screen OpenGL context");
     std::atexit(destroyContext);
