@@ -31,6 +31,39 @@ std::vector<EpisodeTask> planEpisodes(const SuiteSpec& suite, const std::vector<
   return mine;
 }
 
+BatchEta::BatchEta(const std::vector<EpisodeTask>& remaining) {
+  for (const EpisodeTask& t : remaining) ++left_[{t.env, t.method}];
+}
+
+void BatchEta::finished(const std::string& env, const std::string& method, double wall_ms) {
+  auto it = left_.find({env, method});
+  if (it != left_.end() && it->second > 0) --it->second;
+  for (Stat* s : {&by_pair_[{env, method}], &by_method_[method], &by_env_[env], &all_}) {
+    s->sum_ms += wall_ms;
+    ++s->count;
+  }
+}
+
+double BatchEta::secondsLeft(int jobs) const {
+  if (all_.count == 0) return 0.0;
+  double ms = 0.0;
+  long episodes = 0;
+  for (const auto& [key, n] : left_) {
+    if (n <= 0) continue;
+    double mean = -1.0;
+    if (auto p = by_pair_.find(key); p != by_pair_.end()) mean = p->second.mean();
+    if (mean < 0)
+      if (auto m = by_method_.find(key.second); m != by_method_.end()) mean = m->second.mean();
+    if (mean < 0)
+      if (auto e = by_env_.find(key.first); e != by_env_.end()) mean = e->second.mean();
+    if (mean < 0) mean = all_.mean();
+    ms += n * mean;
+    episodes += n;
+  }
+  const long workers = std::max<long>(1, std::min<long>(jobs, episodes));
+  return ms / 1000.0 / static_cast<double>(workers);
+}
+
 std::string serializeResult(const EpisodeResult& r) {
   nlohmann::json j;
   j["method"] = r.key.method;
