@@ -21,6 +21,7 @@ void addMergeCommand(CLI::App& app, Runner* run);
 void addTrackEvalCommand(CLI::App& app, Runner* run);
 void addSweepCommand(CLI::App& app, Runner* run);
 void addRecordProblemsCommand(CLI::App& app, Runner* run);
+void addReportCommand(CLI::App& app, Runner* run);
 
 // Suite path and configs directory, shared by several commands.
 std::string configsDirFor(const std::string& suite_file, const std::string& override_dir);

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   vigo::app::addTrackEvalCommand(app, &runners["track-eval"]);
   vigo::app::addSweepCommand(app, &runners["sweep"]);
   vigo::app::addRecordProblemsCommand(app, &runners["record-problems"]);
+  vigo::app::addReportCommand(app, &runners["report"]);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
