@@ -56,6 +56,7 @@ void addBenchCommand(CLI::App& app, Runner* run) {
   struct Opts {
     std::string suite{"scenarios/paper.yaml"}, methods, db, shard{"1/1"}, check, configs;
     int runs{-1};
+    double episode_timeout_s{0.0};
     int jobs{static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))};
     bool resume{false}, quiet{false};
   };
@@ -70,6 +71,12 @@ void addBenchCommand(CLI::App& app, Runner* run) {
   cmd->add_option("--check", o->check, "Baseline JSON: exit 4 if a success rate regresses beyond its tolerance");
   cmd->add_option("--configs", o->configs, "Directory of method configs (default: configs/ beside scenarios/)");
   cmd->add_flag("--quiet,-q", o->quiet, "No progress line");
+  cmd->add_option("--episode-timeout", o->episode_timeout_s,
+                  "Seconds of wall clock after which an episode is given up as hung (0: never). An "
+                  "episode that hangs or whose worker dies is recorded as lost, a fresh worker runs "
+                  "the rest, and vigo exits 5 naming them; --resume retries them")
+      ->check(CLI::Range(0.0, 1e6))
+      ->capture_default_str();
   *run = [=] {
     const SuiteSpec suite = loadSuite(o->suite);
     const std::string configs = configsDirFor(o->suite, o->configs);
@@ -111,6 +118,7 @@ void addBenchCommand(CLI::App& app, Runner* run) {
     EpisodeRunner runner(suite, configs);
     BatchOptions opts;
     opts.jobs = o->jobs;
+    opts.episode_timeout_s = o->episode_timeout_s;
     const auto t0 = std::chrono::steady_clock::now();  // progress display only
     const bool tty = isatty(2);
     auto last_print = t0;
@@ -167,6 +175,13 @@ void addBenchCommand(CLI::App& app, Runner* run) {
       }
       std::cout << "\nbaseline " << o->check << ": ok\n";
     }
+    const std::vector<LostEpisode> lost = store.lostEpisodes();
+    if (!lost.empty()) {
+      std::cerr << "vigo: " << lost.size() << " episode" << (lost.size() == 1 ? "" : "s")
+                << " lost (not in the table; --resume retries them):\n";
+      for (const auto& l : lost) std::cerr << "  - " << toString(l.id) << ": " << l.cause << "\n";
+      return 5;
+    }
     return 0;
   };
 }
@@ -188,6 +203,16 @@ void addTableCommand(CLI::App& app, Runner* run) {
     const ResultsTable table = computeResultsTable(store.episodes(false), o->by == "env");
     const TableOptions topt{o->paper};
     std::cout << (o->format == "csv" ? formatCsv(table, topt) : o->format == "json" ? formatJson(table, topt) : formatMarkdown(table, topt));
+    // Episodes lost to a crash or a timeout are missing from the rates: say how many.
+    const std::vector<LostEpisode> lost = store.lostEpisodes();
+    if (!lost.empty()) {
+      std::ostringstream note;
+      note << lost.size() << " episode" << (lost.size() == 1 ? " is" : "s are")
+           << " missing (crashed or timed out; vigo bench --resume retries them):";
+      for (const auto& l : lost) note << " " << toString(l.id) << " (" << l.cause << ");";
+      (o->format == "md" ? std::cout : std::cerr) << (o->format == "md" ? "\n" : "vigo table: ")
+                                                  << note.str() << "\n";
+    }
     return 0;
   };
 }

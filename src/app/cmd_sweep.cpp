@@ -46,6 +46,7 @@ void addSweepCommand(CLI::App& app, Runner* run) {
     summary["sweep"] = sweep.name;
     summary["values"] = nlohmann::json::array();
     summary["tables"] = nlohmann::json::array();
+    std::vector<std::string> lost;
     for (std::size_t i = 0; i < sweep.values.size(); ++i) {
       const SuiteSpec suite = sweepSuite(base, sweep, i);
       EpisodeRunner runner(suite, configs);
@@ -69,6 +70,8 @@ void addSweepCommand(CLI::App& app, Runner* run) {
       BatchOptions opts;
       opts.jobs = o->jobs;
       runBatch(runner, planEpisodes(suite, methods, runs, 1, 1), store, opts);
+      for (const auto& l : store.lostEpisodes())
+        lost.push_back(db.string() + ": " + toString(l.id) + ": " + l.cause);
       const ResultsTable table = computeResultsTable(store.episodes(false), false);
       std::cout << "## " << summary["parameter"].get<std::string>() << " = " << value << "  (" << db.string()
                 << ")\n\n" << formatMarkdown(table) << "\n";
@@ -83,6 +86,11 @@ void addSweepCommand(CLI::App& app, Runner* run) {
     const fs::path json = out / (sweep.name + ".json");
     std::ofstream(json) << summary.dump(2) << "\n";
     std::cout << "summary: " << json.string() << "\n";
+    if (!lost.empty()) {  // crashed or hung episodes: missing from their tables
+      std::cerr << "vigo: " << lost.size() << " episodes lost (--resume retries them):\n";
+      for (const auto& l : lost) std::cerr << "  - " << l << "\n";
+      return 5;
+    }
     return 0;
   };
 }

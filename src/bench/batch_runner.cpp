@@ -6,6 +6,9 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iomanip>
@@ -132,6 +135,15 @@ namespace {
 
 // A worker process: reads task indices (one per line) on `in`, writes one result line per
 // task on `out`; "ERROR <message>" on failure.
+// Test hooks (tests/app/test_lost_episodes.cpp): the episode named "method/env/run/goal" in
+// VIGO_TEST_CRASH_EPISODE makes its worker die of SIGSEGV, the one in VIGO_TEST_HANG_EPISODE
+// makes it hang; nothing else reads them.
+bool isHookedEpisode(const char* variable, const EpisodeTask& t) {
+  const char* v = std::getenv(variable);
+  return v && std::string(v) == t.method + "/" + t.env + "/" + std::to_string(t.run) + "/" +
+                                    std::to_string(t.goal);
+}
+
 [[noreturn]] void workerMain(const EpisodeRunner& runner, const std::vector<EpisodeTask>& tasks, int in,
                              int out) {
   FILE* fin = fdopen(in, "r");
@@ -142,6 +154,8 @@ namespace {
     const long idx = std::strtol(buf, nullptr, 10);
     if (idx < 0 || idx >= static_cast<long>(tasks.size())) break;
     const EpisodeTask& t = tasks[idx];
+    if (isHookedEpisode("VIGO_TEST_CRASH_EPISODE", t)) std::raise(SIGSEGV);
+    while (isHookedEpisode("VIGO_TEST_HANG_EPISODE", t)) pause();
     std::string line;
     try {
       line = serializeResult(runner.run(t.env, t.method, t.run, t.goal));
@@ -167,7 +181,17 @@ struct Worker {
   FILE* from_child{nullptr};
   int from_fd{-1};
   long task{-1};  // -1 = idle
+  std::chrono::steady_clock::time_point started;  // of the task, for --episode-timeout only
 };
+
+// What ended a worker process, from its wait status.
+std::string deathCause(int status) {
+  if (WIFSIGNALED(status))
+    return "killed by signal " + std::to_string(WTERMSIG(status)) + " (" +
+           strsignal(WTERMSIG(status)) + ")";
+  if (WIFEXITED(status)) return "exited with status " + std::to_string(WEXITSTATUS(status));
+  return "ended (wait status " + std::to_string(status) + ")";
+}
 
 }  // namespace
 
@@ -195,8 +219,8 @@ std::size_t runBatch(const EpisodeRunner& runner, const std::vector<EpisodeTask>
 
   const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(todo.size())));
   std::vector<Worker> workers(jobs);
-  // Start the workers. The parent never renders, so children inherit no GL state.
-  for (auto& w : workers) {
+  // Start a worker. The parent never renders, so children inherit no GL state.
+  auto spawn = [&](Worker& w) {
     int down[2], up[2];
     if (pipe(down) != 0 || pipe(up) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
     const pid_t pid = fork();
@@ -213,12 +237,30 @@ std::size_t runBatch(const EpisodeRunner& runner, const std::vector<EpisodeTask>
     w.to_child = down[1];
     w.from_fd = up[0];
     w.from_child = fdopen(up[0], "r");
-  }
+    w.task = -1;
+  };
+  for (auto& w : workers) spawn(w);
   auto send = [](Worker& w, long task) {
     const std::string s = std::to_string(task) + "\n";
     if (write(w.to_child, s.data(), s.size()) != static_cast<ssize_t>(s.size()))
       throw std::runtime_error("cannot send work to a worker process");
     w.task = task;
+    w.started = std::chrono::steady_clock::now();
+  };
+  // A worker that died or hung: its episode is recorded as lost (the rest of the batch goes
+  // on), and a fresh worker takes its place. The wall clock decides only when to give up.
+  auto lose = [&](Worker& w, bool kill_it, const std::string& timeout_cause) {
+    if (kill_it) kill(w.pid, SIGKILL);
+    int status = 0;
+    while (waitpid(w.pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    const EpisodeTask& t = tasks[w.task];
+    store.recordLost(EpisodeId{t.method, t.env, t.run, t.goal},
+                     timeout_cause.empty() ? deathCause(status) : timeout_cause);
+    close(w.to_child);
+    fclose(w.from_child);
+    w.pid = -1, w.to_child = -1, w.from_child = nullptr, w.task = -1;
+    spawn(w);
   };
   auto shutdown = [&](bool kill_them) {
     for (auto& w : workers) {
@@ -247,7 +289,20 @@ std::size_t runBatch(const EpisodeRunner& runner, const std::vector<EpisodeTask>
         failure = "interrupted";
         break;
       }
-      if (rc <= 0) continue;
+      bool respawned = false;
+      if (options.episode_timeout_s > 0.0) {
+        const auto now = std::chrono::steady_clock::now();
+        for (auto& w : workers) {
+          if (w.task < 0 || std::chrono::duration<double>(now - w.started).count() <= options.episode_timeout_s)
+            continue;
+          std::ostringstream cause;
+          cause << "timed out after " << options.episode_timeout_s << " s";
+          lose(w, true, cause.str());
+          respawned = true;
+          if (next < todo.size() && !(options.should_stop && options.should_stop())) send(w, todo[next++]);
+        }
+      }
+      if (rc <= 0 || respawned) continue;  // a new worker's pipe may reuse a polled fd number
       for (auto& w : workers) {
         if (w.task < 0) continue;
         bool ready = false;
@@ -258,9 +313,11 @@ std::size_t runBatch(const EpisodeRunner& runner, const std::vector<EpisodeTask>
         const ssize_t n = getline(&line, &cap, w.from_child);
         std::string text = n > 0 ? std::string(line, static_cast<std::size_t>(n)) : std::string();
         std::free(line);
-        if (n <= 0) throw std::runtime_error("a worker process died while running " + tasks[w.task].method + "/" +
-                                             tasks[w.task].env + "/run " + std::to_string(tasks[w.task].run) +
-                                             "/goal " + std::to_string(tasks[w.task].goal));
+        if (n <= 0) {  // the worker died in the middle of its episode
+          lose(w, false, "");
+          if (next < todo.size() && !(options.should_stop && options.should_stop())) send(w, todo[next++]);
+          continue;
+        }
         if (!text.empty() && text.back() == '\n') text.pop_back();
         if (text.rfind("ERROR ", 0) == 0) throw std::runtime_error("episode failed: " + text.substr(6));
         const EpisodeResult r = deserializeResult(text);

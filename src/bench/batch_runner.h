@@ -62,10 +62,16 @@ struct BatchOptions {
   std::function<void(const BatchProgress&, const EpisodeResult&)> on_result;
   // Polled between episodes; returning true stops the batch (Ctrl-C).
   std::function<bool()> should_stop;
+  // Seconds of wall clock after which an episode's worker is killed and the episode recorded
+  // as lost (0: never). Only to give up on a hang: no result depends on it.
+  double episode_timeout_s{0.0};
 };
 
-// Runs the tasks that are not yet in the store. Returns the number of episodes run. Throws
-// std::runtime_error if a worker fails (the store keeps every episode finished before).
+// Runs the tasks that are not yet in the store. Returns the number of episodes run. A worker
+// that dies (a signal) or passes the episode timeout costs only its episode: it is recorded in
+// the store's lost episodes (ResultStore::lostEpisodes), a fresh worker starts, and the rest
+// runs. Throws std::runtime_error if an episode reports an error (the store keeps every
+// episode finished before).
 std::size_t runBatch(const EpisodeRunner& runner, const std::vector<EpisodeTask>& tasks,
                      ResultStore& store, const BatchOptions& options);
 

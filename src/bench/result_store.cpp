@@ -224,6 +224,22 @@ CREATE VIEW episodes_readable AS
   LEFT JOIN enums x ON x.name = 'end_event' AND x.value = e.end_event;
 )sql";
 
+// Episodes whose worker process crashed or passed --episode-timeout: recorded so that the run
+// can finish the rest and say which are missing; --resume retries them, and storing one
+// deletes its row. Added to version-2 files when they are opened for writing (a reader of a
+// file without the table sees no lost episodes), so it needs no new schema version.
+const char* const kLostSql = R"sql(
+CREATE TABLE IF NOT EXISTS lost_episodes (
+  experiment_id INTEGER NOT NULL REFERENCES experiments(id) ON DELETE CASCADE,
+  method TEXT NOT NULL,
+  env TEXT NOT NULL,
+  run INTEGER NOT NULL,
+  goal INTEGER NOT NULL,
+  cause TEXT NOT NULL,
+  UNIQUE (experiment_id, method, env, run, goal)
+);
+)sql";
+
 const char* const kRequiredTables[] = {"experiments", "methods", "enums", "episodes", "timings"};
 const char* const kRequiredTablesV2[] = {"episode_movers"};
 
@@ -527,6 +543,7 @@ struct ResultStore::Impl {
 
   void initialise(const ExperimentInfo& info) {
     exec(db, path, kSchemaSql);
+    exec(db, path, kLostSql);
     {
       Statement s(db, path, "INSERT INTO enums(name, value, description) VALUES ('outcome', ?, ?)");
       for (Outcome o : {Outcome::Success, Outcome::Collision, Outcome::Freeze}) {
@@ -589,6 +606,19 @@ struct ResultStore::Impl {
       m.dynamic_last_frame = s.integer(8) != 0;
       r.facts.movers.push_back(std::move(m));
     }
+  }
+
+  bool hasLostTable() {
+    Statement s(db, path, "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = 'lost_episodes'");
+    return s.step();
+  }
+
+  void forgetLost(const EpisodeId& id) {
+    if (!hasLostTable()) return;
+    Statement s(db, path,
+                "DELETE FROM lost_episodes WHERE experiment_id = ? AND method = ? AND env = ? AND "
+                "run = ? AND goal = ?");
+    s.bind(1, experiment_id).bind(2, id.method).bind(3, id.env).bind(4, id.run).bind(5, id.goal).run();
   }
 
   std::optional<std::int64_t> methodId(const std::string& name) {
@@ -728,6 +758,7 @@ std::unique_ptr<ResultStore::Impl> ResultStore::Impl::openExisting(const fs::pat
                    ": this program reads it (vigo table, vigo failures with class 'unknown') "
                    "but does not add to it; run the benchmark into a new database");
   Impl::configure(*impl);
+  if (kind == FileKind::Ours && writable) exec(impl->db, path, kLostSql);
   return impl;
 }
 
@@ -830,7 +861,10 @@ std::size_t ResultStore::addEpisodesInOneTransaction(const std::vector<EpisodeRe
   impl_->requireWritable();
   Transaction tx(impl_->db, impl_->path);
   std::size_t added = 0;
-  for (const auto& r : results) added += impl_->insertEpisode(r) ? 1 : 0;
+  for (const auto& r : results) {
+    added += impl_->insertEpisode(r) ? 1 : 0;
+    impl_->forgetLost(episodeId(r.key));
+  }
   tx.commit();
   return added;
 }
@@ -848,6 +882,29 @@ std::vector<EpisodeResult> ResultStore::episodes(bool include_timings) const {
     ids.push_back(s.int64(kEpisodeIdColumn));
   }
   impl_->readMovers(out, ids);
+  return out;
+}
+
+void ResultStore::recordLost(const EpisodeId& id, const std::string& cause) {
+  impl_->requireWritable();
+  Transaction tx(impl_->db, impl_->path);
+  Statement s(impl_->db, impl_->path,
+              "INSERT OR REPLACE INTO lost_episodes(experiment_id, method, env, run, goal, cause) "
+              "VALUES (?, ?, ?, ?, ?, ?)");
+  s.bind(1, impl_->experiment_id).bind(2, id.method).bind(3, id.env).bind(4, id.run).bind(5, id.goal);
+  s.bind(6, cause).run();
+  tx.commit();
+}
+
+std::vector<LostEpisode> ResultStore::lostEpisodes() const {
+  std::vector<LostEpisode> out;
+  if (!impl_->hasLostTable()) return out;
+  Statement s(impl_->db, impl_->path,
+              "SELECT method, env, run, goal, cause FROM lost_episodes WHERE experiment_id = ? "
+              "ORDER BY method, env, run, goal");
+  s.bind(1, impl_->experiment_id);
+  while (s.step())
+    out.push_back(LostEpisode{EpisodeId{s.text(0), s.text(1), s.integer(2), s.integer(3)}, s.text(4)});
   return out;
 }
 

@@ -83,6 +83,11 @@ struct EpisodeId {
 EpisodeId episodeId(const EpisodeKey& key);
 std::string toString(const EpisodeId& id);  // "method/env/run 3/goal 2"
 
+struct LostEpisode {
+  EpisodeId id;
+  std::string cause;
+};
+
 // The first deterministic field (everything but the timings) in which two results differ, or
 // an empty string when they are the same episode result. NaN equals NaN here.
 std::string deterministicDifference(const EpisodeResult& a, const EpisodeResult& b);
@@ -123,6 +128,10 @@ class ResultStore {
   bool addEpisode(const EpisodeResult& result);
   // All episodes ordered by (method, env, run, goal); timings are zero unless requested.
   std::vector<EpisodeResult> episodes(bool include_timings) const;
+  // Episodes whose worker crashed or timed out, with the cause ("killed by signal 11
+  // (Segmentation fault)", "timed out after 600 s"); storing an episode forgets its entry.
+  void recordLost(const EpisodeId& id, const std::string& cause);
+  std::vector<LostEpisode> lostEpisodes() const;
   std::size_t episodeCount() const;
 
  private:

@@ -203,3 +203,47 @@ TEST(BenchCli, SweepWritesOneTablePerValue) {
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.out.find("parameter"), std::string::npos) << r.out;
 }
+
+namespace {
+
+CmdResult shWithEnv(const std::string& env, const std::string& args) {
+  FILE* p = popen((env + " " + kVigo + " " + args + " 2>&1 </dev/null").c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int status = p ? pclose(p) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+}  // namespace
+
+// A worker killed by a signal and a worker that hangs past --episode-timeout cost only their
+// episodes: both are recorded as lost with their cause, the rest of the batch runs, vigo exits
+// 5 naming them, `vigo table` says they are missing, and --resume retries them into the same
+// database as a run that never failed.
+TEST(BenchCli, CrashedAndHungEpisodesAreLostAloneAndResumeRetriesThem) {
+  const std::string clean = db("lost_clean.sqlite"), hit = db("lost_hit.sqlite");
+  ASSERT_EQ(sh("bench " + kTiny + " " + kMethods + " --jobs 2 -q --db " + clean).code, 0);
+  const std::string hooks =
+      "VIGO_TEST_CRASH_EPISODE=straight/box/0/1 VIGO_TEST_HANG_EPISODE=straight_silent/course/0/2";
+  const CmdResult r = shWithEnv(hooks, "bench " + kTiny + " " + kMethods +
+                                           " --jobs 2 -q --episode-timeout 2 --db " + hit);
+  EXPECT_EQ(r.code, 5) << r.out;
+  EXPECT_NE(r.out.find("straight/box/run 0/goal 1: killed by signal 11"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("straight_silent/course/run 0/goal 2: timed out after 2 s"), std::string::npos)
+      << r.out;
+  {
+    const auto store = vigo::ResultStore::openReadOnly(hit);
+    EXPECT_EQ(store.lostEpisodes().size(), 2u);
+    EXPECT_EQ(store.episodeCount() + 2, vigo::ResultStore::openReadOnly(clean).episodeCount());
+  }
+  const CmdResult table = sh("table --db " + hit);
+  EXPECT_EQ(table.code, 0);
+  EXPECT_NE(table.out.find("2 episodes are missing"), std::string::npos) << table.out;
+
+  const CmdResult resumed = sh("bench " + kTiny + " " + kMethods + " --jobs 2 -q --resume --db " + hit);
+  EXPECT_EQ(resumed.code, 0) << resumed.out;
+  EXPECT_EQ(rows(hit), rows(clean));
+  EXPECT_TRUE(vigo::ResultStore::openReadOnly(hit).lostEpisodes().empty());
+  EXPECT_EQ(sh("table --db " + hit).out.find("missing"), std::string::npos);
+}
