@@ -75,7 +75,17 @@ void addBenchCommand(CLI::App& app, Runner* run) {
                   "Seconds of wall clock after which an episode is given up as hung (0: never). An "
                   "episode that hangs or whose worker dies is recorded as lost, a fresh worker runs "
                   "the rest, and vigo exits 5 naming them; --resume retries them")
-      ->check(CLI::Range(0.0, 1e6))
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            try {
+              std::size_t used = 0;
+              const double x = std::stod(v, &used);
+              if (used == v.size() && x >= 0.0 && x <= 604800.0) return "";
+            } catch (const std::exception&) {
+            }
+            return "expected seconds from 0 (never) to 604800 (a week), got " + v;
+          },
+          "SECONDS"))
       ->capture_default_str();
   *run = [=] {
     const SuiteSpec suite = loadSuite(o->suite);
