@@ -19,7 +19,7 @@ SweepSpec loadSweep(const std::string& path) {
   s.suite_file = sp.lexically_normal().string();
   if (root.has("methods"))
     for (const auto& m : root.at("methods").elements()) s.methods.push_back(m.asString());
-  s.runs = root.getIntInRange("runs", 1, 100000, -1);
+  s.runs = root.getIntInRange("runs", 1, limits::kMaxRuns, -1);
   const ConfigNode param = root.at("parameter");
   s.parameter = param.asString();
   if (s.parameter != "obstacle_speed" && s.parameter != "obstacle_count" && s.parameter != "forest_density" &&
@@ -34,6 +34,10 @@ SweepSpec loadSweep(const std::string& path) {
     root.at("key").fail("'key' is only for parameter: config");
   }
   const ConfigNode values = root.at("values");
+  values.expectSequence();
+  if (values.yaml().size() > static_cast<std::size_t>(kMaxSweepValues))
+    values.fail("expected at most " + std::to_string(kMaxSweepValues) + " values, got " +
+                std::to_string(values.yaml().size()));
   for (const auto& v : values.elements()) {
     if (s.parameter == "obstacle_speed" && !(v.asDouble() > 0)) v.fail("expected a positive speed");
     if (s.parameter == "obstacle_count" && v.asInt() < 0) v.fail("expected a count >= 0");

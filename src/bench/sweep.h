@@ -11,6 +11,9 @@
 
 namespace vigo {
 
+// The most values one sweep may list (each is a complete benchmark; shipped: at most 4).
+inline constexpr int kMaxSweepValues = 100;
+
 struct SweepSpec {
   std::string name;
   std::string file;

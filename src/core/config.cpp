@@ -10,6 +10,36 @@ namespace {
 std::string location(const std::string& file, int line) {
   return line > 0 ? file + ":" + std::to_string(line) : file;
 }
+
+// Nodes one file may have, aliases counted at every use (the shipped files have a few hundred):
+// a chain of aliases of aliases would otherwise be a tree of billions of nodes to walk and copy.
+constexpr long kMaxNodes = 1000000;
+// Nesting deeper than this is refused (the shipped files nest at most 5 deep; an alias of an
+// enclosing node makes a cycle, which would otherwise recurse without end).
+constexpr int kMaxDepth = 64;
+
+int lineOf(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
+
+// Every key is text (a list or mapping as a key has no name to look up or report), and the
+// tree stays within kMaxNodes.
+void checkTree(const YAML::Node& n, const std::string& file, const std::string& path, long* budget, int depth) {
+  if (depth > kMaxDepth)
+    throw ConfigError(file, lineOf(n), path,
+                      "nested more than " + std::to_string(kMaxDepth) + " deep (or an alias of an enclosing node)");
+  if (--*budget < 0)
+    throw ConfigError(file, lineOf(n), path,
+                      "more than " + std::to_string(kMaxNodes) + " YAML nodes (counting every use of an alias)");
+  if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i) checkTree(n[i], file, path + "[" + std::to_string(i) + "]", budget, depth + 1);
+  } else if (n.IsMap()) {
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      if (!it->first.IsScalar())
+        throw ConfigError(file, lineOf(it->first), path, "expected a key of text, got a list or a mapping");
+      const std::string key = it->first.Scalar();
+      checkTree(it->second, file, path.empty() ? key : path + "." + key, budget, depth + 1);
+    }
+  }
+}
 }  // namespace
 
 ConfigError::ConfigError(const std::string& file, int line, const std::string& key,
@@ -194,6 +224,8 @@ int ConfigNode::getIntInRange(const std::string& key, int lo, int hi, int fallba
 ConfigNode parseConfigText(const std::string& text, const std::string& display_name) {
   try {
     YAML::Node n = YAML::Load(text);
+    long budget = kMaxNodes;
+    checkTree(n, display_name, "", &budget, 0);
     return ConfigNode(n, display_name, "");
   } catch (const YAML::Exception& e) {
     throw ConfigError(display_name, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",

@@ -6,12 +6,17 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <sstream>
+#include <stdexcept>
 
 namespace vigo {
 
 namespace {
 
 float logit(double p) { return static_cast<float>(std::log(p / (1.0 - p))); }
+
+// Lengths in metres are at most this (so that every length / resolution is a voxel count).
+constexpr double kMaxLengthM = 1000.0;
 
 Vec3 positiveVec3(const ConfigNode& node, const std::string& key, const Vec3& fallback,
                   bool allow_zero) {
@@ -20,6 +25,7 @@ Vec3 positiveVec3(const ConfigNode& node, const std::string& key, const Vec3& fa
   for (int k = 0; k < 3; ++k) {
     if (v[k] < 0.0 || (!allow_zero && v[k] == 0.0))
       node.at(key).fail(allow_zero ? "expected three numbers >= 0" : "expected three positive numbers");
+    if (v[k] > kMaxLengthM) node.at(key).fail("expected three numbers <= 1000");
   }
   return v;
 }
@@ -203,7 +209,7 @@ OccupancyMapConfig OccupancyMapConfig::fromConfig(const ConfigNode& node) {
   node.expectKeys({"resolution_m", "p_hit", "p_miss", "p_min", "p_max", "p_occ", "depth_min_m",
                    "depth_max_m", "raycast_max_length_m", "depth_filter_margin_px",
                    "depth_skip_pixel", "raycast_stop_traversals", "cycle_skip_offset", "local_update_range_m", "robot_size_m"});
-  c.resolution_m = node.getPositive("resolution_m", c.resolution_m);
+  c.resolution_m = node.getInRange("resolution_m", 0.01, 10.0, c.resolution_m);
   c.p_hit = node.getInRange("p_hit", 0.5, 0.999, c.p_hit);
   c.p_miss = node.getInRange("p_miss", 0.001, 0.5, c.p_miss);
   c.p_min = node.getInRange("p_min", 0.001, 0.5, c.p_min);
@@ -212,9 +218,10 @@ OccupancyMapConfig OccupancyMapConfig::fromConfig(const ConfigNode& node) {
   if (c.p_occ > c.p_max) node.at("p_occ").fail("p_occ must not exceed p_max");
   if (c.p_hit == 0.5 || c.p_miss == 0.5) node.fail("p_hit and p_miss must differ from 0.5");
   c.depth_min_m = node.getNonNegative("depth_min_m", c.depth_min_m);
-  c.depth_max_m = node.getPositive("depth_max_m", c.depth_max_m);
+  c.depth_max_m = node.getInRange("depth_max_m", 0.0, kMaxLengthM, c.depth_max_m);
   if (c.depth_max_m <= c.depth_min_m) node.fail("depth_max_m must exceed depth_min_m");
   c.raycast_max_length_m = node.getPositive("raycast_max_length_m", c.raycast_max_length_m);
+  if (c.raycast_max_length_m > kMaxLengthM) node.at("raycast_max_length_m").fail("expected a number <= 1000");
   c.depth_filter_margin_px = node.getIntInRange("depth_filter_margin_px", 0, 1000, c.depth_filter_margin_px);
   c.depth_skip_pixel = node.getIntInRange("depth_skip_pixel", 1, 1000, c.depth_skip_pixel);
   c.raycast_stop_traversals = node.getIntInRange("raycast_stop_traversals", 0, 1000, c.raycast_stop_traversals);
@@ -226,6 +233,16 @@ OccupancyMapConfig OccupancyMapConfig::fromConfig(const ConfigNode& node) {
 
 OccupancyMap::OccupancyMap(const OccupancyMapConfig& config, const Box3& world_bounds)
     : cfg_(config), bounds_(world_bounds), origin_(world_bounds.min()), res_(config.resolution_m) {
+  double voxels = 1.0;
+  for (int k = 0; k < 3; ++k) voxels *= std::max(1.0, std::ceil(world_bounds.size[k] / res_ - 1e-9));
+  if (!(voxels <= kMaxVoxels)) {
+    std::ostringstream s;
+    s << "occupancy map: a world of " << world_bounds.size.x() << " x " << world_bounds.size.y() << " x "
+      << world_bounds.size.z() << " m at resolution " << res_ << " m (perception.occupancy_map.resolution_m) is "
+      << voxels << " voxels; expected at most 2^25 = 33554432 (shrink the environment's bounds or coarsen "
+      << "the resolution)";
+    throw std::invalid_argument(s.str());
+  }
   for (int k = 0; k < 3; ++k)
     dims_[k] = std::max(1, static_cast<int>(std::ceil(world_bounds.size[k] / res_ - 1e-9)));
   hit_log_ = logit(cfg_.p_hit);

@@ -51,6 +51,11 @@ using Index3 = Eigen::Vector3i;
 
 class OccupancyMap : public StaticMapView {
  public:
+  // The most voxels one map may have (world bounds / resolution_m on each axis): 32 Mi, about
+  // 12 times the largest shipped world at 0.1 m (2.6 M voxels).
+  static constexpr double kMaxVoxels = double(1 << 25);
+
+  // Throws std::invalid_argument (bad input) when the world needs more than kMaxVoxels voxels.
   OccupancyMap(const OccupancyMapConfig& config, const Box3& world_bounds);
 
   // Ray-cast one depth frame into the map: per-frame hit/miss counting, then one log-odds

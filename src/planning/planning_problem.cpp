@@ -49,6 +49,10 @@ bool MapSnapshot::isUnknown(const Vec3& p) const {
 }
 
 bool MapSnapshot::isInflatedOccupiedLine(const Vec3& a, const Vec3& b) const {
+  // The first and the last sample of the loop below: when either lies outside the grid the
+  // answer is known, and otherwise the segment is short enough to count its samples in an int
+  // (a recorded problem may hold any finite coordinates).
+  if (MapSnapshot::isInflatedOccupied(a) || MapSnapshot::isInflatedOccupied(a + (b - a) * 1.0)) return true;
   const double len = (b - a).norm();
   const int n = std::max(1, static_cast<int>(std::ceil(len / res_)));
   for (int i = 0; i <= n; ++i) {
@@ -83,7 +87,13 @@ constexpr std::uint32_t kMaxProblems = 1u << 20;
 constexpr std::uint32_t kMaxString = 1u << 16;
 constexpr std::uint32_t kMaxObstacles = 1u << 12;
 constexpr std::uint32_t kMaxControlPoints = 1u << 16;
-constexpr std::int64_t kMaxVoxels = std::int64_t{1} << 31;
+// As OccupancyMap::kMaxVoxels: a snapshot copies one occupancy map.
+constexpr std::int64_t kMaxVoxels = std::int64_t{1} << 25;
+// The fewest bytes one problem takes (no obstacles, no control points, a map of one run), and
+// one run of the map: counts read from a file are checked against the bytes left before
+// anything is allocated for them.
+constexpr std::size_t kMinProblemBytes = 190;
+constexpr std::size_t kMapRunBytes = 5;
 
 class Writer {
  public:
@@ -131,6 +141,7 @@ class Reader {
     return s;
   }
   bool atEnd() const { return pos_ == buf_.size(); }
+  std::size_t left() const { return buf_.size() - pos_; }
   [[noreturn]] void fail(const std::string& why) const {
     std::ostringstream m;
     m << path_ << ": not a valid problem file (" << why;
@@ -166,7 +177,7 @@ void writeMap(Writer& w, const MapSnapshot& m) {
 MapSnapshot readMap(Reader& r) {
   const Vec3 origin = r.vec("map origin");
   const double res = r.num("map resolution");
-  if (!(res > 0.0)) r.fail("map resolution must be positive");
+  if (!(res >= 0.01 && res <= 10.0)) r.fail("map resolution must be in [0.01, 10] m");
   Eigen::Vector3i dims;
   std::int64_t voxels = 1;
   for (int k = 0; k < 3; ++k) {
@@ -177,6 +188,7 @@ MapSnapshot readMap(Reader& r) {
   }
   const auto n_runs = r.pod<std::uint64_t>("map run count");
   if (n_runs > static_cast<std::uint64_t>(voxels)) r.fail("more map runs than voxels");
+  if (n_runs > r.left() / kMapRunBytes) r.fail("truncated: fewer bytes than map runs");
   std::vector<std::uint8_t> flags;
   flags.reserve(static_cast<std::size_t>(voxels));
   for (std::uint64_t i = 0; i < n_runs; ++i) {
@@ -246,6 +258,7 @@ ProblemSet readProblemSet(const std::string& path) {
   set.description = r.str("description");
   const auto count = r.pod<std::uint32_t>("problem count");
   if (count > kMaxProblems) r.fail("implausible problem count");
+  if (count > r.left() / kMinProblemBytes) r.fail("truncated: fewer bytes than problems");
   set.problems.reserve(count);
   for (std::uint32_t k = 0; k < count; ++k) {
     r.setProblem(static_cast<int>(k));

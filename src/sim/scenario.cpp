@@ -30,6 +30,26 @@ double StaticShape::distance(const Vec3& p) const {
 
 namespace {
 
+// The elements of a list of at most `max` entries (the error names the key and the limit).
+std::vector<ConfigNode> boundedElements(const ConfigNode& list, int max, const std::string& what) {
+  list.expectSequence();
+  if (list.yaml().size() > static_cast<std::size_t>(max))
+    list.fail("expected at most " + std::to_string(max) + " " + what + ", got " + std::to_string(list.yaml().size()));
+  return list.elements();
+}
+
+// Pillars a forest asks for: density x region area, rounded as generateForest rounds it.
+// Refused above the limit (also a non-finite area), before anything is generated.
+std::string forestTreesError(double density_per_m2, const Vec2& ext) {
+  const double trees = density_per_m2 * ext.x() * ext.y();
+  if (trees < limits::kMaxForestTrees + 0.5) return "";
+  std::ostringstream s;
+  s << "forest of " << trees << " pillars (density " << density_per_m2 << " per m^2 x region " << ext.x() << " x "
+    << ext.y() << " m); expected at most " << limits::kMaxForestTrees
+    << " (lower forest.density or shrink forest.region)";
+  return s.str();
+}
+
 Vec2 asVec2(const ConfigNode& n) {
   if (!n.isSequence() || n.yaml().size() != 2) n.fail("expected a list of 2 numbers [x, y]");
   const auto v = n.asDoubles();
@@ -105,6 +125,8 @@ ForestSpec parseForest(const ConfigNode& n) {
   f.region_max = asVec2(r.at("max"));
   if ((f.region_max - f.region_min).minCoeff() <= 0) r.fail("expected min < max in x and y");
   f.density_per_m2 = n.getInRange("density", 0.0, 2.0, f.density_per_m2);
+  if (const std::string e = forestTreesError(f.density_per_m2, f.region_max - f.region_min); !e.empty())
+    (n.has("density") ? n.at("density") : r).fail(e);
   readRange(n, "radius", &f.radius_min, &f.radius_max, 0.0, true);
   readRange(n, "height", &f.height_min, &f.height_max, 0.0, true);
   f.min_spacing_m = n.getNonNegative("min_spacing", f.min_spacing_m);
@@ -135,7 +157,8 @@ MovingObstacleSpec parseMoving(const ConfigNode& n, int index) {
     n.expectKeys({"pattern", "name", "speed", "turn_rate_rad_s", "leg_timing", "size", "waypoints",
                   "loop"});
     m.pattern = MovingObstacleSpec::Pattern::Patrol;
-    for (const auto& w : n.at("waypoints").elements()) m.waypoints.push_back(asVec2(w));
+    for (const auto& w : boundedElements(n.at("waypoints"), limits::kMaxWaypoints, "waypoints"))
+      m.waypoints.push_back(asVec2(w));
     if (m.waypoints.size() < 2) n.at("waypoints").fail("expected at least 2 waypoints");
     m.loop = n.getBool("loop", m.loop);
   } else if (pattern == "crossing") {
@@ -162,6 +185,9 @@ void generateForest(EnvironmentSpec& env) {
   const ForestSpec& f = env.forest;
   Rng rng(f.seed);
   const Vec2 ext = f.region_max - f.region_min;
+  // Also reached from sweeps (setForestDensity), after the file was read.
+  if (const std::string e = forestTreesError(f.density_per_m2, ext); !e.empty())
+    throw ConfigError(env.file, 0, "forest.density", e);
   const int target = static_cast<int>(std::lround(f.density_per_m2 * ext.x() * ext.y()));
   const std::size_t fixed = env.shapes.size();
   int placed = 0;
@@ -239,6 +265,11 @@ EnvironmentSpec parseEnvironment(const ConfigNode& root) {
   env.bounds_min = b.getVec3("min");
   env.bounds_max = b.getVec3("max");
   if ((env.bounds_max - env.bounds_min).minCoeff() <= 0) b.fail("expected min < max on every axis");
+  if ((env.bounds_max - env.bounds_min).maxCoeff() > limits::kMaxWorldExtentM) {
+    std::ostringstream s;
+    s << "expected at most " << limits::kMaxWorldExtentM << " m from min to max on every axis";
+    b.fail(s.str());
+  }
   env.flight_height = root.getPositive("flight_height", env.flight_height);
   const double wall_height = root.getPositive("wall_height", 2.5);
 
@@ -251,17 +282,19 @@ EnvironmentSpec parseEnvironment(const ConfigNode& root) {
   };
   env.goals.push_back(goalPoint(root.at("start")));
   const ConfigNode goals = root.at("goals");
-  for (const auto& g : goals.elements()) env.goals.push_back(goalPoint(g));
+  for (const auto& g : boundedElements(goals, limits::kMaxGoals, "goals")) env.goals.push_back(goalPoint(g));
   if (env.goals.size() < 2) goals.fail("expected at least one goal");
 
   if (root.has("static")) {
     int i = 0;
-    for (const auto& s : root.at("static").elements()) env.shapes.push_back(parseShape(s, i++, wall_height));
+    for (const auto& s : boundedElements(root.at("static"), limits::kMaxStaticShapes, "static shapes"))
+      env.shapes.push_back(parseShape(s, i++, wall_height));
   }
   if (root.has("forest")) env.forest = parseForest(root.at("forest"));
   if (root.has("moving")) {
     int i = 0;
-    for (const auto& m : root.at("moving").elements()) env.moving.push_back(parseMoving(m, i++));
+    for (const auto& m : boundedElements(root.at("moving"), limits::kMaxMovingObstacles, "moving obstacles"))
+      env.moving.push_back(parseMoving(m, i++));
   }
   if (env.forest.enabled) generateForest(env);
 
@@ -300,7 +333,7 @@ SuiteSpec loadSuite(const std::string& path) {
   suite.file = path;
   suite.name = root.getString("name");
   suite.seed = static_cast<std::uint64_t>(root.getIntInRange("seed", 0, 2147483647, 1));
-  suite.runs = root.getIntInRange("runs", 1, 100000, 1);
+  suite.runs = root.getIntInRange("runs", 1, limits::kMaxRuns, 1);
   if (root.has("methods"))
     for (const auto& m : root.at("methods").elements()) suite.methods.push_back(m.asString());
 

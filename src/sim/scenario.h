@@ -14,6 +14,18 @@
 
 namespace vigo {
 
+// What one input may ask for, so that no file makes the tools allocate without bound or run
+// for hours (each is well above what the shipped suites use; see README, "Limits").
+namespace limits {
+inline constexpr int kMaxRuns = 1000;             // a suite's `runs` (shipped: 20)
+inline constexpr int kMaxGoals = 100;             // an environment's `goals` (shipped: 7)
+inline constexpr int kMaxStaticShapes = 1000;     // `static` entries (shipped: at most 22)
+inline constexpr int kMaxMovingObstacles = 100;   // `moving` entries (shipped: at most 9)
+inline constexpr int kMaxWaypoints = 100;         // a patrol's `waypoints` (shipped: at most 6)
+inline constexpr int kMaxForestTrees = 500;       // forest density x region area (shipped: 36)
+inline constexpr double kMaxWorldExtentM = 1000;  // every axis of `bounds` (shipped: at most 43 m)
+}  // namespace limits
+
 // A static shape. Boxes may be rotated about z (walls are boxes); cylinders are vertical.
 struct StaticShape {
   enum class Kind { Box, Cylinder };

@@ -57,3 +57,34 @@ TEST(Config, MergeOverridesNestedKeys) {
 }
 
 }  // namespace vigo
+
+namespace vigo {
+
+// Found by fuzz_environment: a list as a key made expectKeys throw yaml-cpp's BadConversion.
+TEST(Config, KeysMustBeText) {
+  try {
+    parseConfigText("a: 1\nb:\n  [x, y]: 2\n", "k.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_EQ(e.key(), "b");
+    EXPECT_NE(std::string(e.what()).find("key of text"), std::string::npos) << e.what();
+  }
+}
+
+// Aliases of aliases are counted at every use; an alias of an enclosing node is a cycle.
+TEST(Config, AliasesAndNestingAreBounded) {
+  std::string laughs = "a0: &a0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
+  for (int i = 1; i <= 7; ++i)
+    laughs += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [" + std::string(9, ' ') + "*a" +
+              std::to_string(i - 1) + ", *a" + std::to_string(i - 1) + ", *a" + std::to_string(i - 1) + ", *a" +
+              std::to_string(i - 1) + ", *a" + std::to_string(i - 1) + ", *a" + std::to_string(i - 1) + ", *a" +
+              std::to_string(i - 1) + ", *a" + std::to_string(i - 1) + ", *a" + std::to_string(i - 1) + ", *a" +
+              std::to_string(i - 1) + "]\n";
+  EXPECT_THROW(parseConfigText(laughs, "laughs.yaml"), ConfigError);
+  EXPECT_THROW(parseConfigText("a: &x [1, *x]\n", "cycle.yaml"), ConfigError);
+  EXPECT_THROW(parseConfigText(std::string(100, '[') + std::string(100, ']'), "deep.yaml"), ConfigError);
+  EXPECT_NO_THROW(parseConfigText(std::string(60, '[') + std::string(60, ']'), "ok.yaml"));
+}
+
+}  // namespace vigo
