@@ -13,9 +13,23 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(VIGO_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(VIGO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VIGO_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# The libFuzzer targets (tests/fuzz), alone in their own build directory: clang only, every
+# library under AddressSanitizer + UndefinedBehaviorSanitizer, no app, tests or benchmarks.
+#   CC=clang CXX=clang++ cmake -S . -B build-fuzz -DVIGO_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
+option(VIGO_FUZZ "Build only the libFuzzer targets (needs clang)" OFF)
 
 if(VIGO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(VIGO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "VIGO_FUZZ=ON needs clang (CC=clang CXX=clang++ in a separate build directory such as "
+                        "build-fuzz); tools/bootstrap.sh installs clang and libfuzzer-14-dev")
+  endif()
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -53,6 +67,10 @@ add_subdirectory(src/sensors)
 add_subdirectory(src/perception)
 add_subdirectory(src/planning)
 add_subdirectory(src/bench)
+if(VIGO_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(src/app)
 
 if(VIGO_BUILD_TESTS)

@@ -1,0 +1,3 @@
+base: fz1
+#---
+base: fz0

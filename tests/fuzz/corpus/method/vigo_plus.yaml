@@ -1,0 +1,62 @@
+# Method "vigo_plus": ViGO with every addition of ours. It starts from the paper's method
+# (`base: vigo`) and switches on one idea per key, so that the contribution of any one is a
+# one-line override away (for example `vigo sweep` over a key, or a method file with
+# `base: vigo_plus` that sets one key back to vigo's value). The same single D435i camera,
+# limits, time limit and freeze timeout as every other method; no ground truth.
+# Until the ViGO+ issue re-measures them, these are the settings that the `vigo` row used
+# before the fidelity change (commit b6051e5), where each was measured better on the crowd
+# conditions (people at 0.5-1.5 m/s), as the comments and results/track_eval.md say.
+base: vigo
+description: ViGO+ (ours), ViGO with our planning and perception additions, one key each
+
+planner:
+  navigation:
+    # Escape on failure (see vigo_planner.h): out of the predicted cones instead of holding in
+    # a person's way; only within 100 deg of the heading (the camera sees +-40 deg: a person
+    # behind the drone is not in the obstacle list, so a candidate there only looks clear).
+    escape_directions: 12
+    escape_max_bearing_deg: 100
+    # Obstacle memory: a person who left the view stays an obstacle for 3 s, coasting at its
+    # last velocity (runs 0-3 of the crowd conditions: vigo_gt collisions 10 -> 6 of 84).
+    obstacle_memory_s: 3.0
+    yaw_to_goal: false            # face the travel direction (facing the goal measured worse)
+    fallback_path: astar          # re-plan from an A* path when the straight path ends in static collision
+  optimizer:
+    static_safe_distance_m: 0.5   # the released HEAD distance_threshold (vigo: ICRA-era 1.0)
+    static_penalty: cubic_quadratic  # C1 quadratic continuation beyond d_safe (released code)
+    control_limit_ratio: 0.95     # within the limits at the nominal knot interval
+    time_refine_iterations: 1     # one re-solve at the scaled knot interval (smooths the start's junction)
+    lbfgs_max_iterations: 100
+    lbfgs_past: 3                 # stop when the cost improves less than 1e-3 over 3 steps
+  dynamic_cost:
+    obstacle_radius: half_diagonal  # the circle around the whole footprint
+    safety_distance_m: 0.8
+    vertical_band: true           # the field acts within the person's height +- 0.5 m
+    check: predicted              # time-aligned check against the linear predictions
+    check_horizon_s: 1.5
+    collision_margin_m: 0.45      # robot radius and a little slack
+
+perception:
+  occupancy_map:
+    raycast_stop_traversals: 2    # fewer holes in the free space of a static view
+    cycle_skip_offset: true       # the pixel-skip grid moves 1 px per frame (no ghosts under a still camera)
+  udepth_detector:
+    drop_ground: true             # the floor stays out of the u-depth map
+  map_depth_fusion:
+    square_footprint: max
+    voxels: observed              # only the voxels the current frame hits (no trail)
+    column_min_fraction: 0.5      # sparse noise columns and layers stay out of the hull
+    footprint: points             # the footprint from this frame's depth points
+    split_components: true        # a proposal splits into its connected voxel columns
+  tracker:
+    kf_e_r: 0.1
+    turn_window: 6                # velocity-consistency gate at turns
+    change_frames: 3              # the change detector
+    size_window: 15               # the size hold of the reported velocity
+    max_missed_frames: 2
+    surface_offset_m: 0.03        # near-side bias of the point footprint, growing with d^2
+    surface_offset_per_m2: 0.0052
+  dynamic_filter:
+    min_votes_dynamic: 20         # no confirmation before 20 votes
+    edge_consistency_thresh: 0.5  # both footprint edges must share the motion
+    image_border_px: 8            # a proposal cut by the image's side votes static

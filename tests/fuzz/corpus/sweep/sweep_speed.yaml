@@ -1,0 +1,6 @@
+name: test_speed
+suite: noisy_suite.yaml
+methods: [straight]
+runs: 1
+parameter: obstacle_speed
+values: [0.5, 1.5]
