@@ -20,10 +20,11 @@ MethodSpec loadMethod(const std::string& name, const std::string& configs_dir) {
   // Follow `base:` links (bounded by the cycle check).
   while (true) {
     const fs::path p = fs::path(configs_dir) / (current + ".yaml");
-    if (!fs::exists(p)) {
+    std::error_code ec;  // e.g. a name too long for the filesystem: no such method either
+    if (!fs::exists(p, ec)) {
       // The method files in name order (perception.yaml is shared by every method, not one).
       std::set<std::string> names;
-      if (fs::is_directory(configs_dir))
+      if (fs::is_directory(configs_dir, ec))
         for (const auto& e : fs::directory_iterator(configs_dir))
           if (e.path().extension() == ".yaml" && e.path().stem() != "perception")
             names.insert(e.path().stem().string());

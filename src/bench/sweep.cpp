@@ -15,7 +15,8 @@ SweepSpec loadSweep(const std::string& path) {
   s.name = root.getString("name");
   const ConfigNode suite = root.at("suite");
   const fs::path sp = fs::path(path).parent_path() / suite.asString();
-  if (!fs::exists(sp)) suite.fail("suite file '" + sp.string() + "' does not exist");
+  std::error_code ec;  // e.g. a name too long for the filesystem: not there either
+  if (!fs::exists(sp, ec)) suite.fail("suite file '" + sp.string() + "' does not exist");
   s.suite_file = sp.lexically_normal().string();
   if (root.has("methods"))
     for (const auto& m : root.at("methods").elements()) s.methods.push_back(m.asString());

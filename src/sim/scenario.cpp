@@ -398,7 +398,8 @@ SuiteSpec loadSuite(const std::string& path) {
   for (const auto& e : envs.elements()) {
     const std::string rel = e.asString();
     const fs::path p = fs::path(rel).is_absolute() ? fs::path(rel) : dir / rel;
-    if (!fs::exists(p)) e.fail("environment file '" + p.string() + "' does not exist");
+    std::error_code ec;  // e.g. a name too long for the filesystem: not there either
+    if (!fs::exists(p, ec)) e.fail("environment file '" + p.string() + "' does not exist");
     EnvironmentSpec env = loadEnvironment(p.string());
     applyMovingOverride(env, suite.moving);
     for (const auto& other : suite.environments)

@@ -111,3 +111,23 @@ TEST(ScenarioLimits, Runs) {
 }
 
 }  // namespace vigo
+
+namespace vigo {
+
+// Found by fuzz_sweep: a file name too long for the filesystem made std::filesystem throw
+// (exit 1) instead of the bad-input error naming the key.
+TEST(ScenarioLimits, EnvironmentNameTooLongIsMissing) {
+  namespace fs = std::filesystem;
+  const fs::path p = fs::temp_directory_path() / ("vigo_long_name_" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(p) << "name: t\nenvironments: [" << std::string(300, 'x') << ".yaml]\n";
+  try {
+    loadSuite(p.string());
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "environments[0]") << e.what();
+    EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos) << e.what();
+  }
+  fs::remove(p);
+}
+
+}  // namespace vigo
