@@ -10,11 +10,11 @@
 #include <thread>
 
 #include "app/commands.h"
-#include "bench/batch_runner.h"
-#include "bench/code_version.h"
-#include "bench/method_registry.h"
-#include "bench/result_store.h"
-#include "bench/results_table.h"
+#include "runner/batch_runner.h"
+#include "results/code_version.h"
+#include "runner/method_registry.h"
+#include "results/result_store.h"
+#include "results/results_table.h"
 
 namespace vigo::app {
 

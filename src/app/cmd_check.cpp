@@ -3,7 +3,7 @@
 #include <sstream>
 
 #include "app/commands.h"
-#include "bench/method_registry.h"
+#include "runner/method_registry.h"
 #include "sim/scenario.h"
 
 namespace vigo::app {

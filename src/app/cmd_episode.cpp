@@ -5,10 +5,10 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
-#include "bench/episode_facts.h"
-#include "bench/episode_map.h"
-#include "bench/episode_runner.h"
-#include "bench/episode_video.h"
+#include "results/episode_json.h"
+#include "viz/episode_map.h"
+#include "runner/episode_runner.h"
+#include "viz/episode_video.h"
 #include "sensors/depth_camera.h"
 #include "sim/scenario.h"
 

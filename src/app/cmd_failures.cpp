@@ -3,8 +3,8 @@
 #include <set>
 
 #include "app/commands.h"
-#include "bench/failure_breakdown.h"
-#include "bench/result_store.h"
+#include "results/failure_breakdown.h"
+#include "results/result_store.h"
 
 namespace vigo::app {
 

@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "app/commands.h"
-#include "bench/problem_recorder.h"
+#include "runner/problem_recorder.h"
 
 namespace vigo::app {
 

@@ -5,12 +5,12 @@
 #include <thread>
 
 #include "app/commands.h"
-#include "bench/batch_runner.h"
-#include "bench/code_version.h"
-#include "bench/method_registry.h"
-#include "bench/result_store.h"
-#include "bench/results_table.h"
-#include "bench/sweep.h"
+#include "runner/batch_runner.h"
+#include "results/code_version.h"
+#include "runner/method_registry.h"
+#include "results/result_store.h"
+#include "results/results_table.h"
+#include "runner/sweep.h"
 
 namespace vigo::app {
 

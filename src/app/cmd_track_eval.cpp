@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "app/commands.h"
-#include "bench/track_eval.h"
+#include "runner/track_eval.h"
 
 namespace vigo::app {
 

@@ -4,9 +4,9 @@
 
 #include "app/commands.h"
 #include "core/config.h"
-#include "bench/code_version.h"
-#include "bench/result_store.h"
-#include "bench/results_table.h"
+#include "results/code_version.h"
+#include "results/result_store.h"
+#include "results/results_table.h"
 #include "sim/mujoco_support.h"
 
 int main(int argc, char** argv) {

@@ -1,9 +1,12 @@
-# Every test_*.cpp here is one GoogleTest program linked against vigo_bench.
+# Every test_*.cpp here is one GoogleTest program linked against vigo_results (the
+# end-to-end tests run the `vigo` program and read what it writes).
 file(GLOB VIGO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${VIGO_TESTS})
   get_filename_component(name ${src} NAME_WE)
-  vigo_add_test(${name} SOURCES ${src} LIBS vigo_bench)
+  vigo_add_test(${name} SOURCES ${src} LIBS vigo_results)
 endforeach()
+# The translated Gazebo worlds are read as environments.
+target_link_libraries(test_gazebo_translation PRIVATE vigo_sim)
 # The end-to-end tests run the `vigo` program itself.
 add_dependencies(test_cli vigo)
 add_dependencies(test_bench_cli vigo)

@@ -12,7 +12,7 @@
 #include <sstream>
 #include <thread>
 
-#include "bench/result_store.h"
+#include "results/result_store.h"
 
 namespace fs = std::filesystem;
 

@@ -11,8 +11,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "bench/failure_breakdown.h"
-#include "bench/result_store.h"
+#include "results/failure_breakdown.h"
+#include "results/result_store.h"
 
 namespace fs = std::filesystem;
 

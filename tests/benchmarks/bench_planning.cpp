@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "../planning/grid_map.h"
-#include "bench/problem_recorder.h"
+#include "runner/problem_recorder.h"
 #include "recorded_problems.h"
 #include "core/rng.h"
 #include "planning/vigo_planner.h"

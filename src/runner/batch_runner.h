@@ -1,0 +1,80 @@
+// The benchmark's batch: the ordered list of episodes of a suite, split into shards, run by a
+// pool of worker processes (one OSMesa context each) and written to the results store by the
+// parent alone, one episode per transaction. Results never depend on the number of workers
+// or on sharding: each episode is a pure function of its key.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "results/episode_result.h"
+#include "runner/episode_runner.h"
+#include "results/result_store.h"
+#include "sim/scenario.h"
+
+namespace vigo {
+
+struct EpisodeTask {
+  std::string method, env;
+  int run{0}, goal{1};
+};
+
+// Every episode of the suite in a fixed order (environment, run, goal, method); shard K of N
+// (1-based) keeps the tasks whose index is K-1 modulo N.
+std::vector<EpisodeTask> planEpisodes(const SuiteSpec& suite, const std::vector<std::string>& methods,
+                                      int runs, int shard_index, int shard_count);
+
+struct BatchProgress {
+  std::size_t done{0}, total{0};
+  std::size_t success{0}, collision{0}, freeze{0};
+};
+
+// The time left of a batch, for the progress line only (never in a decision): the expected
+// duration of every episode not yet finished, from the mean wall time of the finished ones of
+// the same environment and method (else of the method, else of the environment, else of
+// all), shared among the worker processes. The suite runs environment by environment, and
+// episodes differ in length by environment and method, so the mean rate of the episodes so
+// far is a poor guide to the rest.
+class BatchEta {
+ public:
+  explicit BatchEta(const std::vector<EpisodeTask>& remaining);
+  void finished(const std::string& env, const std::string& method, double wall_ms);
+  // Seconds left with `jobs` workers; 0 when nothing has finished yet or nothing is left.
+  double secondsLeft(int jobs) const;
+
+ private:
+  struct Stat {
+    double sum_ms{0.0};
+    long count{0};
+    double mean() const { return count > 0 ? sum_ms / count : -1.0; }
+  };
+  std::map<std::pair<std::string, std::string>, long> left_;  // (env, method) -> episodes left
+  std::map<std::pair<std::string, std::string>, Stat> by_pair_;
+  std::map<std::string, Stat> by_method_, by_env_;
+  Stat all_;
+};
+
+struct BatchOptions {
+  int jobs{1};
+  // Called after each stored episode (progress display).
+  std::function<void(const BatchProgress&, const EpisodeResult&)> on_result;
+  // Polled between episodes; returning true stops the batch (Ctrl-C).
+  std::function<bool()> should_stop;
+};
+
+// Runs the tasks that are not yet in the store. Returns the number of episodes run. Throws
+// std::runtime_error if a worker fails (the store keeps every episode finished before).
+std::size_t runBatch(const EpisodeRunner& runner, const std::vector<EpisodeTask>& tasks,
+                     ResultStore& store, const BatchOptions& options);
+
+// Lossless text form of a result, used between workers and the parent.
+std::string serializeResult(const EpisodeResult& r);
+EpisodeResult deserializeResult(const std::string& line);
+
+// Digest of the inputs that define an experiment: the suite and environment files and the
+// resolved method settings.
+std::string experimentDigest(const SuiteSpec& suite, const std::vector<std::string>& method_settings);
+
+}  // namespace vigo

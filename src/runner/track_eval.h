@@ -1,0 +1,33 @@
+// Evaluation of the dynamic-obstacle tracking against the simulator's ground truth
+// (the paper's Table I): fly episodes and compare every confirmed dynamic track per frame.
+#pragma once
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "runner/episode_runner.h"
+#include "runner/visibility.h"  // obstaclesInView
+#include "perception/track_evaluator.h"
+
+namespace vigo {
+
+struct TrackEvalOptions {
+  std::string method{"vigo"};
+  std::vector<std::string> envs;  // empty = all of the suite's
+  int runs{1};
+  double visible_range_m{5.0};    // true obstacles farther than this count as not in view
+  // Optional: one CSV line per matched track sample and per in-view true obstacle (for
+  // breaking the errors down); null = none.
+  std::ostream* samples{nullptr};
+};
+
+struct TrackEvalReport {
+  TrackEvalResult total;
+  std::vector<std::pair<std::string, TrackEvalResult>> per_env;
+  int episodes{0};
+};
+
+TrackEvalReport evaluateTracking(const EpisodeRunner& runner, const TrackEvalOptions& options);
+
+}  // namespace vigo

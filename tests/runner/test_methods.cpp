@@ -1,0 +1,131 @@
+// Every method in the simulator: static courses are flown to the goal without collision; the
+// receding horizon makes a difference only when something moves.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include "runner/episode_runner.h"
+
+namespace vigo {
+
+namespace {
+const std::string kData = std::string(VIGO_SOURCE_DIR) + "/tests/data/";
+const std::string kConfigs = std::string(VIGO_SOURCE_DIR) + "/configs";
+}  // namespace
+
+TEST(Methods, EachMethodFliesAStaticCourseToItsGoal) {
+  const SuiteSpec s = loadSuite(kData + "methods_suite.yaml");
+  const EpisodeRunner runner(s, kConfigs);
+  for (const std::string m :
+       {"ego", "vigo_no_vision", "vigo_no_rh", "vigo", "vigo_plus", "vigo_fake"}) {
+    const EpisodeResult r = runner.run("pillars", m, 0, 1);
+    EXPECT_EQ(r.outcome, Outcome::Success) << m << ": " << r.reason;
+    EXPECT_GT(r.min_clearance_static_m, 0.3) << m;
+  }
+}
+
+TEST(Methods, RecedingHorizonMattersOnlyWithMovingObstacles) {
+  const SuiteSpec s = loadSuite(kData + "methods_suite.yaml");
+  const EpisodeRunner runner(s, kConfigs);
+  // No moving obstacles: the dynamic cost is zero, both variants fly the same trajectory.
+  EXPECT_EQ(runner.run("pillars", "vigo", 0, 1).digest, runner.run("pillars", "vigo_no_rh", 0, 1).digest);
+  // A person crossing in view: the prediction cone changes the trajectory, as seen by the
+  // vision pipeline and with the true obstacle states.
+  EXPECT_NE(runner.run("crossing", "vigo", 0, 1).digest, runner.run("crossing", "vigo_no_rh", 0, 1).digest);
+  const std::string dir = ::testing::TempDir() + "/vigo_methods_gt";
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy(kConfigs, dir, std::filesystem::copy_options::overwrite_existing | std::filesystem::copy_options::recursive);
+  std::ofstream(dir + "/vigo_no_rh_fake.yaml")
+      << "base: vigo_no_rh\nperception:\n  mode: ground_truth\n"
+         "  ground_truth:\n    view_fov_rad: 3.141592653589793\n";
+  const EpisodeRunner gt(s, dir);
+  EXPECT_NE(gt.run("crossing", "vigo_fake", 0, 1).digest,
+            gt.run("crossing", "vigo_no_rh_fake", 0, 1).digest);
+}
+
+namespace {
+// Every leaf of a resolved method configuration as "dotted.key" -> its YAML text.
+void flatten(const YAML::Node& n, const std::string& prefix,
+             std::map<std::string, std::string>* out) {
+  if (n.IsMap()) {
+    for (const auto& kv : n)
+      flatten(
+          kv.second,
+          prefix.empty() ? kv.first.as<std::string>() : prefix + "." + kv.first.as<std::string>(),
+          out);
+  } else {
+    (*out)[prefix] = yamlToString(n);
+  }
+}
+// The keys whose values differ between two methods (present in one only, or different).
+std::set<std::string> differingKeys(const std::string& a, const std::string& b) {
+  std::map<std::string, std::string> fa, fb;
+  flatten(loadMethod(a, kConfigs).resolved, "", &fa);
+  flatten(loadMethod(b, kConfigs).resolved, "", &fb);
+  std::set<std::string> out;
+  for (const auto& [k, v] : fa)
+    if (!fb.count(k) || fb.at(k) != v) out.insert(k);
+  for (const auto& [k, v] : fb)
+    if (!fa.count(k)) out.insert(k);
+  out.erase("description");
+  return out;
+}
+}  // namespace
+
+// The paper's ablations change exactly what the paper names (Table II): "w/o Vision" turns off
+// the vision detection (the occupancy map alone), "w/o RH" the receding horizon of the
+// dynamic cost.
+TEST(Methods, EachAblationDiffersFromVigoInExactlyWhatThePaperNames) {
+  EXPECT_EQ(differingKeys("vigo", "vigo_no_vision"), (std::set<std::string>{"perception.mode"}));
+  EXPECT_EQ(differingKeys("vigo", "vigo_no_rh"),
+            (std::set<std::string>{"planner.dynamic_cost.use_prediction"}));
+  // The authors' simulated detector: the true obstacles in a +-90 deg, 7 m cone, nothing else.
+  EXPECT_EQ(differingKeys("vigo", "vigo_fake"),
+            (std::set<std::string>{"perception.mode", "perception.ground_truth.view_fov_rad"}));
+}
+
+// vigo_plus is vigo with our additions, each behind its own key: every key its file sets
+// changes a value of vigo's (no key is a no-op), and nothing else differs.
+TEST(Methods, VigoPlusSetsOnlyKeysThatChangeVigo) {
+  std::map<std::string, std::string> own;
+  const ConfigNode file = loadConfigFile(kConfigs + "/vigo_plus.yaml");
+  YAML::Node body = YAML::Clone(file.yaml());
+  body.remove("base");
+  body.remove("description");
+  flatten(body, "", &own);
+  std::set<std::string> own_keys;
+  for (const auto& [k, v] : own) own_keys.insert(k);
+  EXPECT_EQ(differingKeys("vigo", "vigo_plus"), own_keys);
+  EXPECT_GT(own_keys.size(), 20u);
+}
+
+TEST(Methods, UnknownMethodOrKeyIsAClearError) {
+  const SuiteSpec s = loadSuite(kData + "methods_suite.yaml");
+  try {
+    loadMethod("vigo_turbo", kConfigs);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown method 'vigo_turbo'"), std::string::npos) << e.what();
+    // The known methods in name order, without the shared perception file.
+    EXPECT_NE(std::string(e.what()).find("(known methods: ego, straight, "), std::string::npos)
+        << e.what();
+    EXPECT_EQ(std::string(e.what()).find("perception"), std::string::npos) << e.what();
+  }
+  // An unknown key in a method variant is named with its file and line.
+  const std::string dir = ::testing::TempDir() + "/vigo_methods_cfg";
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy(kConfigs, dir, std::filesystem::copy_options::overwrite_existing | std::filesystem::copy_options::recursive);
+  std::ofstream(dir + "/vigo_typo.yaml") << "base: vigo\nplanner:\n  dynamic_cost:\n    horizon_typo: 3\n";
+  const EpisodeRunner runner(s, dir);
+  try {
+    runner.run("pillars", "vigo_typo", 0, 1);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("horizon_typo"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace vigo
