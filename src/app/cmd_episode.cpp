@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
-#include "results/episode_json.h"
+#include "results/episode_fields.h"
 #include "viz/episode_map.h"
 #include "runner/episode_runner.h"
 #include "viz/episode_video.h"
@@ -72,32 +72,10 @@ void addEpisodeCommand(CLI::App& app, Runner* run) {
             << p.setpoint.x() << "," << p.setpoint.y() << "," << p.setpoint.z() << "," << p.holding << "\n";
       if (!csv) throw std::runtime_error(o->dump + "/trajectory.csv: cannot write");
     }
-    nlohmann::ordered_json j;
-    j["env"] = r.key.env;
-    j["method"] = r.key.method;
-    j["run"] = r.key.run;
-    j["goal"] = r.key.goal;
-    j["seed"] = r.key.seed;
-    j["outcome"] = outcomeName(r.outcome);
-    j["reason"] = r.reason;
-    j["flight_time_s"] = r.flight_time_s;
-    j["path_length_m"] = r.path_length_m;
-    j["min_clearance_static_m"] = r.min_clearance_static_m;
-    j["min_clearance_dynamic_m"] = r.min_clearance_dynamic_m;
-    j["replans"] = r.replans;
-    j["planner_failures"] = r.planner_failures;
-    j["digest"] = r.digest;
-    j["facts"] = factsToJson(r.facts);
-    nlohmann::ordered_json t;
-    t["wall_ms"] = r.timings.wall_ms;
-    t["render_ms"] = r.timings.render_ms;
-    t["perception_ms"] = r.timings.perception_ms;
-    t["planning_ms"] = r.timings.planning_ms;
-    t["physics_ms"] = r.timings.physics_ms;
-    t["facts_ms"] = r.timings.facts_ms;
-    t["frames"] = r.timings.frames;
-    t["sim_seconds_per_wall_second"] = r.timings.wall_ms > 0 ? r.flight_time_s / (r.timings.wall_ms / 1000.0) : 0.0;
-    j["timings"] = t;
+    // The episode's fields as everywhere (results/episode_fields.h), and the speed.
+    nlohmann::ordered_json j = r;
+    j["timings"]["sim_seconds_per_wall_second"] =
+        r.timings.wall_ms > 0 ? r.flight_time_s / (r.timings.wall_ms / 1000.0) : 0.0;
     std::cout << j.dump() << "\n";
     return 0;
   };

@@ -8,7 +8,7 @@
 #include <sstream>
 #include <tuple>
 
-#include "results/episode_json.h"
+#include "results/episode_fields.h"
 #include "results/results_table.h"
 
 namespace vigo {

@@ -10,6 +10,8 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <span>
+#include <string_view>
 #include <system_error>
 #include <utility>
 
@@ -33,12 +35,6 @@ constexpr std::int64_t kOldestReadableVersion = 1;
 }
 
 std::string inQuotes(const std::string& s) { return "'" + s + "'"; }
-
-std::string realText(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
 
 // One prepared statement; every SQLite failure becomes a StoreError naming the file and the
 // statement's purpose.
@@ -142,8 +138,9 @@ class Transaction {
   bool open_{true};
 };
 
-// The whole schema, created in one transaction together with the enums and the experiment.
-const char* const kSchemaSql = R"sql(
+// The schema, created in one transaction together with the enums and the experiment. The
+// episode tables take their columns from the column tables (results/episode_fields.h).
+const char* const kFixedSchemaSql = R"sql(
 CREATE TABLE experiments (
   id INTEGER PRIMARY KEY AUTOINCREMENT,
   suite_name TEXT NOT NULL,
@@ -165,84 +162,124 @@ CREATE TABLE enums (
   description TEXT NOT NULL,
   PRIMARY KEY (name, value)
 );
-CREATE TABLE episodes (
-  id INTEGER PRIMARY KEY AUTOINCREMENT,
-  experiment_id INTEGER NOT NULL REFERENCES experiments(id) ON DELETE CASCADE,
-  method_id INTEGER NOT NULL REFERENCES methods(id) ON DELETE CASCADE,
-  env TEXT NOT NULL,
-  run INTEGER NOT NULL,
-  goal INTEGER NOT NULL,
-  seed TEXT NOT NULL,
-  outcome INTEGER NOT NULL CHECK (outcome IN (0, 1, 2)),
-  reason TEXT NOT NULL,
-  flight_time_s REAL,
-  path_length_m REAL,
-  min_clearance_static_m REAL,
-  min_clearance_dynamic_m REAL,
-  replans INTEGER NOT NULL,
-  planner_failures INTEGER NOT NULL,
-  digest TEXT NOT NULL,
-  end_event INTEGER CHECK (end_event IS NULL OR end_event IN (0, 1, 2, 3, 4)),
-  contact_mover INTEGER,
-  hold_start_s REAL,
-  hold_mover INTEGER,
-  hold_mover_clearance_m REAL,
-  UNIQUE (experiment_id, method_id, env, run, goal)
-);
-CREATE TABLE episode_movers (
-  episode_id INTEGER NOT NULL REFERENCES episodes(id) ON DELETE CASCADE,
-  mover INTEGER NOT NULL,
-  name TEXT NOT NULL,
-  first_in_view_s REAL,
-  last_in_view_s REAL,
-  first_dynamic_s REAL,
-  last_dynamic_s REAL,
-  in_view_last_frame INTEGER NOT NULL,
-  dynamic_last_frame INTEGER NOT NULL,
-  PRIMARY KEY (episode_id, mover)
-);
-CREATE TABLE timings (
-  episode_id INTEGER PRIMARY KEY REFERENCES episodes(id) ON DELETE CASCADE,
-  render_ms REAL,
-  perception_ms REAL,
-  planning_ms REAL,
-  physics_ms REAL,
-  wall_ms REAL,
-  frames INTEGER,
-  plan_median_ms REAL,
-  plan_p99_ms REAL,
-  facts_ms REAL
-);
-CREATE VIEW episodes_readable AS
-  SELECT e.id, m.name AS method, e.env, e.run, e.goal, e.seed, n.description AS outcome,
-         e.reason, e.flight_time_s, e.path_length_m, e.min_clearance_static_m,
-         e.min_clearance_dynamic_m, e.replans, e.planner_failures, e.digest,
-         x.description AS end_event, e.contact_mover, e.hold_start_s, e.hold_mover,
-         e.hold_mover_clearance_m
-  FROM episodes e JOIN methods m ON m.id = e.method_id
-  LEFT JOIN enums n ON n.name = 'outcome' AND n.value = e.outcome
-  LEFT JOIN enums x ON x.name = 'end_event' AND x.value = e.end_event;
 )sql";
+
+// The method is stored as a reference to the methods table, not as a column of its own.
+bool isMethod(const char* column) { return std::string_view(column) == "method"; }
+
+// A column's SQL type. `nullable`: a column of a group that may be absent as a whole (the
+// facts, the timings), so that NULL means "not recorded".
+std::string sqlType(const char* name, FieldKind kind, bool nullable) {
+  switch (kind) {
+    case FieldKind::Text:
+    case FieldKind::Seed: return "TEXT NOT NULL";
+    case FieldKind::Integer: return nullable ? "INTEGER" : "INTEGER NOT NULL";
+    case FieldKind::Real: return "REAL";
+    case FieldKind::Outcome:
+      return std::string("INTEGER NOT NULL CHECK (") + name + " IN (0, 1, 2))";
+    case FieldKind::EndEvent:
+      return std::string("INTEGER CHECK (") + name + " IS NULL OR " + name + " IN (0, 1, 2, 3, 4))";
+    case FieldKind::Index: return "INTEGER";
+    case FieldKind::Flag: return "INTEGER NOT NULL";
+  }
+  return "";
+}
+
+template <typename Rec>
+void addColumnsSql(std::string& sql, std::span<const Column<Rec>> columns, bool nullable) {
+  for (const auto& c : columns)
+    if (!isMethod(c.name)) sql += std::string("  ") + c.name + " " + sqlType(c.name, c.kind, nullable) + ",\n";
+}
+
+std::string schemaSql() {
+  std::string sql = kFixedSchemaSql;
+  sql +=
+      "CREATE TABLE episodes (\n"
+      "  id INTEGER PRIMARY KEY AUTOINCREMENT,\n"
+      "  experiment_id INTEGER NOT NULL REFERENCES experiments(id) ON DELETE CASCADE,\n"
+      "  method_id INTEGER NOT NULL REFERENCES methods(id) ON DELETE CASCADE,\n";
+  addColumnsSql(sql, episodeColumns(), false);
+  addColumnsSql(sql, factColumns(), true);
+  sql += "  UNIQUE (experiment_id, method_id, env, run, goal)\n);\n";
+  sql +=
+      "CREATE TABLE episode_movers (\n"
+      "  episode_id INTEGER NOT NULL REFERENCES episodes(id) ON DELETE CASCADE,\n"
+      "  mover INTEGER NOT NULL,\n";
+  addColumnsSql(sql, moverColumns(), false);
+  sql += "  PRIMARY KEY (episode_id, mover)\n);\n";
+  sql +=
+      "CREATE TABLE timings (\n"
+      "  episode_id INTEGER PRIMARY KEY REFERENCES episodes(id) ON DELETE CASCADE,\n";
+  addColumnsSql(sql, timingColumns(), true);
+  sql.erase(sql.size() - 2, 1);  // the last comma
+  sql += ");\n";
+  // The view for the sqlite3 shell: the enums by name.
+  sql += "CREATE VIEW episodes_readable AS\n  SELECT e.id, m.name AS method";
+  auto viewColumns = [&](auto columns) {
+    for (const auto& c : columns) {
+      if (isMethod(c.name)) continue;
+      if (c.kind == FieldKind::Outcome)
+        sql += std::string(", n.description AS ") + c.name;
+      else if (c.kind == FieldKind::EndEvent)
+        sql += std::string(", x.description AS ") + c.name;
+      else
+        sql += std::string(", e.") + c.name;
+    }
+  };
+  viewColumns(episodeColumns());
+  viewColumns(factColumns());
+  sql +=
+      "\n  FROM episodes e JOIN methods m ON m.id = e.method_id\n"
+      "  LEFT JOIN enums n ON n.name = 'outcome' AND n.value = e.outcome\n"
+      "  LEFT JOIN enums x ON x.name = 'end_event' AND x.value = e.end_event;\n";
+  return sql;
+}
 
 const char* const kRequiredTables[] = {"experiments", "methods", "enums", "episodes", "timings"};
 const char* const kRequiredTablesV2[] = {"episode_movers"};
 
-// Episode columns in the order readEpisode() expects; the key lookup and the listing share it.
-// A version 1 file has no facts: NULLs stand for them.
+// Where each group of columns sits in a row of episodeSelect().
+struct SelectLayout {
+  int facts{0};         // first fact column
+  int has_timings{0};   // 1 when the episode has a timings row
+  int timings{0};       // first timing column
+  int id{0};            // episodes.id
+};
+SelectLayout selectLayout() {
+  SelectLayout l;
+  l.facts = static_cast<int>(episodeColumns().size());
+  l.has_timings = l.facts + static_cast<int>(factColumns().size());
+  l.timings = l.has_timings + 1;
+  l.id = l.timings + static_cast<int>(timingColumns().size());
+  return l;
+}
+
+// A column list for a SELECT; columns newer than the file's schema version read as NULL.
+template <typename Rec>
+void addSelectColumns(std::string& sql, std::span<const Column<Rec>> columns, const char* table,
+                      std::int64_t schema_version) {
+  for (const auto& c : columns) {
+    if (isMethod(c.name))
+      sql += "m.name, ";
+    else if (c.since > schema_version)
+      sql += "NULL, ";
+    else
+      sql += std::string(table) + "." + c.name + ", ";
+  }
+}
+
+// Episode columns in the order readEpisode() expects (selectLayout()); the key lookup and the
+// listing share it.
 std::string episodeSelect(std::int64_t schema_version) {
-  return std::string(
-             "SELECT m.name, e.env, e.run, e.goal, e.seed, e.outcome, e.reason, e.flight_time_s, "
-             "e.path_length_m, e.min_clearance_static_m, e.min_clearance_dynamic_m, e.replans, "
-             "e.planner_failures, e.digest, t.episode_id IS NOT NULL, t.render_ms, t.perception_ms, "
-             "t.planning_ms, t.physics_ms, t.wall_ms, t.frames, t.plan_median_ms, t.plan_p99_ms, ") +
-         (schema_version >= 2
-              ? "e.end_event, e.contact_mover, e.hold_start_s, e.hold_mover, e.hold_mover_clearance_m, "
-                "t.facts_ms, "
-              : "NULL, NULL, NULL, NULL, NULL, NULL, ") +
+  std::string sql = "SELECT ";
+  addSelectColumns(sql, episodeColumns(), "e", schema_version);
+  addSelectColumns(sql, factColumns(), "e", schema_version);
+  sql += "t.episode_id IS NOT NULL, ";
+  addSelectColumns(sql, timingColumns(), "t", schema_version);
+  return sql +
          "e.id FROM episodes e JOIN methods m ON m.id = e.method_id "
          "LEFT JOIN timings t ON t.episode_id = e.id ";
 }
-constexpr int kEpisodeIdColumn = 29;
 
 std::uint64_t parseSeed(const fs::path& file, const std::string& text, const std::string& where) {
   try {
@@ -254,52 +291,93 @@ std::uint64_t parseSeed(const fs::path& file, const std::string& text, const std
   fail(file, "damaged: seed " + inQuotes(text) + " of " + where + " is not an unsigned integer");
 }
 
-EpisodeResult readEpisode(const Statement& s, const fs::path& file, bool include_timings) {
-  EpisodeResult r;
-  r.key.method = s.text(0);
-  r.key.env = s.text(1);
-  r.key.run = s.integer(2);
-  r.key.goal = s.integer(3);
-  r.key.seed = parseSeed(file, s.text(4), "episode " + toString(episodeId(r.key)));
-  int outcome = s.integer(5);
-  if (outcome < 0 || outcome > 2)
-    fail(file, "damaged: outcome value " + std::to_string(outcome) + " of episode " +
-                   toString(episodeId(r.key)));
-  r.outcome = static_cast<Outcome>(outcome);
-  r.reason = s.text(6);
-  r.flight_time_s = s.real(7);
-  r.path_length_m = s.real(8);
-  r.min_clearance_static_m = s.real(9);
-  r.min_clearance_dynamic_m = s.real(10);
-  r.replans = s.integer(11);
-  r.planner_failures = s.integer(12);
-  r.digest = s.text(13);
-  if (include_timings && s.integer(14) != 0) {
-    r.timings.render_ms = s.real(15);
-    r.timings.perception_ms = s.real(16);
-    r.timings.planning_ms = s.real(17);
-    r.timings.physics_ms = s.real(18);
-    r.timings.wall_ms = s.real(19);
-    r.timings.frames = s.integer(20);
-    r.timings.plan_median_ms = s.real(21);
-    r.timings.plan_p99_ms = s.real(22);
-    r.timings.facts_ms = s.isNull(28) ? 0.0 : s.real(28);
+// One column of a row into its field. `where` names the row in the message of a damaged value.
+template <typename Rec>
+void readColumn(const Statement& s, int i, const Column<Rec>& c, Rec& rec, const fs::path& file,
+                const std::string& where) {
+  switch (c.kind) {
+    case FieldKind::Text: c.set(rec, s.text(i)); return;
+    case FieldKind::Integer: c.set(rec, s.int64(i)); return;
+    case FieldKind::Real: c.set(rec, s.real(i)); return;
+    case FieldKind::Seed: c.set(rec, parseSeed(file, s.text(i), where)); return;
+    case FieldKind::Index: c.set(rec, s.isNull(i) ? std::int64_t{-1} : s.int64(i)); return;
+    case FieldKind::Flag: c.set(rec, std::int64_t{s.int64(i) != 0 ? 1 : 0}); return;
+    case FieldKind::Outcome:
+    case FieldKind::EndEvent: {
+      const std::int64_t v = s.int64(i);
+      const std::int64_t max = c.kind == FieldKind::Outcome ? 2 : 4;
+      if (v < 0 || v > max)
+        fail(file, std::string("damaged: ") + c.name + " value " + std::to_string(v) + " of " + where);
+      c.set(rec, v);
+      return;
+    }
   }
-  // The facts: NULL end_event = not recorded (a version 1 file, or an episode merged from one).
-  // The movers' rows are read apart (readMovers).
-  if (!s.isNull(23)) {
-    const int end = s.integer(23);
-    if (end < 0 || end > 4)
-      fail(file, "damaged: end_event value " + std::to_string(end) + " of episode " +
-                     toString(episodeId(r.key)));
+}
+
+// The columns of a row from `first` on; those newer than the file keep their defaults.
+template <typename Rec>
+void readColumns(const Statement& s, int first, std::span<const Column<Rec>> columns, Rec& rec,
+                 const fs::path& file, std::int64_t schema_version, const std::string& where) {
+  for (std::size_t k = 0; k < columns.size(); ++k)
+    if (columns[k].since <= schema_version)
+      readColumn(s, first + static_cast<int>(k), columns[k], rec, file, where);
+}
+
+EpisodeResult readEpisode(const Statement& s, const fs::path& file, std::int64_t schema_version,
+                          bool include_timings) {
+  const SelectLayout l = selectLayout();
+  EpisodeResult r;
+  // The key columns come first, so that a damaged value later in the row can name the episode.
+  std::string where = "episode";
+  const auto columns = episodeColumns();
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    readColumn(s, static_cast<int>(k), columns[k], r, file, where);
+    where = "episode " + toString(episodeId(r.key));
+  }
+  if (include_timings && s.integer(l.has_timings) != 0)
+    readColumns(s, l.timings, timingColumns(), r.timings, file, schema_version, where);
+  // The facts: NULL in their first column = not recorded (a version 1 file, or an episode
+  // merged from one). The movers' rows are read apart (readMovers).
+  if (!s.isNull(l.facts)) {
     r.facts.recorded = true;
-    r.facts.end = static_cast<EndEvent>(end);
-    r.facts.contact_mover = s.isNull(24) ? -1 : s.integer(24);
-    r.facts.hold_start_s = s.real(25);
-    r.facts.hold_mover = s.isNull(26) ? -1 : s.integer(26);
-    r.facts.hold_mover_clearance_m = s.real(27);
+    readColumns(s, l.facts, factColumns(), r.facts, file, schema_version, where);
   }
   return r;
+}
+
+// Binds one field to parameter i of an INSERT; NaN and index -1 are left NULL.
+template <typename Rec>
+void bindColumn(Statement& s, int i, const Column<Rec>& c, const Rec& rec) {
+  const FieldValue v = c.get(rec);
+  switch (c.kind) {
+    case FieldKind::Text: s.bind(i, std::get<std::string>(v)); return;
+    case FieldKind::Seed: s.bind(i, std::to_string(std::get<std::uint64_t>(v))); return;
+    case FieldKind::Real: s.bind(i, std::get<double>(v)); return;  // NaN is stored as NULL
+    case FieldKind::Index:
+      if (std::get<std::int64_t>(v) >= 0) s.bind(i, std::get<std::int64_t>(v));
+      return;
+    case FieldKind::Integer:
+    case FieldKind::Flag:
+    case FieldKind::Outcome:
+    case FieldKind::EndEvent: s.bind(i, std::get<std::int64_t>(v)); return;
+  }
+}
+
+// The names of columns to insert (the method is inserted as method_id, by the caller).
+template <typename Rec>
+void addNames(std::vector<std::string>& names, std::span<const Column<Rec>> columns) {
+  for (const auto& c : columns)
+    if (!isMethod(c.name)) names.push_back(c.name);
+}
+
+// "INSERT INTO table(names...) VALUES (?, ...)".
+std::string insertSql(const char* table, const std::vector<std::string>& names) {
+  std::string sql = std::string("INSERT INTO ") + table + "(", values;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    sql += (i ? ", " : "") + names[i];
+    values += i ? ", ?" : "?";
+  }
+  return sql + ") VALUES (" + values + ")";
 }
 
 std::string currentUtcDate() {
@@ -411,74 +489,6 @@ std::string toString(const EpisodeId& id) {
          std::to_string(id.goal);
 }
 
-std::string deterministicDifference(const EpisodeResult& a, const EpisodeResult& b) {
-  auto text = [](const char* field, const std::string& x, const std::string& y) {
-    return x == y ? std::string()
-                  : std::string(field) + " (" + inQuotes(x) + " vs " + inQuotes(y) + ")";
-  };
-  auto integer = [](const char* field, long long x, long long y) {
-    return x == y
-               ? std::string()
-               : std::string(field) + " (" + std::to_string(x) + " vs " + std::to_string(y) + ")";
-  };
-  // Stored doubles round-trip exactly, so equality is exact (NaN is stored as NULL and read back
-  // as NaN, hence NaN equals NaN here).
-  auto real = [](const char* field, double x, double y) {
-    bool same = x == y || (std::isnan(x) && std::isnan(y));
-    return same ? std::string()
-                : std::string(field) + " (" + realText(x) + " vs " + realText(y) + ")";
-  };
-  for (const std::string& d :
-       {text("method", a.key.method, b.key.method), text("env", a.key.env, b.key.env),
-        integer("run", a.key.run, b.key.run), integer("goal", a.key.goal, b.key.goal),
-        a.key.seed == b.key.seed
-            ? std::string()
-            : "seed (" + std::to_string(a.key.seed) + " vs " + std::to_string(b.key.seed) + ")",
-        text("outcome", outcomeName(a.outcome), outcomeName(b.outcome)),
-        text("reason", a.reason, b.reason), real("flight_time_s", a.flight_time_s, b.flight_time_s),
-        real("path_length_m", a.path_length_m, b.path_length_m),
-        real("min_clearance_static_m", a.min_clearance_static_m, b.min_clearance_static_m),
-        real("min_clearance_dynamic_m", a.min_clearance_dynamic_m, b.min_clearance_dynamic_m),
-        integer("replans", a.replans, b.replans),
-        integer("planner_failures", a.planner_failures, b.planner_failures),
-        text("digest", a.digest, b.digest)}) {
-    if (!d.empty()) return d;
-  }
-  // The failure facts (deterministic too).
-  const EpisodeFacts& fa = a.facts;
-  const EpisodeFacts& fb = b.facts;
-  if (fa.recorded != fb.recorded)
-    return std::string("facts (") + (fa.recorded ? "recorded" : "not recorded") + " vs " +
-           (fb.recorded ? "recorded" : "not recorded") + ")";
-  if (!fa.recorded) return {};
-  for (const std::string& d :
-       {text("end_event", endEventName(fa.end), endEventName(fb.end)),
-        integer("contact_mover", fa.contact_mover, fb.contact_mover),
-        real("hold_start_s", fa.hold_start_s, fb.hold_start_s),
-        integer("hold_mover", fa.hold_mover, fb.hold_mover),
-        real("hold_mover_clearance_m", fa.hold_mover_clearance_m, fb.hold_mover_clearance_m),
-        integer("number of movers", static_cast<long long>(fa.movers.size()),
-                static_cast<long long>(fb.movers.size()))}) {
-    if (!d.empty()) return d;
-  }
-  for (std::size_t i = 0; i < fa.movers.size(); ++i) {
-    const MoverFacts& x = fa.movers[i];
-    const MoverFacts& y = fb.movers[i];
-    const std::string m = "movers[" + std::to_string(i) + "].";
-    for (const std::string& d :
-         {text((m + "name").c_str(), x.name, y.name),
-          real((m + "first_in_view_s").c_str(), x.first_in_view_s, y.first_in_view_s),
-          real((m + "last_in_view_s").c_str(), x.last_in_view_s, y.last_in_view_s),
-          real((m + "first_dynamic_s").c_str(), x.first_dynamic_s, y.first_dynamic_s),
-          real((m + "last_dynamic_s").c_str(), x.last_dynamic_s, y.last_dynamic_s),
-          integer((m + "in_view_last_frame").c_str(), x.in_view_last_frame, y.in_view_last_frame),
-          integer((m + "dynamic_last_frame").c_str(), x.dynamic_last_frame, y.dynamic_last_frame)}) {
-      if (!d.empty()) return d;
-    }
-  }
-  return {};
-}
-
 // One connection to one file. Not shared between threads: the runner writes from one thread.
 struct ResultStore::Impl {
   fs::path path;
@@ -526,7 +536,7 @@ struct ResultStore::Impl {
   }
 
   void initialise(const ExperimentInfo& info) {
-    exec(db, path, kSchemaSql);
+    exec(db, path, schemaSql().c_str());
     {
       Statement s(db, path, "INSERT INTO enums(name, value, description) VALUES ('outcome', ?, ?)");
       for (Outcome o : {Outcome::Success, Outcome::Collision, Outcome::Freeze}) {
@@ -565,28 +575,22 @@ struct ResultStore::Impl {
     std::map<std::int64_t, std::size_t> index;
     for (std::size_t i = 0; i < ids.size(); ++i) index[ids[i]] = i;
     const bool one = ids.size() == 1;
-    Statement s(db, path,
-                one ? "SELECT episode_id, mover, name, first_in_view_s, last_in_view_s, first_dynamic_s, "
-                      "last_dynamic_s, in_view_last_frame, dynamic_last_frame FROM episode_movers "
-                      "WHERE episode_id = ? ORDER BY mover"
-                    : "SELECT episode_id, mover, name, first_in_view_s, last_in_view_s, first_dynamic_s, "
-                      "last_dynamic_s, in_view_last_frame, dynamic_last_frame FROM episode_movers "
-                      "ORDER BY episode_id, mover");
+    std::string sql = "SELECT episode_id, mover, ";
+    addSelectColumns(sql, moverColumns(), "episode_movers", schema_version);
+    sql.erase(sql.size() - 2);  // the last ", "
+    sql += one ? " FROM episode_movers WHERE episode_id = ? ORDER BY mover"
+               : " FROM episode_movers ORDER BY episode_id, mover";
+    Statement s(db, path, sql.c_str());
     if (one) s.bind(1, ids[0]);
     while (s.step()) {
       auto it = index.find(s.int64(0));
       if (it == index.end()) continue;
       EpisodeResult& r = results[it->second];
+      const std::string where = "episode " + toString(episodeId(r.key));
       if (s.integer(1) != static_cast<int>(r.facts.movers.size()))
-        fail(path, "damaged: mover rows of episode " + toString(episodeId(r.key)) + " are not numbered 0, 1, ...");
+        fail(path, "damaged: mover rows of " + where + " are not numbered 0, 1, ...");
       MoverFacts m;
-      m.name = s.text(2);
-      m.first_in_view_s = s.real(3);
-      m.last_in_view_s = s.real(4);
-      m.first_dynamic_s = s.real(5);
-      m.last_dynamic_s = s.real(6);
-      m.in_view_last_frame = s.integer(7) != 0;
-      m.dynamic_last_frame = s.integer(8) != 0;
+      readColumns(s, 2, moverColumns(), m, path, schema_version, where);
       r.facts.movers.push_back(std::move(m));
     }
   }
@@ -619,80 +623,53 @@ struct ResultStore::Impl {
           .bind(4, r.key.run)
           .bind(5, r.key.goal);
       if (s.step()) {
-        std::vector<EpisodeResult> stored{readEpisode(s, path, false)};
-        readMovers(stored, {s.int64(kEpisodeIdColumn)});
+        std::vector<EpisodeResult> stored{readEpisode(s, path, schema_version, false)};
+        readMovers(stored, {s.int64(selectLayout().id)});
         std::string diff = deterministicDifference(stored[0], r);
         if (diff.empty()) return false;
         fail(path, "episode " + toString(episodeId(r.key)) + " is already stored and differs in " +
                        diff + " (stored vs new)");
       }
     }
-    Statement e(
-        db, path,
-        "INSERT INTO episodes(experiment_id, method_id, env, run, goal, seed, outcome, reason, "
-        "flight_time_s, path_length_m, min_clearance_static_m, min_clearance_dynamic_m, replans, "
-        "planner_failures, digest, end_event, contact_mover, hold_start_s, hold_mover, "
-        "hold_mover_clearance_m) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    e.bind(1, experiment_id)
-        .bind(2, *method)
-        .bind(3, r.key.env)
-        .bind(4, r.key.run)
-        .bind(5, r.key.goal)
-        .bind(6, std::to_string(r.key.seed))
-        .bind(7, outcome)
-        .bind(8, r.reason)
-        .bind(9, r.flight_time_s)
-        .bind(10, r.path_length_m)
-        .bind(11, r.min_clearance_static_m)
-        .bind(12, r.min_clearance_dynamic_m)
-        .bind(13, r.replans)
-        .bind(14, r.planner_failures)
-        .bind(15, r.digest);
+    // The statements keep a pointer to their text, for their error messages.
+    std::vector<std::string> names{"experiment_id", "method_id"};
+    addNames(names, episodeColumns());
+    addNames(names, factColumns());
+    const std::string sql = insertSql("episodes", names);
+    Statement e(db, path, sql.c_str());
+    e.bind(1, experiment_id).bind(2, *method);
+    int param = 3;
+    for (const auto& c : episodeColumns())
+      if (!isMethod(c.name)) bindColumn(e, param++, c, r);
     // Facts not recorded (an episode merged from a version 1 file) stay NULL: unknown.
     const EpisodeFacts& f = r.facts;
-    if (f.recorded) {
-      e.bind(16, static_cast<int>(f.end)).bind(18, f.hold_start_s).bind(20, f.hold_mover_clearance_m);
-      if (f.contact_mover >= 0) e.bind(17, f.contact_mover);
-      if (f.hold_mover >= 0) e.bind(19, f.hold_mover);
+    for (const auto& c : factColumns()) {
+      if (f.recorded) bindColumn(e, param, c, f);
+      ++param;
     }
     e.run();
     std::int64_t episode_id = sqlite3_last_insert_rowid(db);
     if (f.recorded && !f.movers.empty()) {
-      Statement ms(db, path,
-                   "INSERT INTO episode_movers(episode_id, mover, name, first_in_view_s, last_in_view_s, "
-                   "first_dynamic_s, last_dynamic_s, in_view_last_frame, dynamic_last_frame) "
-                   "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      std::vector<std::string> mover_names{"episode_id", "mover"};
+      addNames(mover_names, moverColumns());
+      const std::string mover_sql = insertSql("episode_movers", mover_names);
+      Statement ms(db, path, mover_sql.c_str());
       for (std::size_t i = 0; i < f.movers.size(); ++i) {
-        const MoverFacts& m = f.movers[i];
-        ms.bind(1, episode_id)
-            .bind(2, static_cast<int>(i))
-            .bind(3, m.name)
-            .bind(4, m.first_in_view_s)
-            .bind(5, m.last_in_view_s)
-            .bind(6, m.first_dynamic_s)
-            .bind(7, m.last_dynamic_s)
-            .bind(8, m.in_view_last_frame ? 1 : 0)
-            .bind(9, m.dynamic_last_frame ? 1 : 0)
-            .run();
+        ms.bind(1, episode_id).bind(2, static_cast<int>(i));
+        int k = 3;
+        for (const auto& c : moverColumns()) bindColumn(ms, k++, c, f.movers[i]);
+        ms.run();
         ms.reset();
       }
     }
-    const EpisodeTimings& t = r.timings;
-    Statement ts(db, path,
-                 "INSERT INTO timings(episode_id, render_ms, perception_ms, planning_ms, "
-                 "physics_ms, wall_ms, "
-                 "frames, plan_median_ms, plan_p99_ms, facts_ms) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    ts.bind(1, episode_id)
-        .bind(2, t.render_ms)
-        .bind(3, t.perception_ms)
-        .bind(4, t.planning_ms)
-        .bind(5, t.physics_ms)
-        .bind(6, t.wall_ms)
-        .bind(7, t.frames)
-        .bind(8, t.plan_median_ms)
-        .bind(9, t.plan_p99_ms)
-        .bind(10, t.facts_ms)
-        .run();
+    std::vector<std::string> timing_names{"episode_id"};
+    addNames(timing_names, timingColumns());
+    const std::string timing_sql = insertSql("timings", timing_names);
+    Statement ts(db, path, timing_sql.c_str());
+    ts.bind(1, episode_id);
+    int k = 2;
+    for (const auto& c : timingColumns()) bindColumn(ts, k++, c, r.timings);
+    ts.run();
     return true;
   }
 };
@@ -844,8 +821,8 @@ std::vector<EpisodeResult> ResultStore::episodes(bool include_timings) const {
   std::vector<EpisodeResult> out;
   std::vector<std::int64_t> ids;
   while (s.step()) {
-    out.push_back(readEpisode(s, impl_->path, include_timings));
-    ids.push_back(s.int64(kEpisodeIdColumn));
+    out.push_back(readEpisode(s, impl_->path, impl_->schema_version, include_timings));
+    ids.push_back(s.int64(selectLayout().id));
   }
   impl_->readMovers(out, ids);
   return out;

@@ -8,19 +8,15 @@
 //   enums(name, value, description)            -- ('outcome', 0 success / 1 collision / 2 freeze),
 //                                                 ('end_event', 0 goal_reached / 1 static_contact /
 //                                                  2 moving_contact / 3 no_path_timeout / 4 time_limit)
-//   episodes(id, experiment_id, method_id, env, run, goal, seed, outcome, reason,
-//            flight_time_s, path_length_m, min_clearance_static_m, min_clearance_dynamic_m,
-//            replans, planner_failures, digest,
-//            end_event, contact_mover, hold_start_s, hold_mover, hold_mover_clearance_m,
+//   episodes(id, experiment_id, method_id, <episodeColumns()>, <factColumns()>,
 //            UNIQUE(experiment_id, method_id, env, run, goal))
-//   episode_movers(episode_id, mover, name, first_in_view_s, last_in_view_s, first_dynamic_s,
-//            last_dynamic_s, in_view_last_frame, dynamic_last_frame, PRIMARY KEY(episode_id, mover))
+//   episode_movers(episode_id, mover, <moverColumns()>, PRIMARY KEY(episode_id, mover))
 //                                               -- one row per moving obstacle (EpisodeFacts)
-//   timings(episode_id, render_ms, perception_ms, planning_ms, physics_ms, wall_ms, frames,
-//           plan_median_ms, plan_p99_ms, facts_ms)
+//   timings(episode_id, <timingColumns()>)
+//   (the columns of each table are listed once, in results/episode_fields.h)
 //   view episodes_readable: episodes joined with method, outcome and end event names, for the
 //   sqlite3 shell.
-// The failure facts (end_event ... and episode_movers) are NULL / absent when not recorded.
+// The failure facts (factColumns() and episode_movers) are NULL / absent when not recorded.
 // Version 1 (no failure facts) is read, with the facts unknown, but never written to.
 // Seeds are stored as decimal TEXT because SQLite integers are signed 64-bit.
 //
@@ -40,6 +36,7 @@
 #include <string>
 #include <vector>
 
+#include "results/episode_fields.h"
 #include "results/episode_result.h"
 
 namespace vigo {
@@ -82,10 +79,6 @@ struct EpisodeId {
 };
 EpisodeId episodeId(const EpisodeKey& key);
 std::string toString(const EpisodeId& id);  // "method/env/run 3/goal 2"
-
-// The first deterministic field (everything but the timings) in which two results differ, or
-// an empty string when they are the same episode result. NaN equals NaN here.
-std::string deterministicDifference(const EpisodeResult& a, const EpisodeResult& b);
 
 struct MethodInfo {
   std::string name;

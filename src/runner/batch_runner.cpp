@@ -14,7 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "results/episode_json.h"
+#include "results/episode_fields.h"
 
 namespace vigo {
 
@@ -64,50 +64,10 @@ double BatchEta::secondsLeft(int jobs) const {
   return ms / 1000.0 / static_cast<double>(workers);
 }
 
-std::string serializeResult(const EpisodeResult& r) {
-  nlohmann::json j;
-  j["method"] = r.key.method;
-  j["env"] = r.key.env;
-  j["run"] = r.key.run;
-  j["goal"] = r.key.goal;
-  j["seed"] = r.key.seed;
-  j["outcome"] = static_cast<int>(r.outcome);
-  j["reason"] = r.reason;
-  j["flight_time_s"] = r.flight_time_s;
-  j["path_length_m"] = r.path_length_m;
-  j["min_clearance_static_m"] = r.min_clearance_static_m;
-  j["min_clearance_dynamic_m"] = r.min_clearance_dynamic_m;
-  j["replans"] = r.replans;
-  j["planner_failures"] = r.planner_failures;
-  j["digest"] = r.digest;
-  j["facts"] = factsToJson(r.facts);
-  const EpisodeTimings& t = r.timings;
-  j["timings"] = {t.render_ms, t.perception_ms, t.planning_ms, t.physics_ms, t.wall_ms,
-                  t.frames, t.plan_median_ms, t.plan_p99_ms, t.facts_ms};
-  return j.dump();
-}
+std::string serializeResult(const EpisodeResult& r) { return nlohmann::ordered_json(r).dump(); }
 
 EpisodeResult deserializeResult(const std::string& line) {
-  const nlohmann::json j = nlohmann::json::parse(line);
-  EpisodeResult r;
-  r.key.method = j.at("method");
-  r.key.env = j.at("env");
-  r.key.run = j.at("run");
-  r.key.goal = j.at("goal");
-  r.key.seed = j.at("seed");
-  r.outcome = static_cast<Outcome>(j.at("outcome").get<int>());
-  r.reason = j.at("reason");
-  r.flight_time_s = j.at("flight_time_s");
-  r.path_length_m = j.at("path_length_m");
-  r.min_clearance_static_m = j.at("min_clearance_static_m");
-  r.min_clearance_dynamic_m = j.at("min_clearance_dynamic_m");
-  r.replans = j.at("replans");
-  r.planner_failures = j.at("planner_failures");
-  r.digest = j.at("digest");
-  if (j.contains("facts")) r.facts = factsFromJson(j.at("facts"));
-  const auto& t = j.at("timings");
-  r.timings = EpisodeTimings{t[0], t[1], t[2], t[3], t[4], t[5], t[6], t[7], t.size() > 8 ? t[8].get<double>() : 0.0};
-  return r;
+  return nlohmann::json::parse(line).get<EpisodeResult>();
 }
 
 std::string experimentDigest(const SuiteSpec& suite, const std::vector<std::string>& method_settings) {
