@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,34 @@ struct PerceptionInput {
   std::vector<DynamicObstacle> true_moving_obstacles;
 };
 
+// What tools (pictures, the tracking evaluator, the problem recorder) may see of perception
+// beyond its outputs; empty for a mode that has none of it. A copy of the last frame's state.
+struct PerceptionDiagnostics {
+  struct Proposal {
+    int u_min{0}, u_max{0}, v_min{0}, v_max{0};  // depth-image pixels, inclusive
+    Box3 world_box;
+  };
+  std::vector<Proposal> proposals;  // the detector's region proposals
+  std::vector<Box3> fused;      // their boxes refined by map-depth fusion
+  struct Track {
+    int id{-1};
+    int age{0};     // frames with a detection
+    int missed{0};  // consecutive frames without one
+    Box3 box;       // filtered centre (x, y); measured z and size
+    int votes{0};   // the dynamic votes in the window
+    bool dynamic{false};
+    bool cut_by_view{false};            // the last detection was cut by the image's side
+    std::optional<Box3> last_measured;  // the last measured (fused) box
+  };
+  std::vector<Track> tracks;  // every track of the tracker, confirmed or not
+  // The occupancy map's grid: the corner of voxel (0, 0, 0) and the voxels per axis.
+  struct Grid {
+    Vec3 origin{Vec3::Zero()};
+    Eigen::Vector3i dims{Eigen::Vector3i::Zero()};
+  };
+  std::optional<Grid> map_grid;
+};
+
 class Perception {
  public:
   virtual ~Perception() = default;
@@ -30,6 +59,7 @@ class Perception {
   virtual const StaticMapView& staticMap() const = 0;
   // Confirmed moving obstacles as of the last processed frame.
   virtual std::vector<DynamicObstacle> dynamicObstacles() const = 0;
+  virtual PerceptionDiagnostics diagnostics() const { return {}; }
 };
 
 }  // namespace vigo

@@ -1,5 +1,6 @@
 #include <string>
 
+#include "perception/null_perception.h"
 #include "perception/perception_modes.h"
 
 namespace vigo {
@@ -37,6 +38,43 @@ PerceptionConfig PerceptionConfig::fromConfig(const ConfigNode& node) {
   return c;
 }
 
+PerceptionDiagnostics::Grid mapGrid(const OccupancyMap& map) {
+  return {map.voxelCenter(Index3::Zero()) - Vec3::Constant(0.5 * map.resolution()), map.dims()};
+}
+
+PerceptionDiagnostics MapOnlyPerception::diagnostics() const {
+  PerceptionDiagnostics d;
+  d.map_grid = mapGrid(map_);
+  return d;
+}
+
+PerceptionDiagnostics GroundTruthPerception::diagnostics() const {
+  PerceptionDiagnostics d;
+  d.map_grid = mapGrid(map_);
+  return d;
+}
+
+PerceptionDiagnostics VisionPerception::diagnostics() const {
+  PerceptionDiagnostics d;
+  d.map_grid = mapGrid(map_);
+  for (const RegionProposal& p : proposals_)
+    d.proposals.push_back({p.u_min, p.u_max, p.v_min, p.v_max, p.world_box});
+  for (const FusedObstacle& f : fused_) d.fused.push_back(f.box);
+  for (const Track& t : tracker_.tracks()) {
+    PerceptionDiagnostics::Track k;
+    k.id = t.id;
+    k.age = t.age;
+    k.missed = t.missed;
+    k.box = t.box;
+    for (int v : t.vote.votes) k.votes += v;
+    k.dynamic = t.vote.dynamic;
+    k.cut_by_view = t.cut_by_view;
+    if (!t.measured_boxes.empty()) k.last_measured = t.measured_boxes.back();
+    d.tracks.push_back(k);
+  }
+  return d;
+}
+
 std::unique_ptr<Perception> makePerception(const PerceptionConfig& config, const Box3& world_bounds) {
   switch (config.mode) {
     case PerceptionMode::Vision:
@@ -50,6 +88,8 @@ std::unique_ptr<Perception> makePerception(const PerceptionConfig& config, const
 }
 
 std::unique_ptr<Perception> makePerception(const ConfigNode& perception_cfg, const Box3& world_bounds) {
+  // Mode `none` reads nothing else (it has no parameters).
+  if (perception_cfg.getString("mode") == "none") return makeNullPerception(world_bounds);
   return makePerception(PerceptionConfig::fromConfig(perception_cfg), world_bounds);
 }
 

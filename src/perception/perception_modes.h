@@ -50,6 +50,7 @@ class MapOnlyPerception : public Perception {
   void processFrame(const PerceptionInput& input) override;
   const StaticMapView& staticMap() const override { return map_; }
   std::vector<DynamicObstacle> dynamicObstacles() const override { return {}; }
+  PerceptionDiagnostics diagnostics() const override;
   const OccupancyMap& occupancyMap() const { return map_; }
 
  private:
@@ -62,6 +63,7 @@ class GroundTruthPerception : public Perception {
   void processFrame(const PerceptionInput& input) override;
   const StaticMapView& staticMap() const override { return map_; }
   std::vector<DynamicObstacle> dynamicObstacles() const override { return obstacles_; }
+  PerceptionDiagnostics diagnostics() const override;
   const OccupancyMap& occupancyMap() const { return map_; }
 
  private:
@@ -77,6 +79,7 @@ class VisionPerception : public Perception {
   void processFrame(const PerceptionInput& input) override;
   const StaticMapView& staticMap() const override { return map_; }
   std::vector<DynamicObstacle> dynamicObstacles() const override { return tracker_.dynamicObstacles(); }
+  PerceptionDiagnostics diagnostics() const override;
 
   // Intermediate results of the last frame, for tests, benchmarks and visualisation.
   const OccupancyMap& occupancyMap() const { return map_; }
@@ -96,7 +99,7 @@ class VisionPerception : public Perception {
 
 // `perception_cfg` is the root of configs/perception.yaml (or the `perception:` node of a
 // method config); `world_bounds` is the environment's box (the occupancy map's extent).
-// An unknown mode or key is a ConfigError.
+// Every mode, `none` (perception/null_perception.h) too. An unknown mode or key is a ConfigError.
 std::unique_ptr<Perception> makePerception(const ConfigNode& perception_cfg, const Box3& world_bounds);
 std::unique_ptr<Perception> makePerception(const PerceptionConfig& config, const Box3& world_bounds);
 

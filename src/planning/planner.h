@@ -8,6 +8,7 @@
 
 #include "core/map_view.h"
 #include "core/types.h"
+#include "planning/bspline.h"
 
 namespace vigo {
 
@@ -27,6 +28,32 @@ struct PlannerStats {
   std::vector<double> plan_wall_ms;  // wall time of each planning call (timings only)
 };
 
+// What tools (pictures, the problem recorder) may see of a planner beyond its setpoints;
+// empty for a planner that has none of it. A copy: reading it never changes the planner.
+struct PlannerDiagnostics {
+  struct Guide {
+    Vec3 point{Vec3::Zero()};
+    Vec3 direction{Vec3::UnitX()};
+  };
+  std::vector<Guide> guides;  // guide points of the last planning call
+  // The shape the planner's dynamic cost gives each moving obstacle: a cone from the safe
+  // circle (radius margin_m) shrinking over horizon_s (0: the current circle only).
+  struct Cone {
+    double horizon_s{0.0};
+    double margin_m{0.0};
+  };
+  std::optional<Cone> cone;
+  // The last planning call as a replay must give it, and what it produced.
+  struct Call {
+    BsplineState start;  // the state it planned from
+    double start_yaw{0.0};
+    std::vector<DynamicObstacle> obstacles;  // the moving obstacles it planned against
+    bool success{false};
+    ControlPoints trajectory;  // control points of the trajectory flown now (none: 0 columns)
+  };
+  std::optional<Call> last_call;
+};
+
 class Planner {
  public:
   virtual ~Planner() = default;
@@ -42,6 +69,7 @@ class Planner {
   virtual std::vector<Vec3> currentTrajectory() const { return {}; }
   // Why the last planning call failed, if it did.
   virtual std::string lastFailure() const { return {}; }
+  virtual PlannerDiagnostics diagnostics() const { return {}; }
 };
 
 }  // namespace vigo

@@ -82,4 +82,12 @@ std::vector<Vec3> StraightLinePlanner::currentTrajectory() const {
   return {start_, goal_};
 }
 
+// `planner_cfg` is a method's `planner:` node; its `type` is the registry's, not a parameter.
+std::unique_ptr<Planner> makeStraightLinePlanner(const ConfigNode& planner_cfg) {
+  YAML::Node copy = YAML::Clone(planner_cfg.yaml());
+  copy.remove("type");
+  return std::make_unique<StraightLinePlanner>(
+      StraightLineConfig::fromConfig(ConfigNode(copy, planner_cfg.file(), "planner")));
+}
+
 }  // namespace vigo

@@ -3,6 +3,8 @@
 // lockstep loop and the outcome logic before (and beside) the real planners.
 #pragma once
 
+#include <memory>
+
 #include "core/config.h"
 #include "planning/planner.h"
 
@@ -33,5 +35,7 @@ class StraightLinePlanner : public Planner {
   double start_time_s_{0.0};
   bool planned_{false};
 };
+
+std::unique_ptr<Planner> makeStraightLinePlanner(const ConfigNode& planner_cfg);
 
 }  // namespace vigo

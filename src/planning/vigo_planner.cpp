@@ -425,6 +425,22 @@ std::optional<Setpoint> VigoPlanner::setpoint(double time_s) const {
   return sp;
 }
 
+PlannerDiagnostics VigoPlanner::diagnostics() const {
+  PlannerDiagnostics d;
+  for (const GuidePair& g : last_plan_.guides) d.guides.push_back({g.point, g.direction});
+  const RecedingHorizonParams& field = config_.optimizer.field;
+  d.cone = PlannerDiagnostics::Cone{field.use_prediction ? field.prediction_horizon_s : 0.0,
+                                    field.safety_distance_m};
+  PlannerDiagnostics::Call call;
+  call.start = last_plan_.start;
+  call.start_yaw = last_plan_.start_yaw;
+  call.obstacles = last_plan_.obstacles;
+  call.success = last_plan_.success;
+  if (trajectory_) call.trajectory = trajectory_->controlPoints();
+  d.last_call = std::move(call);
+  return d;
+}
+
 std::vector<Vec3> VigoPlanner::currentTrajectory() const {
   std::vector<Vec3> out;
   if (!trajectory_) return out;

@@ -96,6 +96,7 @@ class VigoPlanner : public Planner {
   const PlannerStats& stats() const override { return stats_; }
   std::vector<Vec3> currentTrajectory() const override;
   std::string lastFailure() const override { return last_failure_; }
+  PlannerDiagnostics diagnostics() const override;
 
   const VigoPlannerConfig& config() const { return config_; }
   const VigoPlanDiagnostics& lastPlan() const { return last_plan_; }

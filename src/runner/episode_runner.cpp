@@ -149,7 +149,7 @@ EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string&
       planner->tick(pin);
       const double ms = msSince(t0);
       result.timings.planning_ms += ms;
-      if (options.on_planner_tick) options.on_planner_tick(pin, *planner);
+      if (options.on_planner_tick) options.on_planner_tick(pin, *planner, *perception);
       if (options.on_view && frame_fresh) options.on_view(frame, world, *perception, *planner);
       frame_fresh = false;
 

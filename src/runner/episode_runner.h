@@ -43,7 +43,8 @@ struct EpisodeOptions {
                      const Planner& planner)> on_view;
   // Called after every planner tick with what the planner was given (e.g. to record the
   // planning problems of an episode); nullptr = none.
-  std::function<void(const PlannerInput& input, const Planner& planner)> on_planner_tick;
+  std::function<void(const PlannerInput& input, const Planner& planner, const Perception& perception)>
+      on_planner_tick;
 };
 
 class EpisodeRunner {

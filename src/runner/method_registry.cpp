@@ -3,7 +3,6 @@
 #include <filesystem>
 #include <set>
 
-#include "runner/null_perception.h"
 #include "perception/perception_modes.h"
 #include "planning/ego_planner.h"
 #include "planning/straight_line_planner.h"
@@ -60,23 +59,14 @@ std::unique_ptr<Planner> makePlanner(const MethodSpec& method) {
   const ConfigNode root = method.node();
   const ConfigNode p = root.at("planner");
   const std::string type = p.getString("type");
-  if (type == "straight") {
-    YAML::Node copy = YAML::Clone(p.yaml());
-    copy.remove("type");
-    return std::make_unique<StraightLinePlanner>(
-        StraightLineConfig::fromConfig(ConfigNode(copy, method.file, "planner")));
-  }
+  if (type == "straight") return makeStraightLinePlanner(p);
   if (type == "vigo") return makeVigoPlanner(p);
   if (type == "ego") return makeEgoPlanner(p);
   p.at("type").fail("unknown planner type '" + type + "' (expected vigo, ego or straight)");
 }
 
 std::unique_ptr<Perception> makeMethodPerception(const MethodSpec& method, const Box3& world_bounds) {
-  const ConfigNode root = method.node();
-  const ConfigNode p = root.at("perception");
-  const std::string mode = p.getString("mode");
-  if (mode == "none") return std::make_unique<NullPerception>(world_bounds);
-  return makePerception(p, world_bounds);
+  return makePerception(method.node().at("perception"), world_bounds);
 }
 
 std::string defaultConfigsDir(const std::string& suite_file) {

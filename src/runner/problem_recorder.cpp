@@ -3,7 +3,6 @@
 #include <chrono>
 
 #include "results/code_version.h"
-#include "perception/occupancy_map.h"
 
 namespace vigo {
 
@@ -48,27 +47,29 @@ ProblemSet recordProblems(const EpisodeRunner& runner, const RecordOptions& opti
         int seen_replans = 0;
         int calls = 0;
         EpisodeOptions eo;
-        eo.on_planner_tick = [&](const PlannerInput& in, const Planner& planner) {
-          const auto* vigo = dynamic_cast<const VigoPlanner*>(&planner);
-          if (vigo == nullptr) throw std::logic_error("record-problems: the planner is not ViGO");
+        eo.on_planner_tick = [&](const PlannerInput& in, const Planner& planner,
+                                 const Perception& perception) {
           if (planner.stats().replans == seen_replans) return;  // no planning call this tick
           seen_replans = planner.stats().replans;
           if (calls++ % options.every != 0) return;
-          const auto* map = dynamic_cast<const OccupancyMap*>(in.map);
-          if (map == nullptr) throw std::logic_error("record-problems: the static map is not an occupancy map");
+          const PlannerDiagnostics planned = planner.diagnostics();
+          if (!planned.last_call)
+            throw std::logic_error("record-problems: the planner does not report its planning calls");
+          const PlannerDiagnostics::Call& call = *planned.last_call;
+          const std::optional<PerceptionDiagnostics::Grid> grid = perception.diagnostics().map_grid;
+          if (!grid) throw std::logic_error("record-problems: the static map is not an occupancy map");
           RecordedProblem p;
           p.env = name;
           p.run = run;
           p.goal_index = goal;
           p.time_s = in.time_s;
-          p.start = vigo->lastPlan().start;
-          p.start_yaw = vigo->lastPlan().start_yaw;
+          p.start = call.start;
+          p.start_yaw = call.start_yaw;
           p.goal = in.goal;
-          p.obstacles = vigo->lastPlan().obstacles;
-          const Vec3 origin = map->voxelCenter(Index3::Zero()) - Vec3::Constant(0.5 * map->resolution());
-          p.map = snapshotMap(*map, origin, map->dims());
-          p.recorded_success = vigo->lastPlan().success;
-          if (p.recorded_success && vigo->trajectory()) p.recorded_control_points = vigo->trajectory()->controlPoints();
+          p.obstacles = call.obstacles;
+          p.map = snapshotMap(*in.map, grid->origin, grid->dims);
+          p.recorded_success = call.success;
+          if (p.recorded_success && call.trajectory.cols() > 0) p.recorded_control_points = call.trajectory;
           set.problems.push_back(std::move(p));
         };
         runner.run(name, options.method, run, goal, eo);

@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "perception/perception_modes.h"
 
 namespace vigo {
 
@@ -48,19 +47,18 @@ void writeSamples(std::ostream& os, const std::string& env, int run, int goal, c
   const auto& truth = in.true_moving_obstacles;
   const Vec3 cam = in.frame->world_T_camera.translation();
   const double t = in.frame->time_s;
-  const auto* vp = dynamic_cast<const VisionPerception*>(&p);
+  const PerceptionDiagnostics seen = p.diagnostics();
   std::vector<bool> matched(truth.size(), false);
   for (std::size_t k = 0; k < confirmed.size(); ++k) {
     const DynamicObstacle& c = confirmed[k];
     const int best = match[k];
     int age = -1;
     Box3 meas;
-    if (vp != nullptr)
-      for (const Track& tr : vp->tracker().tracks())
-        if (tr.id == c.id) {
-          age = tr.age;
-          if (!tr.measured_boxes.empty()) meas = tr.measured_boxes.back();
-        }
+    for (const PerceptionDiagnostics::Track& tr : seen.tracks)
+      if (tr.id == c.id) {
+        age = tr.age;
+        if (tr.last_measured) meas = *tr.last_measured;
+      }
     if (best < 0) {
       os << "F," << env << ',' << run << ',' << goal << ',' << t << ',' << c.id << ',' << age << ','
          << c.position.x() << ',' << c.position.y() << ',' << c.size.x() << ',' << c.size.y() << ','
@@ -82,32 +80,28 @@ void writeSamples(std::ostream& os, const std::string& env, int run, int goal, c
     double dt_near = 1e9, df = 1e9, dp = 1e9;
     int votes = -1, age = -1, dyn = 0;
     Vec3 fsize = Vec3::Zero();
-    if (vp != nullptr) {
-      for (const Track& tr : vp->tracker().tracks()) {
-        const double d = (tr.box.center.head<2>() - q).norm();
-        if (d < dt_near) {
-          dt_near = d;
-          age = tr.age;
-          votes = 0;
-          for (int v : tr.vote.votes) votes += v;
-          dyn = tr.vote.dynamic ? 1 : 0;
-        }
+    for (const PerceptionDiagnostics::Track& tr : seen.tracks) {
+      const double d = (tr.box.center.head<2>() - q).norm();
+      if (d < dt_near) {
+        dt_near = d;
+        age = tr.age;
+        votes = tr.votes;
+        dyn = tr.dynamic ? 1 : 0;
       }
-      for (const FusedObstacle& f : vp->lastFused()) {
-        const double d = (f.box.center.head<2>() - q).norm();
-        if (d < df) df = d, fsize = f.box.size;
-      }
-      for (const RegionProposal& r : vp->lastProposals())
-        dp = std::min(dp, (r.world_box.center.head<2>() - q).norm());
     }
+    for (const Box3& f : seen.fused) {
+      const double d = (f.center.head<2>() - q).norm();
+      if (d < df) df = d, fsize = f.size;
+    }
+    for (const PerceptionDiagnostics::Proposal& r : seen.proposals)
+      dp = std::min(dp, (r.world_box.center.head<2>() - q).norm());
     os << "V," << env << ',' << run << ',' << goal << ',' << t << ',' << i << ',' << (truth[i].position - cam).head<2>().norm()
        << ',' << (matched[i] ? 1 : 0) << ',' << dt_near << ',' << age << ',' << votes << ',' << dyn << ',' << df << ','
        << fsize.x() << ',' << fsize.y() << ',' << fsize.z() << ',' << dp << ',' << truth[i].velocity.head<2>().norm() << "\n";
   }
-  if (vp == nullptr) return;
-  for (const Track& tr : vp->tracker().tracks()) {
-    if (tr.missed > 0 || tr.measured_boxes.empty()) continue;
-    const Box3& m = tr.measured_boxes.back();
+  for (const PerceptionDiagnostics::Track& tr : seen.tracks) {
+    if (tr.missed > 0 || !tr.last_measured) continue;
+    const Box3& m = *tr.last_measured;
     int near = -1;
     double near_d = 1.0;
     for (std::size_t i = 0; i < truth.size(); ++i) {
@@ -117,7 +111,7 @@ void writeSamples(std::ostream& os, const std::string& env, int run, int goal, c
     const Vec3 tp = near >= 0 ? truth[near].position : Vec3::Zero();
     const Vec3 tv = near >= 0 ? truth[near].velocity : Vec3::Zero();
     os << "T," << env << ',' << run << ',' << goal << ',' << t << ',' << tr.id << ',' << tr.age << ','
-       << (tr.vote.dynamic ? 1 : 0) << ',' << m.center.x() << ',' << m.center.y() << ',' << m.size.x() << ','
+       << (tr.dynamic ? 1 : 0) << ',' << m.center.x() << ',' << m.center.y() << ',' << m.size.x() << ','
        << m.size.y() << ',' << m.size.z() << ',' << near << ',' << tp.x() << ',' << tp.y() << ',' << tv.x() << ','
        << tv.y() << ',' << cam.x() << ',' << cam.y() << ',' << (tr.cut_by_view ? 1 : 0) << "\n";
   }

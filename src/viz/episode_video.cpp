@@ -9,8 +9,6 @@
 #include <optional>
 #include <sstream>
 
-#include "perception/perception_modes.h"
-#include "planning/vigo_planner.h"
 #include "viz/chase_camera.h"
 
 namespace vigo {
@@ -43,7 +41,7 @@ void label(cv::Mat& img, const std::string& s, cv::Point at, double scale,
 struct Overlay {
   std::vector<DynamicObstacle> tracks;
   std::vector<Vec3> trajectory;
-  std::vector<GuidePair> guides;
+  std::vector<PlannerDiagnostics::Guide> guides;
   double horizon_s{2.0};
   double margin_m{0.0};
   double plan_z{1.0};
@@ -249,13 +247,11 @@ cv::Mat EpisodeVideoWriter::compose(const DepthFrame& frame, World& world,
   ov.horizon_s = style_.prediction_horizon_s;
   ov.margin_m = style_.cone_margin_m;
   ov.plan_z = ov.trajectory.empty() ? s.position.z() : ov.trajectory.front().z();
-  if (const auto* vigo = dynamic_cast<const VigoPlanner*>(&planner)) {
-    ov.guides = vigo->lastPlan().guides;
-    if (style_.cones_from_planner) {
-      const RecedingHorizonParams& field = vigo->config().optimizer.field;
-      ov.horizon_s = field.use_prediction ? field.prediction_horizon_s : 0.0;
-      ov.margin_m = field.safety_distance_m;
-    }
+  const PlannerDiagnostics planned = planner.diagnostics();
+  ov.guides = planned.guides;
+  if (style_.cones_from_planner && planned.cone) {
+    ov.horizon_s = planned.cone->horizon_s;
+    ov.margin_m = planned.cone->margin_m;
   }
 
   cv::Mat out(size_, CV_8UC3, cv::Scalar(0, 0, 0));
@@ -320,13 +316,11 @@ cv::Mat EpisodeVideoWriter::compose(const DepthFrame& frame, World& world,
       cv::rectangle(right, cv::Point2d(u0 * sx, v0 * sy), cv::Point2d(u1 * sx, v1 * sy), c, thick,
                     cv::LINE_AA);
     };
-    if (const auto* vision = dynamic_cast<const VisionPerception*>(&perception)) {
-      for (const auto& p : vision->lastProposals())
-        rect(p.u_min, p.v_min, p.u_max, p.v_max, kProposal, 1);
-      for (const auto& f : vision->lastFused())
-        if (const auto r = projectBox(frame, f.box))
-          rect(r->x, r->y, r->x + r->width, r->y + r->height, kFused, 2);
-    }
+    const PerceptionDiagnostics seen = perception.diagnostics();
+    for (const auto& p : seen.proposals) rect(p.u_min, p.v_min, p.u_max, p.v_max, kProposal, 1);
+    for (const Box3& f : seen.fused)
+      if (const auto r = projectBox(frame, f))
+        rect(r->x, r->y, r->x + r->width, r->y + r->height, kFused, 2);
     for (const auto& o : ov.tracks)
       if (const auto r = projectBox(frame, Box3{o.position, o.size}))
         rect(r->x, r->y, r->x + r->width, r->y + r->height, kTrack, 1);

@@ -186,8 +186,7 @@ TEST(EpisodeVideo, DrawsViGOsTrajectoryAndGuidePoints) {
   opt.on_view = [&](const DepthFrame& f, World& w, const Perception& p, const Planner& pl) {
     video.addFrame(f, w, p, pl);
     saw_trajectory |= !pl.currentTrajectory().empty();
-    if (const auto* v = dynamic_cast<const VigoPlanner*>(&pl))
-      saw_guides |= !v->lastPlan().guides.empty();
+    saw_guides |= !pl.diagnostics().guides.empty();
     if (++views >= 60) throw Enough{};  // enough of this episode for the test
   };
   try {

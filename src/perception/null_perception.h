@@ -2,6 +2,8 @@
 // moving obstacles. For the straight-line follower and loop tests.
 #pragma once
 
+#include <memory>
+
 #include "perception/perception.h"
 
 namespace vigo {
@@ -28,5 +30,7 @@ class NullPerception : public Perception {
  private:
   EmptyWorldMap map_;
 };
+
+std::unique_ptr<Perception> makeNullPerception(const Box3& world_bounds);
 
 }  // namespace vigo
