@@ -1,9 +1,9 @@
 // A sweep file, read as `vigo sweep` reads it before running anything: loadSweep, the suite it
 // names, and per value the varied suite, the method override and every method's resolved
 // settings, and the value's text.
-#include "bench/episode_runner.h"
-#include "bench/method_registry.h"
-#include "bench/sweep.h"
+#include "runner/episode_runner.h"
+#include "runner/method_registry.h"
+#include "runner/sweep.h"
 #include "fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
