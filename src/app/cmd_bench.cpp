@@ -10,11 +10,11 @@
 #include <thread>
 
 #include "app/commands.h"
-#include "runner/batch_runner.h"
 #include "results/code_version.h"
-#include "runner/method_registry.h"
 #include "results/result_store.h"
 #include "results/results_table.h"
+#include "runner/batch_runner.h"
+#include "runner/method_registry.h"
 
 namespace vigo::app {
 
@@ -42,7 +42,8 @@ std::string hostName() {
 std::string formatDuration(double s) {
   std::ostringstream o;
   const long t = static_cast<long>(s + 0.5);
-  o << t / 3600 << ":" << std::setw(2) << std::setfill('0') << (t / 60) % 60 << ":" << std::setw(2) << t % 60;
+  o << t / 3600 << ":" << std::setw(2) << std::setfill('0') << (t / 60) % 60 << ":" << std::setw(2)
+    << t % 60;
   return o.str();
 }
 }  // namespace
@@ -61,23 +62,33 @@ void addBenchCommand(CLI::App& app, Runner* run) {
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("suite", o->suite, "Suite YAML file")->capture_default_str();
-  cmd->add_option("--methods", o->methods, "Comma-separated method names (default: the suite's methods)");
-  cmd->add_option("--runs", o->runs, "Number of runs (default: the suite's)")->check(CLI::Range(1, 100000));
-  cmd->add_option("--jobs,-j", o->jobs, "Worker processes")->check(CLI::Range(1, 256))->capture_default_str();
+  cmd->add_option("--methods", o->methods,
+                  "Comma-separated method names (default: the suite's methods)");
+  cmd->add_option("--runs", o->runs, "Number of runs (default: the suite's)")
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--jobs,-j", o->jobs, "Worker processes")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
   cmd->add_option("--db", o->db, "Results database (default: results/<suite>.sqlite)");
-  cmd->add_option("--shard", o->shard, "Run only shard K of N (K/N, 1-based), for job arrays")->capture_default_str();
-  cmd->add_flag("--resume", o->resume, "Continue an existing database: run only the missing episodes");
-  cmd->add_option("--check", o->check, "Baseline JSON: exit 4 if a success rate regresses beyond its tolerance");
-  cmd->add_option("--configs", o->configs, "Directory of method configs (default: configs/ beside scenarios/)");
+  cmd->add_option("--shard", o->shard, "Run only shard K of N (K/N, 1-based), for job arrays")
+      ->capture_default_str();
+  cmd->add_flag("--resume", o->resume,
+                "Continue an existing database: run only the missing episodes");
+  cmd->add_option("--check", o->check,
+                  "Baseline JSON: exit 4 if a success rate regresses beyond its tolerance");
+  cmd->add_option("--configs", o->configs,
+                  "Directory of method configs (default: configs/ beside scenarios/)");
   cmd->add_flag("--quiet,-q", o->quiet, "No progress line");
   *run = [=] {
     const SuiteSpec suite = loadSuite(o->suite);
     const std::string configs = configsDirFor(o->suite, o->configs);
-    const std::vector<std::string> methods = o->methods.empty() ? suite.methods : splitList(o->methods);
-    if (methods.empty()) throw std::invalid_argument("no methods: the suite names none and --methods is empty");
+    const std::vector<std::string> methods =
+        o->methods.empty() ? suite.methods : splitList(o->methods);
+    if (methods.empty())
+      throw std::invalid_argument("no methods: the suite names none and --methods is empty");
     int shard_k = 1, shard_n = 1;
-    if (std::sscanf(o->shard.c_str(), "%d/%d", &shard_k, &shard_n) != 2 || shard_n < 1 || shard_k < 1 ||
-        shard_k > shard_n)
+    if (std::sscanf(o->shard.c_str(), "%d/%d", &shard_k, &shard_n) != 2 || shard_n < 1 ||
+        shard_k < 1 || shard_k > shard_n)
       throw std::invalid_argument("--shard: expected K/N with 1 <= K <= N, got '" + o->shard + "'");
     const int runs = o->runs > 0 ? o->runs : suite.runs;
 
@@ -99,13 +110,18 @@ void addBenchCommand(CLI::App& app, Runner* run) {
     cfg << "\n";
     info.config_text = cfg.str();
 
-    const std::string db = o->db.empty() ? (fs::path("results") / (suite.name + ".sqlite")).string() : o->db;
+    const std::string db =
+        o->db.empty() ? (fs::path("results") / (suite.name + ".sqlite")).string() : o->db;
     if (fs::exists(db) && !o->resume)
-      throw std::invalid_argument(db + ": database exists; pass --resume to finish it, or choose another --db");
-    if (!fs::exists(db) && fs::path(db).has_parent_path() && !fs::is_directory(fs::path(db).parent_path()))
-      throw std::invalid_argument(db + ": directory " + fs::path(db).parent_path().string() + " does not exist");
+      throw std::invalid_argument(
+          db + ": database exists; pass --resume to finish it, or choose another --db");
+    if (!fs::exists(db) && fs::path(db).has_parent_path() &&
+        !fs::is_directory(fs::path(db).parent_path()))
+      throw std::invalid_argument(db + ": directory " + fs::path(db).parent_path().string() +
+                                  " does not exist");
     ResultStore store = ResultStore::createOrOpen(db, info);
-    for (std::size_t i = 0; i < methods.size(); ++i) store.registerMethod(methods[i], specs[i].settings());
+    for (std::size_t i = 0; i < methods.size(); ++i)
+      store.registerMethod(methods[i], specs[i].settings());
 
     const std::vector<EpisodeTask> tasks = planEpisodes(suite, methods, runs, shard_k, shard_n);
     EpisodeRunner runner(suite, configs);
@@ -127,12 +143,15 @@ void addBenchCommand(CLI::App& app, Runner* run) {
       if (o->quiet) return;
       const auto now = std::chrono::steady_clock::now();
       const double el = std::chrono::duration<double>(now - t0).count();
-      if (!tty && p.done != p.total && std::chrono::duration<double>(now - last_print).count() < 10.0) return;
+      if (!tty && p.done != p.total &&
+          std::chrono::duration<double>(now - last_print).count() < 10.0)
+        return;
       last_print = now;
       const double left = eta.secondsLeft(o->jobs);
       std::cerr << (tty ? "\r" : "") << "[" << p.done << "/" << p.total << "] success " << p.success
                 << "  collision " << p.collision << "  freeze " << p.freeze << "  elapsed "
-                << formatDuration(el) << "  left " << formatDuration(left) << (tty ? "   " : "\n") << std::flush;
+                << formatDuration(el) << "  left " << formatDuration(left) << (tty ? "   " : "\n")
+                << std::flush;
     };
     g_interrupted = false;
     struct sigaction sa {};
@@ -152,10 +171,11 @@ void addBenchCommand(CLI::App& app, Runner* run) {
       throw;
     }
     if (tty && !o->quiet) std::cerr << "\n";
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const ResultsTable table = computeResultsTable(store.episodes(false), false);
-    std::cout << "suite " << suite.name << ", " << store.episodeCount() << " episodes in " << db << " ("
-              << formatDuration(wall) << " wall)\n\n"
+    std::cout << "suite " << suite.name << ", " << store.episodeCount() << " episodes in " << db
+              << " (" << formatDuration(wall) << " wall)\n\n"
               << formatMarkdown(table, TableOptions{suite.name == "paper"}) << "\n";
     if (!o->check.empty()) {
       const BaselineCheck baseline = BaselineCheck::load(o->check);
@@ -172,28 +192,36 @@ void addBenchCommand(CLI::App& app, Runner* run) {
 }
 
 void addTableCommand(CLI::App& app, Runner* run) {
-  auto* cmd = app.add_subcommand("table", "Print Table II (collision, freeze and success rates) from a results database");
+  auto* cmd = app.add_subcommand(
+      "table", "Print Table II (collision, freeze and success rates) from a results database");
   struct Opts {
     std::string db, by, format{"md"};
     bool paper{false};
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("--db", o->db, "Results database")->required();
-  cmd->add_option("--by", o->by, "Also break the table down by: env")->check(CLI::IsMember({"env"}));
-  cmd->add_option("--format", o->format, "md, csv or json")->check(CLI::IsMember({"md", "csv", "json"}))->capture_default_str();
+  cmd->add_option("--by", o->by, "Also break the table down by: env")
+      ->check(CLI::IsMember({"env"}));
+  cmd->add_option("--format", o->format, "md, csv or json")
+      ->check(CLI::IsMember({"md", "csv", "json"}))
+      ->capture_default_str();
   cmd->add_flag("--paper", o->paper, "Print the paper's figures beside ours");
   *run = [=] {
     if (!fs::exists(o->db)) throw std::invalid_argument(o->db + ": no such database");
     const ResultStore store = ResultStore::openReadOnly(o->db);
     const ResultsTable table = computeResultsTable(store.episodes(false), o->by == "env");
     const TableOptions topt{o->paper};
-    std::cout << (o->format == "csv" ? formatCsv(table, topt) : o->format == "json" ? formatJson(table, topt) : formatMarkdown(table, topt));
+    std::cout << (o->format == "csv"    ? formatCsv(table, topt)
+                  : o->format == "json" ? formatJson(table, topt)
+                                        : formatMarkdown(table, topt));
     return 0;
   };
 }
 
 void addMergeCommand(CLI::App& app, Runner* run) {
-  auto* cmd = app.add_subcommand("merge", "Merge shard databases of one experiment into one (refuses different suites, seeds or code versions)");
+  auto* cmd = app.add_subcommand("merge",
+                                 "Merge shard databases of one experiment into one (refuses "
+                                 "different suites, seeds or code versions)");
   auto out = std::make_shared<std::string>();
   auto ins = std::make_shared<std::vector<std::string>>();
   cmd->add_option("out", *out, "Output database")->required();
@@ -201,8 +229,9 @@ void addMergeCommand(CLI::App& app, Runner* run) {
   *run = [=] {
     std::vector<fs::path> paths(ins->begin(), ins->end());
     const MergeSummary s = mergeStores(*out, paths);
-    std::cout << "merged " << s.inputs << " databases into " << *out << ": " << s.added << " episodes added, "
-              << s.identical_skipped << " identical duplicates skipped, " << s.total << " in all\n";
+    std::cout << "merged " << s.inputs << " databases into " << *out << ": " << s.added
+              << " episodes added, " << s.identical_skipped << " identical duplicates skipped, "
+              << s.total << " in all\n";
     return 0;
   };
 }

@@ -47,13 +47,15 @@ std::string configsDirFor(const std::string& suite_file, const std::string& over
 }
 
 void addCheckCommand(CLI::App& app, Runner* run) {
-  auto* cmd = app.add_subcommand("check", "Validate a suite, its environments and its methods, and print a summary");
+  auto* cmd = app.add_subcommand(
+      "check", "Validate a suite, its environments and its methods, and print a summary");
   auto suite = std::make_shared<std::string>();
   auto list_envs = std::make_shared<bool>(false);
   auto configs = std::make_shared<std::string>();
   cmd->add_option("suite", *suite, "Suite YAML file (e.g. scenarios/paper.yaml)")->required();
   cmd->add_flag("--list-envs", *list_envs, "Print only the environment names, one a line");
-  cmd->add_option("--configs", *configs, "Directory of method configs (default: configs/ beside scenarios/)");
+  cmd->add_option("--configs", *configs,
+                  "Directory of method configs (default: configs/ beside scenarios/)");
   *run = [=] {
     const SuiteSpec s = loadSuite(*suite);
     if (*list_envs) {
@@ -62,9 +64,11 @@ void addCheckCommand(CLI::App& app, Runner* run) {
     }
     const std::string dir = configsDirFor(*suite, *configs);
     for (const auto& m : s.methods) loadMethod(m, dir);  // every method must resolve
-    std::cout << "suite " << s.name << " (" << s.file << "): seed " << s.seed << ", " << s.runs << " runs\n";
+    std::cout << "suite " << s.name << " (" << s.file << "): seed " << s.seed << ", " << s.runs
+              << " runs\n";
     std::cout << "  moving: "
-              << (s.moving.empty() ? "as each environment says" : overrideSummary(s.moving)) << "\n";
+              << (s.moving.empty() ? "as each environment says" : overrideSummary(s.moving))
+              << "\n";
     int trajectories = 0;
     for (const auto& e : s.environments) {
       int trees = 0;
@@ -78,8 +82,9 @@ void addCheckCommand(CLI::App& app, Runner* run) {
     }
     std::cout << "  methods:";
     for (const auto& m : s.methods) std::cout << " " << m;
-    std::cout << "\n  camera " << s.camera.width << "x" << s.camera.height << " fx " << s.camera.fx << " at "
-              << s.camera.rate_hz << " Hz, noise " << (s.camera.noise ? "d435i" : "none") << "\n";
+    std::cout << "\n  camera " << s.camera.width << "x" << s.camera.height << " fx " << s.camera.fx
+              << " at " << s.camera.rate_hz << " Hz, noise " << (s.camera.noise ? "d435i" : "none")
+              << "\n";
     std::cout << "  episode: time limit " << s.episode.time_limit_s << " s, freeze timeout "
               << s.episode.freeze_timeout_s << " s, goal tolerance " << s.episode.goal_tolerance_m
               << " m, vehicle " << (s.episode.ideal_vehicle ? "ideal" : "dynamic") << "\n";

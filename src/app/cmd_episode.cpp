@@ -6,18 +6,19 @@
 
 #include "app/commands.h"
 #include "results/episode_fields.h"
-#include "viz/episode_map.h"
 #include "runner/episode_runner.h"
-#include "viz/episode_video.h"
 #include "sensors/depth_camera.h"
 #include "sim/scenario.h"
+#include "viz/episode_map.h"
+#include "viz/episode_video.h"
 
 namespace vigo::app {
 
 namespace fs = std::filesystem;
 
 void addEpisodeCommand(CLI::App& app, Runner* run) {
-  auto* cmd = app.add_subcommand("episode", "Fly one trajectory (goal G-1 -> goal G of run R) and print its outcome as JSON");
+  auto* cmd = app.add_subcommand(
+      "episode", "Fly one trajectory (goal G-1 -> goal G of run R) and print its outcome as JSON");
   struct Opts {
     std::string suite, env, method{"vigo"}, dump, configs, video, map;
     int goal{1}, run{0};
@@ -25,13 +26,22 @@ void addEpisodeCommand(CLI::App& app, Runner* run) {
   auto o = std::make_shared<Opts>();
   cmd->add_option("suite", o->suite, "Suite YAML file")->required();
   cmd->add_option("--env", o->env, "Environment name")->required();
-  cmd->add_option("--goal", o->goal, "Goal index G (1..7): the drone flies from goal G-1 to goal G")->required();
-  cmd->add_option("--run", o->run, "Run index (seeds the moving obstacles and the noise)")->check(CLI::Range(0, 100000));
+  cmd->add_option("--goal", o->goal, "Goal index G (1..7): the drone flies from goal G-1 to goal G")
+      ->required();
+  cmd->add_option("--run", o->run, "Run index (seeds the moving obstacles and the noise)")
+      ->check(CLI::Range(0, 100000));
   cmd->add_option("--method", o->method, "Method name: configs/<name>.yaml")->capture_default_str();
-  cmd->add_option("--configs", o->configs, "Directory of method configs (default: configs/ beside scenarios/)");
-  cmd->add_option("--dump", o->dump, "Write depth frames (16-bit PNG, mm) and the flown trajectory (CSV) to this directory");
-  cmd->add_option("--video", o->video, "Write an MP4 of the episode: chase view beside the depth image with boxes, tracks, cones, trajectory and guide points");
-  cmd->add_option("--map", o->map, "Write a top-down PNG of the episode: obstacles, people's paths, trajectory coloured by speed, goals, outcome");
+  cmd->add_option("--configs", o->configs,
+                  "Directory of method configs (default: configs/ beside scenarios/)");
+  cmd->add_option(
+      "--dump", o->dump,
+      "Write depth frames (16-bit PNG, mm) and the flown trajectory (CSV) to this directory");
+  cmd->add_option("--video", o->video,
+                  "Write an MP4 of the episode: chase view beside the depth image with boxes, "
+                  "tracks, cones, trajectory and guide points");
+  cmd->add_option("--map", o->map,
+                  "Write a top-down PNG of the episode: obstacles, people's paths, trajectory "
+                  "coloured by speed, goals, outcome");
   *run = [=] {
     const SuiteSpec s = loadSuite(o->suite);
     EpisodeRunner runner(s, configsDirFor(o->suite, o->configs));
@@ -48,7 +58,8 @@ void addEpisodeCommand(CLI::App& app, Runner* run) {
       };
     }
     VideoStyle vs;
-    vs.title = o->env + " | " + o->method + " | run " + std::to_string(o->run) + " | goal " + std::to_string(o->goal);
+    vs.title = o->env + " | " + o->method + " | run " + std::to_string(o->run) + " | goal " +
+               std::to_string(o->goal);
     EpisodeVideoWriter video(vs);
     if (!o->video.empty()) {
       video.open(o->video);
@@ -59,8 +70,9 @@ void addEpisodeCommand(CLI::App& app, Runner* run) {
     video.close();
     if (!o->map.empty()) {
       const EnvironmentSpec& env = s.environment(o->env);
-      const auto movers = instantiateMovingObstacles(env, runSeed(s.seed, o->env, o->run), env.goals[o->goal - 1],
-                                                     s.episode.start_clearance_m, s.episode.time_limit_s);
+      const auto movers =
+          instantiateMovingObstacles(env, runSeed(s.seed, o->env, o->run), env.goals[o->goal - 1],
+                                     s.episode.start_clearance_m, s.episode.time_limit_s);
       writeEpisodeMap(env, movers, trace, r, o->map);
     }
     if (!o->dump.empty()) {
@@ -68,8 +80,9 @@ void addEpisodeCommand(CLI::App& app, Runner* run) {
       csv << "t,x,y,z,vx,vy,vz,yaw,sx,sy,sz,holding\n" << std::setprecision(9);
       for (const auto& p : trace.samples)
         csv << p.t << "," << p.position.x() << "," << p.position.y() << "," << p.position.z() << ","
-            << p.velocity.x() << "," << p.velocity.y() << "," << p.velocity.z() << "," << p.yaw << ","
-            << p.setpoint.x() << "," << p.setpoint.y() << "," << p.setpoint.z() << "," << p.holding << "\n";
+            << p.velocity.x() << "," << p.velocity.y() << "," << p.velocity.z() << "," << p.yaw
+            << "," << p.setpoint.x() << "," << p.setpoint.y() << "," << p.setpoint.z() << ","
+            << p.holding << "\n";
       if (!csv) throw std::runtime_error(o->dump + "/trajectory.csv: cannot write");
     }
     // The episode's fields as everywhere (results/episode_fields.h), and the speed.

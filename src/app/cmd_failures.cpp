@@ -13,11 +13,16 @@ namespace fs = std::filesystem;
 namespace {
 std::string classesHelp() {
   std::string s =
-      "Classes (mutually exclusive: each collision and freeze gets exactly one, from facts recorded\n"
-      "during the episode, never from a re-run). 'In view': a point of the person's box (its centre, or\n"
-      "its left or right edge at the centre height) shows in the rendered depth frame, nothing nearer\n"
-      "in front of it. 'Among the dynamic obstacles': one of perception's dynamic obstacles (what the\n"
-      "planner gets) matched the person, one to one, nearest first, centres within 1 m horizontally.\n"
+      "Classes (mutually exclusive: each collision and freeze gets exactly one, from facts "
+      "recorded\n"
+      "during the episode, never from a re-run). 'In view': a point of the person's box (its "
+      "centre, or\n"
+      "its left or right edge at the centre height) shows in the rendered depth frame, nothing "
+      "nearer\n"
+      "in front of it. 'Among the dynamic obstacles': one of perception's dynamic obstacles (what "
+      "the\n"
+      "planner gets) matched the person, one to one, nearest first, centres within 1 m "
+      "horizontally.\n"
       "The person radius (--person-radius) is the clearance of the drone to the person's box.\n";
   for (FailureClass c : allFailureClasses())
     s += "  " + std::string(failureClassName(c)) + ": " + failureClassDescription(c) + "\n";
@@ -34,7 +39,8 @@ std::string joined(const std::set<std::string>& names) {
 void addFailuresCommand(CLI::App& app, Runner* run) {
   auto* cmd = app.add_subcommand(
       "failures",
-      "Explain every collision and freeze of a results database: per method the count of each failure\n"
+      "Explain every collision and freeze of a results database: per method the count of each "
+      "failure\n"
       "class, then per class the episodes with the facts behind it and the command to replay each");
   cmd->footer(classesHelp());
   struct Opts {
@@ -45,9 +51,12 @@ void addFailuresCommand(CLI::App& app, Runner* run) {
   cmd->add_option("--db", o->db, "Results database")->required();
   cmd->add_option("--method", o->method, "Only this method");
   cmd->add_option("--env", o->env, "Only this environment");
-  cmd->add_option("--format", o->format, "md or json")->check(CLI::IsMember({"md", "json"}))->capture_default_str();
+  cmd->add_option("--format", o->format, "md or json")
+      ->check(CLI::IsMember({"md", "json"}))
+      ->capture_default_str();
   cmd->add_option("--person-radius", o->person_radius_m,
-                  "freeze_blocked_by_person: a moving obstacle within this clearance (m) of the drone when the hold began")
+                  "freeze_blocked_by_person: a moving obstacle within this clearance (m) of the "
+                  "drone when the hold began")
       ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
   *run = [=] {
@@ -58,7 +67,8 @@ void addFailuresCommand(CLI::App& app, Runner* run) {
       std::set<std::string> known;
       for (const auto& m : store.methods()) known.insert(m.name);
       if (!known.count(o->method))
-        throw std::invalid_argument(o->db + ": unknown method '" + o->method + "' (methods in it: " + joined(known) + ")");
+        throw std::invalid_argument(o->db + ": unknown method '" + o->method +
+                                    "' (methods in it: " + joined(known) + ")");
       std::erase_if(episodes, [&](const EpisodeResult& r) { return r.key.method != o->method; });
     }
     if (!o->env.empty()) {
@@ -72,8 +82,10 @@ void addFailuresCommand(CLI::App& app, Runner* run) {
     }
     const ExperimentInfo info = store.experiment();
     const FailureSource source{o->db, info.suite_name, suiteFileFromConfig(info.config_text)};
-    const FailureBreakdown b = computeFailureBreakdown(episodes, FailureOptions{o->person_radius_m});
-    std::cout << (o->format == "json" ? formatFailuresJson(b, source) : formatFailuresMarkdown(b, source));
+    const FailureBreakdown b =
+        computeFailureBreakdown(episodes, FailureOptions{o->person_radius_m});
+    std::cout << (o->format == "json" ? formatFailuresJson(b, source)
+                                      : formatFailuresMarkdown(b, source));
     return 0;
   };
 }

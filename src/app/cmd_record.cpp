@@ -22,13 +22,22 @@ void addRecordProblemsCommand(CLI::App& app, Runner* run) {
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("suite", o->suite, "Suite YAML file")->required();
-  cmd->add_option("--out", o->out, "Problem file to write (replaced only when complete)")->required();
+  cmd->add_option("--out", o->out, "Problem file to write (replaced only when complete)")
+      ->required();
   cmd->add_option("--env", o->env, "Only this environment (default: all)");
-  cmd->add_option("--goal", o->goal, "Only this goal index G (flight G-1 -> G; default: every goal)")->check(CLI::Range(1, 100000));
-  cmd->add_option("--runs", o->runs, "Runs per environment (0 .. N-1)")->check(CLI::Range(1, 100000))->capture_default_str();
-  cmd->add_option("--every", o->every, "Keep every k-th planning call of each episode (10 Hz replanning: 10 = once a second)")
-      ->check(CLI::Range(1, 100000))->capture_default_str();
-  cmd->add_option("--method", o->method, "Method that flies (its planner must be ViGO)")->capture_default_str();
+  cmd->add_option("--goal", o->goal,
+                  "Only this goal index G (flight G-1 -> G; default: every goal)")
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--runs", o->runs, "Runs per environment (0 .. N-1)")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  cmd->add_option(
+         "--every", o->every,
+         "Keep every k-th planning call of each episode (10 Hz replanning: 10 = once a second)")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  cmd->add_option("--method", o->method, "Method that flies (its planner must be ViGO)")
+      ->capture_default_str();
   cmd->add_option("--configs", o->configs, "Directory of method configs");
   *run = [=] {
     const SuiteSpec suite = loadSuite(o->suite);
@@ -46,8 +55,9 @@ void addRecordProblemsCommand(CLI::App& app, Runner* run) {
     writeProblemSet(o->out, set);
     int ok = 0;
     for (const RecordedProblem& p : set.problems) ok += p.recorded_success ? 1 : 0;
-    std::cout << "wrote " << set.problems.size() << " planning problems (" << ok << " planned successfully in the episodes) to "
-              << o->out << " (" << std::filesystem::file_size(o->out) / 1024 << " KiB)\n";
+    std::cout << "wrote " << set.problems.size() << " planning problems (" << ok
+              << " planned successfully in the episodes) to " << o->out << " ("
+              << std::filesystem::file_size(o->out) / 1024 << " KiB)\n";
     return 0;
   };
 }

@@ -23,13 +23,17 @@ std::vector<double> parseNumbers(const std::string& text, std::size_t n, const s
       throw std::invalid_argument(what + ": '" + item + "' is not a number");
     }
   }
-  if (v.size() != n) throw std::invalid_argument(what + ": expected " + std::to_string(n) + " comma-separated numbers");
+  if (v.size() != n)
+    throw std::invalid_argument(what + ": expected " + std::to_string(n) +
+                                " comma-separated numbers");
   return v;
 }
 }  // namespace
 
 void addRenderCommand(CLI::App& app, Runner* run) {
-  auto* cmd = app.add_subcommand("render", "Render one depth frame at a pose and write it as a 16-bit PNG (millimetres, 0 = invalid)");
+  auto* cmd = app.add_subcommand(
+      "render",
+      "Render one depth frame at a pose and write it as a 16-bit PNG (millimetres, 0 = invalid)");
   struct Opts {
     std::string suite, env, pose, out, noise;
     int run{0};
@@ -37,10 +41,16 @@ void addRenderCommand(CLI::App& app, Runner* run) {
   auto o = std::make_shared<Opts>();
   cmd->add_option("suite", o->suite, "Suite YAML file")->required();
   cmd->add_option("--env", o->env, "Environment name")->required();
-  cmd->add_option("--pose", o->pose, "Drone body pose x,y,z,yaw (m, m, m, rad); the camera sits at the suite's camera offset")->required();
+  cmd->add_option(
+         "--pose", o->pose,
+         "Drone body pose x,y,z,yaw (m, m, m, rad); the camera sits at the suite's camera offset")
+      ->required();
   cmd->add_option("--out", o->out, "Output PNG file")->required();
-  cmd->add_option("--run", o->run, "Run index: moving obstacles are placed as at time 0 of this run")->check(CLI::Range(0, 100000));
-  cmd->add_option("--noise", o->noise, "Override the suite's noise model: none or d435i")->check(CLI::IsMember({"none", "d435i"}));
+  cmd->add_option("--run", o->run,
+                  "Run index: moving obstacles are placed as at time 0 of this run")
+      ->check(CLI::Range(0, 100000));
+  cmd->add_option("--noise", o->noise, "Override the suite's noise model: none or d435i")
+      ->check(CLI::IsMember({"none", "d435i"}));
   *run = [=] {
     const std::vector<double> p = parseNumbers(o->pose, 4, "--pose");
     const SuiteSpec s = loadSuite(o->suite);
@@ -58,7 +68,8 @@ void addRenderCommand(CLI::App& app, Runner* run) {
     DepthFrame frame;
     camera.render(&frame);
     writeDepthPng(frame, o->out);
-    std::cout << "wrote " << o->out << " (" << frame.intrinsics.width << "x" << frame.intrinsics.height << ")\n";
+    std::cout << "wrote " << o->out << " (" << frame.intrinsics.width << "x"
+              << frame.intrinsics.height << ")\n";
     return 0;
   };
 }

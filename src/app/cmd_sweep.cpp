@@ -5,11 +5,11 @@
 #include <thread>
 
 #include "app/commands.h"
-#include "runner/batch_runner.h"
 #include "results/code_version.h"
-#include "runner/method_registry.h"
 #include "results/result_store.h"
 #include "results/results_table.h"
+#include "runner/batch_runner.h"
+#include "runner/method_registry.h"
 #include "runner/sweep.h"
 
 namespace vigo::app {
@@ -28,9 +28,12 @@ void addSweepCommand(CLI::App& app, Runner* run) {
     bool resume{false};
   };
   auto o = std::make_shared<Opts>();
-  cmd->add_option("sweep", o->sweep, "Sweep YAML file (e.g. scenarios/sweeps/obstacle_speed.yaml)")->required();
+  cmd->add_option("sweep", o->sweep, "Sweep YAML file (e.g. scenarios/sweeps/obstacle_speed.yaml)")
+      ->required();
   cmd->add_option("--out", o->out, "Output directory (default: results/sweeps/<name>)");
-  cmd->add_option("--jobs,-j", o->jobs, "Worker processes")->check(CLI::Range(1, 256))->capture_default_str();
+  cmd->add_option("--jobs,-j", o->jobs, "Worker processes")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
   cmd->add_flag("--resume", o->resume, "Continue the databases of an interrupted sweep");
   cmd->add_option("--configs", o->configs, "Directory of method configs");
   *run = [=] {
@@ -39,7 +42,8 @@ void addSweepCommand(CLI::App& app, Runner* run) {
     const std::string configs = configsDirFor(sweep.suite_file, o->configs);
     const std::vector<std::string> methods = sweep.methods.empty() ? base.methods : sweep.methods;
     const int runs = sweep.runs > 0 ? sweep.runs : base.runs;
-    const fs::path out = o->out.empty() ? fs::path("results") / "sweeps" / sweep.name : fs::path(o->out);
+    const fs::path out =
+        o->out.empty() ? fs::path("results") / "sweeps" / sweep.name : fs::path(o->out);
     fs::create_directories(out);
     nlohmann::ordered_json summary;
     summary["parameter"] = sweep.parameter == "config" ? sweep.config_key : sweep.parameter;
@@ -59,19 +63,22 @@ void addSweepCommand(CLI::App& app, Runner* run) {
       info.suite_digest = experimentDigest(suite, settings);
       info.seed = suite.seed;
       info.code_version = codeVersion();
-      info.config_text = "sweep: " + sweep.file + "\nparameter: " + summary["parameter"].get<std::string>() +
+      info.config_text = "sweep: " + sweep.file +
+                         "\nparameter: " + summary["parameter"].get<std::string>() +
                          "\nvalue: " + value + "\n";
       const fs::path db = out / (sweep.name + "_" + std::to_string(i) + ".sqlite");
       if (fs::exists(db) && !o->resume)
-        throw std::invalid_argument(db.string() + ": exists; pass --resume to finish the sweep, or choose another --out");
+        throw std::invalid_argument(
+            db.string() + ": exists; pass --resume to finish the sweep, or choose another --out");
       ResultStore store = ResultStore::createOrOpen(db, info);
       for (const auto& m : methods) store.registerMethod(m, runner.method(m).settings());
       BatchOptions opts;
       opts.jobs = o->jobs;
       runBatch(runner, planEpisodes(suite, methods, runs, 1, 1), store, opts);
       const ResultsTable table = computeResultsTable(store.episodes(false), false);
-      std::cout << "## " << summary["parameter"].get<std::string>() << " = " << value << "  (" << db.string()
-                << ")\n\n" << formatMarkdown(table) << "\n";
+      std::cout << "## " << summary["parameter"].get<std::string>() << " = " << value << "  ("
+                << db.string() << ")\n\n"
+                << formatMarkdown(table) << "\n";
       // The value as a JSON number when it is one, else as text.
       nlohmann::ordered_json t;
       const nlohmann::json number = nlohmann::json::parse(value, nullptr, false);

@@ -23,20 +23,28 @@ void addTrackEvalCommand(CLI::App& app, Runner* run) {
   auto o = std::make_shared<Opts>();
   cmd->add_option("suite", o->suite, "Suite YAML file")->required();
   cmd->add_option("--env", o->env, "Only this environment (default: all)");
-  cmd->add_option("--runs", o->runs, "Runs per environment")->check(CLI::Range(1, 100000))->capture_default_str();
-  cmd->add_option("--method", o->method, "Method whose perception is evaluated")->capture_default_str();
-  cmd->add_option("--format", o->format, "md or json")->check(CLI::IsMember({"md", "json"}))->capture_default_str();
+  cmd->add_option("--runs", o->runs, "Runs per environment")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  cmd->add_option("--method", o->method, "Method whose perception is evaluated")
+      ->capture_default_str();
+  cmd->add_option("--format", o->format, "md or json")
+      ->check(CLI::IsMember({"md", "json"}))
+      ->capture_default_str();
   cmd->add_option("--configs", o->configs, "Directory of method configs");
-  cmd->add_option("--samples", o->samples,
-                  "Also write one CSV line per matched track sample (M), false dynamic sample (F), in-view\n"
-                  "true obstacle (V) and detected track (T) to this file, for breaking the errors down\n"
-                  "(columns: src/bench/track_eval.cpp)");
-  cmd->add_option("--obstacle-speed", o->obstacle_speed,
-                  "Every moving obstacle walks at this speed (m/s) instead of its environment's range")
+  cmd->add_option(
+      "--samples", o->samples,
+      "Also write one CSV line per matched track sample (M), false dynamic sample (F), in-view\n"
+      "true obstacle (V) and detected track (T) to this file, for breaking the errors down\n"
+      "(columns: src/bench/track_eval.cpp)");
+  cmd->add_option(
+         "--obstacle-speed", o->obstacle_speed,
+         "Every moving obstacle walks at this speed (m/s) instead of its environment's range")
       ->check(CLI::Range(0.01, 10.0));
-  cmd->add_option("--turn-rate", o->turn_rate,
-                  "Every moving obstacle stops and turns in place at waypoints at this rate (rad/s; 0 =\n"
-                  "at once). The authors' simulator: --obstacle-speed 0.5 --turn-rate 0.8")
+  cmd->add_option(
+         "--turn-rate", o->turn_rate,
+         "Every moving obstacle stops and turns in place at waypoints at this rate (rad/s; 0 =\n"
+         "at once). The authors' simulator: --obstacle-speed 0.5 --turn-rate 0.8")
       ->check(CLI::Range(0.0, 100.0));
   *run = [=] {
     SuiteSpec suite = loadSuite(o->suite);
@@ -77,11 +85,14 @@ void addTrackEvalCommand(CLI::App& app, Runner* run) {
       std::cout << j.dump() << "\n";
       return 0;
     }
-    std::cout << "| environment | position error (m) | velocity error (m/s) | size error (m) | recall | false dynamic |\n"
-              << "|---|---|---|---|---|---|\n" << std::fixed;
+    std::cout << "| environment | position error (m) | velocity error (m/s) | size error (m) | "
+                 "recall | false dynamic |\n"
+              << "|---|---|---|---|---|---|\n"
+              << std::fixed;
     auto row = [](const std::string& name, const TrackEvalResult& r) {
-      std::cout << "| " << name << " | " << std::setprecision(3) << r.position_error_m << " | " << r.velocity_error_mps
-                << " | " << r.size_error_m << " | " << std::setprecision(2) << r.recall << " | " << r.false_dynamic << " |\n";
+      std::cout << "| " << name << " | " << std::setprecision(3) << r.position_error_m << " | "
+                << r.velocity_error_mps << " | " << r.size_error_m << " | " << std::setprecision(2)
+                << r.recall << " | " << r.false_dynamic << " |\n";
     };
     for (const auto& [env, r] : rep.per_env) row(env, r);
     row("all", rep.total);

@@ -33,7 +33,9 @@ std::string ConfigNode::childPath(const std::string& key) const {
   return path_.empty() ? key : path_ + "." + key;
 }
 
-void ConfigNode::fail(const std::string& what) const { throw ConfigError(file_, line(), path_, what); }
+void ConfigNode::fail(const std::string& what) const {
+  throw ConfigError(file_, line(), path_, what);
+}
 
 bool ConfigNode::has(const std::string& key) const {
   return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();
@@ -48,7 +50,8 @@ ConfigNode ConfigNode::at(const std::string& key) const {
 }
 
 ConfigNode ConfigNode::child(const std::string& key) const {
-  if (!node_.IsMap()) return ConfigNode(YAML::Node(YAML::NodeType::Undefined), file_, childPath(key));
+  if (!node_.IsMap())
+    return ConfigNode(YAML::Node(YAML::NodeType::Undefined), file_, childPath(key));
   return ConfigNode(node_[key], file_, childPath(key));
 }
 

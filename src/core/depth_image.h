@@ -28,16 +28,16 @@ struct DepthFrame {
   CameraIntrinsics intrinsics;
   Iso3 world_T_camera{Iso3::Identity()};
   std::vector<float> depth_m;  // width * height
-  float at(int u, int v) const { return depth_m[static_cast<std::size_t>(v) * intrinsics.width + u]; }
+  float at(int u, int v) const {
+    return depth_m[static_cast<std::size_t>(v) * intrinsics.width + u];
+  }
 };
 
 // Optical frame of a forward-looking camera on a body: optical z = body x,
 // optical x = -body y, optical y = -body z.
 inline Mat3 bodyToOpticalRotation() {
   Mat3 r;
-  r << 0, 0, 1,
-      -1, 0, 0,
-      0, -1, 0;
+  r << 0, 0, 1, -1, 0, 0, 0, -1, 0;
   return r;  // columns: optical axes expressed in the body frame
 }
 

@@ -20,10 +20,10 @@ class Rng {
  public:
   explicit Rng(std::uint64_t seed);
   std::uint64_t next();
-  double uniform01();                      // [0, 1)
-  double uniform(double lo, double hi);    // [lo, hi)
-  int uniformInt(int lo, int hi);          // [lo, hi] inclusive
-  double normal();                         // standard normal (Box-Muller, cached pair)
+  double uniform01();                    // [0, 1)
+  double uniform(double lo, double hi);  // [lo, hi)
+  int uniformInt(int lo, int hi);        // [lo, hi] inclusive
+  double normal();                       // standard normal (Box-Muller, cached pair)
   double normal(double mean, double stddev) { return mean + stddev * normal(); }
 
  private:

@@ -18,7 +18,7 @@ struct VehicleState {
   Vec3 position{Vec3::Zero()};
   Vec3 velocity{Vec3::Zero()};
   Vec3 acceleration{Vec3::Zero()};
-  Quat attitude{Quat::Identity()};  // body to world
+  Quat attitude{Quat::Identity()};      // body to world
   Vec3 angular_velocity{Vec3::Zero()};  // body frame
   double yaw() const;
 };

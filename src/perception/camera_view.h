@@ -9,7 +9,7 @@
 namespace vigo {
 
 struct CameraViewConfig {
-  double range_m{7.0};    // color_distance of the current fake detector
+  double range_m{7.0};     // color_distance of the current fake detector
   double fov_rad{1.5708};  // horizontal field of view of the fake detector (pi/2)
 
   static CameraViewConfig fromConfig(const ConfigNode& node);

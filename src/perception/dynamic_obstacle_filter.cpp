@@ -16,17 +16,20 @@ DynamicObstacleFilterConfig DynamicObstacleFilterConfig::fromConfig(const Config
                    "fused_box_width_limit_upper_m", "height_limit_lower_m", "height_limit_upper_m",
                    "lowest_point_limit_m", "image_border_px"});
   c.image_border_px = node.getIntInRange("image_border_px", 0, 10000, c.image_border_px);
-  c.velocity_threshold_mps = node.getNonNegative("velocity_threshold_mps", c.velocity_threshold_mps);
+  c.velocity_threshold_mps =
+      node.getNonNegative("velocity_threshold_mps", c.velocity_threshold_mps);
   c.continuity_thresh = node.getInRange("continuity_thresh", -1.0, 1.0, c.continuity_thresh);
-  c.continuity_filter_history_size =
-      node.getIntInRange("continuity_filter_history_size", 2, 10000, c.continuity_filter_history_size);
-  c.continuity_filter_interval = node.getIntInRange("continuity_filter_interval", 1, 10000, c.continuity_filter_interval);
+  c.continuity_filter_history_size = node.getIntInRange("continuity_filter_history_size", 2, 10000,
+                                                        c.continuity_filter_history_size);
+  c.continuity_filter_interval =
+      node.getIntInRange("continuity_filter_interval", 1, 10000, c.continuity_filter_interval);
   if (c.continuity_filter_interval + 2 > c.continuity_filter_history_size)
     node.fail("continuity_filter_history_size must exceed continuity_filter_interval + 1");
   c.vote_history_size = node.getIntInRange("vote_history_size", 1, 10000, c.vote_history_size);
   c.dynamic_thresh = node.getIntInRange("dynamic_thresh", 0, c.vote_history_size, c.dynamic_thresh);
   c.static_thresh = node.getIntInRange("static_thresh", 0, c.vote_history_size, c.static_thresh);
-  c.min_votes_dynamic = node.getIntInRange("min_votes_dynamic", 1, c.vote_history_size, c.min_votes_dynamic);
+  c.min_votes_dynamic =
+      node.getIntInRange("min_votes_dynamic", 1, c.vote_history_size, c.min_votes_dynamic);
   c.edge_consistency_thresh =
       node.getInRange("edge_consistency_thresh", 0.0, 1.0, c.edge_consistency_thresh);
   c.edge_consistency_frames =
@@ -35,8 +38,10 @@ DynamicObstacleFilterConfig DynamicObstacleFilterConfig::fromConfig(const Config
       "edge_consistency_min_frames", 1, c.edge_consistency_frames, c.edge_consistency_min_frames);
   c.size_ratio_lower = node.getNonNegative("size_ratio_lower", c.size_ratio_lower);
   c.size_ratio_upper = node.getNonNegative("size_ratio_upper", c.size_ratio_upper);
-  c.fused_box_width_limit_lower_m = node.getNonNegative("fused_box_width_limit_lower_m", c.fused_box_width_limit_lower_m);
-  c.fused_box_width_limit_upper_m = node.getNonNegative("fused_box_width_limit_upper_m", c.fused_box_width_limit_upper_m);
+  c.fused_box_width_limit_lower_m =
+      node.getNonNegative("fused_box_width_limit_lower_m", c.fused_box_width_limit_lower_m);
+  c.fused_box_width_limit_upper_m =
+      node.getNonNegative("fused_box_width_limit_upper_m", c.fused_box_width_limit_upper_m);
   c.height_limit_lower_m = node.getNonNegative("height_limit_lower_m", c.height_limit_lower_m);
   c.height_limit_upper_m = node.getNonNegative("height_limit_upper_m", c.height_limit_upper_m);
   c.lowest_point_limit_m = node.getDouble("lowest_point_limit_m", c.lowest_point_limit_m);
@@ -69,8 +74,10 @@ bool DynamicObstacleFilter::isPersonShaped(const Box3& box) const {
   const double rx = wx / h, ry = wy / h;
   if (rx < cfg_.size_ratio_lower || rx > cfg_.size_ratio_upper) return false;
   if (ry < cfg_.size_ratio_lower || ry > cfg_.size_ratio_upper) return false;
-  if (wx < cfg_.fused_box_width_limit_lower_m && wy < cfg_.fused_box_width_limit_lower_m) return false;
-  if (wx > cfg_.fused_box_width_limit_upper_m && wy > cfg_.fused_box_width_limit_upper_m) return false;
+  if (wx < cfg_.fused_box_width_limit_lower_m && wy < cfg_.fused_box_width_limit_lower_m)
+    return false;
+  if (wx > cfg_.fused_box_width_limit_upper_m && wy > cfg_.fused_box_width_limit_upper_m)
+    return false;
   return box.center.z() - 0.5 * h <= cfg_.lowest_point_limit_m;
 }
 
@@ -91,21 +98,27 @@ double DynamicObstacleFilter::edgeConsistency(const std::deque<Box3>& boxes) con
 
 void DynamicObstacleFilter::classify(double mean_speed_mps, const std::deque<Vec2>& centers,
                                      const Box3& box, DynamicVoteState& s,
-                                     const std::deque<Box3>* measured_boxes, bool at_image_border) const {
+                                     const std::deque<Box3>* measured_boxes,
+                                     bool at_image_border) const {
   const bool edges_ok = cfg_.edge_consistency_thresh <= 0.0 || measured_boxes == nullptr ||
                         edgeConsistency(*measured_boxes) >= cfg_.edge_consistency_thresh;
-  const bool vote = s.force_dynamic || (!at_image_border && mean_speed_mps > cfg_.velocity_threshold_mps &&
-                                        continuity(centers) >= cfg_.continuity_thresh &&
-                                        isPersonShaped(box) && edges_ok);
+  const bool vote =
+      s.force_dynamic ||
+      (!at_image_border && mean_speed_mps > cfg_.velocity_threshold_mps &&
+       continuity(centers) >= cfg_.continuity_thresh && isPersonShaped(box) && edges_ok);
   s.votes.push_back(vote ? 1 : 0);
   while (static_cast<int>(s.votes.size()) > cfg_.vote_history_size) s.votes.pop_front();
   const int sum = std::accumulate(s.votes.begin(), s.votes.end(), 0);
   if (static_cast<int>(s.votes.size()) == cfg_.vote_history_size && sum == cfg_.vote_history_size)
     s.force_dynamic = true;
-  if (!s.force_dynamic && static_cast<int>(s.votes.size()) < cfg_.min_votes_dynamic) s.dynamic = false;
-  else if (s.force_dynamic || sum >= cfg_.dynamic_thresh) s.dynamic = true;
-  else if (sum <= cfg_.static_thresh) s.dynamic = false;
-  else s.dynamic = vote;
+  if (!s.force_dynamic && static_cast<int>(s.votes.size()) < cfg_.min_votes_dynamic)
+    s.dynamic = false;
+  else if (s.force_dynamic || sum >= cfg_.dynamic_thresh)
+    s.dynamic = true;
+  else if (sum <= cfg_.static_thresh)
+    s.dynamic = false;
+  else
+    s.dynamic = vote;
 }
 
 }  // namespace vigo

@@ -9,13 +9,32 @@ namespace vigo {
 DynamicObstacleTrackerConfig DynamicObstacleTrackerConfig::fromConfig(const ConfigNode& node) {
   DynamicObstacleTrackerConfig c;
   if (!node.valid()) return c;
-  node.expectKeys({"timestep_s", "overlap_threshold", "match_distance_m", "kf_e_p", "kf_e_q",
-                   "kf_e_r", "avg_velocity_history_size", "velocity_window", "turn_window",
-                   "turn_gate_mps", "turn_frames", "history_size", "box_history_size",
-                   "max_missed_frames", "ground_thickness_m", "latency_compensation_s",
-                   "surface_offset_m", "surface_offset_per_m2", "change_frames", "change_gate_mps",
-                   "change_offset_ratio", "change_base_frames", "change_min_base_frames",
-                   "change_time_min_frames", "change_time_max_frames", "size_tolerance_m",
+  node.expectKeys({"timestep_s",
+                   "overlap_threshold",
+                   "match_distance_m",
+                   "kf_e_p",
+                   "kf_e_q",
+                   "kf_e_r",
+                   "avg_velocity_history_size",
+                   "velocity_window",
+                   "turn_window",
+                   "turn_gate_mps",
+                   "turn_frames",
+                   "history_size",
+                   "box_history_size",
+                   "max_missed_frames",
+                   "ground_thickness_m",
+                   "latency_compensation_s",
+                   "surface_offset_m",
+                   "surface_offset_per_m2",
+                   "change_frames",
+                   "change_gate_mps",
+                   "change_offset_ratio",
+                   "change_base_frames",
+                   "change_min_base_frames",
+                   "change_time_min_frames",
+                   "change_time_max_frames",
+                   "size_tolerance_m",
                    "size_window"});
   c.timestep_s = node.getPositive("timestep_s", c.timestep_s);
   c.overlap_threshold = node.getInRange("overlap_threshold", 0.0, 1.0, c.overlap_threshold);
@@ -23,27 +42,31 @@ DynamicObstacleTrackerConfig DynamicObstacleTrackerConfig::fromConfig(const Conf
   c.kf_e_p = node.getPositive("kf_e_p", c.kf_e_p);
   c.kf_e_q = node.getPositive("kf_e_q", c.kf_e_q);
   c.kf_e_r = node.getPositive("kf_e_r", c.kf_e_r);
-  c.avg_velocity_history_size = node.getIntInRange("avg_velocity_history_size", 1, 10000, c.avg_velocity_history_size);
+  c.avg_velocity_history_size =
+      node.getIntInRange("avg_velocity_history_size", 1, 10000, c.avg_velocity_history_size);
   c.velocity_window = node.getIntInRange("velocity_window", 1, 1000, c.velocity_window);
   c.history_size = node.getIntInRange("history_size", 1, 10000, c.history_size);
   c.turn_window = node.getIntInRange("turn_window", 0, c.history_size, c.turn_window);
   if (c.turn_window == 1) node.at("turn_window").fail("expected 0 (off) or at least 2");
   c.turn_gate_mps = node.getPositive("turn_gate_mps", c.turn_gate_mps);
   c.turn_frames = node.getIntInRange("turn_frames", 1, 10000, c.turn_frames);
-  if (c.velocity_window > c.history_size + 1) node.fail("velocity_window must not exceed history_size + 1");
+  if (c.velocity_window > c.history_size + 1)
+    node.fail("velocity_window must not exceed history_size + 1");
   c.box_history_size = node.getIntInRange("box_history_size", 1, 100000, c.box_history_size);
   c.max_missed_frames = node.getIntInRange("max_missed_frames", 0, 1000, c.max_missed_frames);
   c.ground_thickness_m = node.getDouble("ground_thickness_m", c.ground_thickness_m);
-  c.latency_compensation_s = node.getNonNegative("latency_compensation_s", c.latency_compensation_s);
+  c.latency_compensation_s =
+      node.getNonNegative("latency_compensation_s", c.latency_compensation_s);
   c.surface_offset_m = node.getNonNegative("surface_offset_m", c.surface_offset_m);
   c.surface_offset_per_m2 = node.getNonNegative("surface_offset_per_m2", c.surface_offset_per_m2);
   c.change_frames = node.getIntInRange("change_frames", 0, c.history_size, c.change_frames);
   if (c.change_frames == 1) node.at("change_frames").fail("expected 0 (off) or at least 2");
   c.change_gate_mps = node.getPositive("change_gate_mps", c.change_gate_mps);
   c.change_offset_ratio = node.getNonNegative("change_offset_ratio", c.change_offset_ratio);
-  c.change_base_frames = node.getIntInRange("change_base_frames", 2, c.history_size, c.change_base_frames);
-  c.change_min_base_frames =
-      node.getIntInRange("change_min_base_frames", 2, c.change_base_frames, c.change_min_base_frames);
+  c.change_base_frames =
+      node.getIntInRange("change_base_frames", 2, c.history_size, c.change_base_frames);
+  c.change_min_base_frames = node.getIntInRange("change_min_base_frames", 2, c.change_base_frames,
+                                                c.change_min_base_frames);
   c.change_time_min_frames = node.getDouble("change_time_min_frames", c.change_time_min_frames);
   c.change_time_max_frames = node.getDouble("change_time_max_frames", c.change_time_max_frames);
   if (c.change_time_max_frames < c.change_time_min_frames)
@@ -101,7 +124,8 @@ Vec2 recentSlope(const Track& t, int last) {
   const int size = static_cast<int>(t.centers.size());
   const int first = std::max(0, size - last);
   SlopeFit fit;
-  for (int i = first; i < size; ++i) fit.add(t.center_times[i] - t.center_times[first], t.centers[i]);
+  for (int i = first; i < size; ++i)
+    fit.add(t.center_times[i] - t.center_times[first], t.centers[i]);
   return fit.slope();
 }
 
@@ -110,7 +134,8 @@ Vec2 windowVelocity(const Track& t, const Vec2& c, double time_s, int window) {
   const int size = static_cast<int>(t.centers.size());
   SlopeFit fit;
   fit.add(time_s, c);
-  for (int i = size - std::min(window - 1, size); i < size; ++i) fit.add(t.center_times[i], t.centers[i]);
+  for (int i = size - std::min(window - 1, size); i < size; ++i)
+    fit.add(t.center_times[i], t.centers[i]);
   return fit.slope();
 }
 
@@ -132,7 +157,8 @@ Vec2 medianSize(const std::deque<Box3>& boxes, int first, int last) {
 }
 
 bool sizeWithin(const Box3& b, const Vec2& size, double tolerance) {
-  return std::abs(b.size.x() - size.x()) <= tolerance && std::abs(b.size.y() - size.y()) <= tolerance;
+  return std::abs(b.size.x() - size.x()) <= tolerance &&
+         std::abs(b.size.y() - size.y()) <= tolerance;
 }
 
 }  // namespace
@@ -215,7 +241,8 @@ bool DynamicObstacleTracker::sizeJumped(const Track& t) const {
   return !sizeWithin(t.measured_boxes.back(), ref, cfg_.size_tolerance_m);
 }
 
-void DynamicObstacleTracker::push(Track& t, const Box3& measured, double time_s, const Vec2& offset) {
+void DynamicObstacleTracker::push(Track& t, const Box3& measured, double time_s,
+                                  const Vec2& offset) {
   t.centers.push_back(measured.center.head<2>());
   t.center_times.push_back(time_s);
   while (static_cast<int>(t.centers.size()) > cfg_.history_size) {
@@ -223,7 +250,8 @@ void DynamicObstacleTracker::push(Track& t, const Box3& measured, double time_s,
     t.center_times.pop_front();
   }
   t.velocities.push_back(t.kf.state().tail<2>());
-  while (static_cast<int>(t.velocities.size()) > cfg_.avg_velocity_history_size) t.velocities.pop_front();
+  while (static_cast<int>(t.velocities.size()) > cfg_.avg_velocity_history_size)
+    t.velocities.pop_front();
   Vec2 sum = Vec2::Zero();
   for (const Vec2& v : t.velocities) sum += v;
   t.mean_velocity = sum / static_cast<double>(t.velocities.size());
@@ -249,7 +277,8 @@ void DynamicObstacleTracker::update(const std::vector<Box3>& measured_boxes, dou
   for (std::size_t i = 0; i < boxes.size(); ++i) {
     const Vec2 ray = boxes[i].center.head<2>() - camera_xy_;
     const double d = ray.norm();
-    if (d > 1e-9) offsets[i] = (cfg_.surface_offset_m + cfg_.surface_offset_per_m2 * d * d) / d * ray;
+    if (d > 1e-9)
+      offsets[i] = (cfg_.surface_offset_m + cfg_.surface_offset_per_m2 * d * d) / d * ray;
     boxes[i].center.head<2>() += offsets[i];
   }
   double dt = cfg_.timestep_s;
@@ -320,7 +349,8 @@ void DynamicObstacleTracker::update(const std::vector<Box3>& measured_boxes, dou
     }
     if (restarted || !sizeJumped(t)) t.reported_velocity = t.mean_velocity;
     t.cut_by_view = at_image_border != nullptr && (*at_image_border)[bi];
-    filter_.classify(t.mean_velocity.norm(), t.centers, t.box, t.vote, &t.measured_boxes, t.cut_by_view);
+    filter_.classify(t.mean_velocity.norm(), t.centers, t.box, t.vote, &t.measured_boxes,
+                     t.cut_by_view);
     kept.push_back(std::move(t));
   }
   // Track birth: new tracks start at rest.

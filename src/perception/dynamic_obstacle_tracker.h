@@ -15,9 +15,9 @@ namespace vigo {
 
 // Defaults from the ICRA-era tracker (reference notes, section 3.1); the options of ours are off.
 struct DynamicObstacleTrackerConfig {
-  double timestep_s{0.033};          // used when frame times give no positive step
-  double overlap_threshold{0.3};     // footprint overlap / each footprint area
-  double match_distance_m{0.22};     // or centres closer than this
+  double timestep_s{0.033};       // used when frame times give no positive step
+  double overlap_threshold{0.3};  // footprint overlap / each footprint area
+  double match_distance_m{0.22};  // or centres closer than this
   double kf_e_p{0.3};
   double kf_e_q{0.002};
   double kf_e_r{0.3};
@@ -70,13 +70,13 @@ struct DynamicObstacleTrackerConfig {
   // unchanged. size_window 0: off.
   double size_tolerance_m{0.05};
   int size_window{0};
-  int history_size{20};               // centre history (continuity filter)
-  int box_history_size{50};           // box history (region cleaning)
+  int history_size{20};      // centre history (continuity filter)
+  int box_history_size{50};  // box history (region cleaning)
   // Frames a track survives without a detection (predicted meanwhile). The released code
   // drops a track at its first missed frame (0); ours (vigo_plus: 2): one missed frame must not
   // reset the votes.
   int max_missed_frames{0};
-  double ground_thickness_m{0.0};     // dynamic boxes stand on the ground: z = h/2 + this
+  double ground_thickness_m{0.0};  // dynamic boxes stand on the ground: z = h/2 + this
   // Ours (released: none): corrections of two biases of a fused box, both measured on the
   // paper suite with `track-eval --samples` (results/track_eval.md):
   // - latency_compensation_s: a footprint from the voxels lags behind a walking person (a
@@ -104,21 +104,21 @@ struct DynamicObstacleTrackerConfig {
 struct Track {
   int id{-1};
   ConstantVelocityKalmanFilter kf;
-  Box3 box;                      // filtered centre (x, y); measured z and size
-  std::deque<Vec2> centers;      // measured centres, oldest first
+  Box3 box;                         // filtered centre (x, y); measured z and size
+  std::deque<Vec2> centers;         // measured centres, oldest first
   std::deque<double> center_times;  // their frame times
-  std::deque<Vec2> velocities;   // filter velocities, oldest first
-  std::deque<Box3> box_history;  // boxes as seen (without the surface offset), oldest first
+  std::deque<Vec2> velocities;      // filter velocities, oldest first
+  std::deque<Box3> box_history;     // boxes as seen (without the surface offset), oldest first
   std::deque<Box3> measured_boxes;  // measured (fused) boxes, oldest first, history_size long
   Vec2 mean_velocity{Vec2::Zero()};
   Vec2 reported_velocity{Vec2::Zero()};  // mean_velocity, held while the footprint's size jumps
   DynamicVoteState vote;
-  int turn_count{0};  // consecutive frames whose recent slope disagrees with the velocity
-  int segment_frames{0};  // detections since the last restart of the change detector's segment
-  int restarts{0};        // velocity restarts by the turn gate or the change detector
+  int turn_count{0};        // consecutive frames whose recent slope disagrees with the velocity
+  int segment_frames{0};    // detections since the last restart of the change detector's segment
+  int restarts{0};          // velocity restarts by the turn gate or the change detector
   bool cut_by_view{false};  // the last detection's proposal was cut by the image's side
-  int age{0};     // frames with a detection
-  int missed{0};  // consecutive frames without one
+  int age{0};               // frames with a detection
+  int missed{0};            // consecutive frames without one
 };
 
 class DynamicObstacleTracker {

@@ -7,7 +7,8 @@ namespace vigo {
 DynamicRegionCleanerConfig DynamicRegionCleanerConfig::fromConfig(const ConfigNode& node) {
   DynamicRegionCleanerConfig c;
   if (!node.valid()) return c;
-  node.expectKeys({"history_size", "history_skip", "inflate_coefficient", "extra_height_m", "min_step_m"});
+  node.expectKeys(
+      {"history_size", "history_skip", "inflate_coefficient", "extra_height_m", "min_step_m"});
   c.history_size = node.getIntInRange("history_size", 1, 100000, c.history_size);
   c.history_skip = node.getIntInRange("history_skip", 1, 1000, c.history_skip);
   c.inflate_coefficient = node.getInRange("inflate_coefficient", 0.1, 10.0, c.inflate_coefficient);
@@ -16,7 +17,8 @@ DynamicRegionCleanerConfig DynamicRegionCleanerConfig::fromConfig(const ConfigNo
   return c;
 }
 
-DynamicRegionCleaner::DynamicRegionCleaner(const DynamicRegionCleanerConfig& config, const OccupancyMap& map)
+DynamicRegionCleaner::DynamicRegionCleaner(const DynamicRegionCleanerConfig& config,
+                                           const OccupancyMap& map)
     : cfg_(config),
       cleaned_(static_cast<std::size_t>(map.dims().x()) * map.dims().y() * map.dims().z(), 0) {}
 

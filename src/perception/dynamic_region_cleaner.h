@@ -15,11 +15,11 @@ namespace vigo {
 
 // Defaults from the ICRA-era dynamic map (reference notes, section 3.2).
 struct DynamicRegionCleanerConfig {
-  int history_size{50};             // past boxes per track that are cleaned (pre_history_clean_size)
-  int history_skip{1};              // use every n-th past box (hist_clean_skip)
+  int history_size{50};  // past boxes per track that are cleaned (pre_history_clean_size)
+  int history_skip{1};   // use every n-th past box (hist_clean_skip)
   double inflate_coefficient{1.15};  // past box scaled by this in x, y, z
-  double extra_height_m{0.2};       // then extended up and down (clean_extra_dist)
-  double min_step_m{0.1};           // skip a past box whose centre is this close to the last cleaned one
+  double extra_height_m{0.2};        // then extended up and down (clean_extra_dist)
+  double min_step_m{0.1};  // skip a past box whose centre is this close to the last cleaned one
 
   static DynamicRegionCleanerConfig fromConfig(const ConfigNode& node);
 };

@@ -2,7 +2,8 @@
 
 namespace vigo {
 
-GroundTruthPerception::GroundTruthPerception(const PerceptionConfig& config, const Box3& world_bounds)
+GroundTruthPerception::GroundTruthPerception(const PerceptionConfig& config,
+                                             const Box3& world_bounds)
     : cfg_(config.ground_truth),
       map_(config.occupancy_map, world_bounds),
       cleaner_(config.region_cleaning, map_) {}
@@ -23,7 +24,8 @@ void GroundTruthPerception::processFrame(const PerceptionInput& input) {
     const double top = o.position.z() + 0.5 * o.size.z() + cfg_.clean_margin_m;
     Box3 region;
     region.center = Vec3(o.position.x(), o.position.y(), 0.5 * (base + top));
-    region.size = Vec3(o.size.x() + 2.0 * cfg_.clean_margin_m, o.size.y() + 2.0 * cfg_.clean_margin_m, top - base);
+    region.size = Vec3(o.size.x() + 2.0 * cfg_.clean_margin_m,
+                       o.size.y() + 2.0 * cfg_.clean_margin_m, top - base);
     cleaner_.cleanRegion(region, map_);
   }
 }

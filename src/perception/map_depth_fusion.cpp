@@ -17,41 +17,56 @@ MapDepthFusionConfig MapDepthFusionConfig::fromConfig(const ConfigNode& node) {
                    "point_trim_fraction", "point_min_count"});
   if (node.has("footprint")) {
     const std::string s = node.getString("footprint");
-    if (s == "points") c.footprint_from_points = true;
-    else if (s == "voxels") c.footprint_from_points = false;
-    else node.at("footprint").fail("expected 'voxels' or 'points', got '" + s + "'");
+    if (s == "points")
+      c.footprint_from_points = true;
+    else if (s == "voxels")
+      c.footprint_from_points = false;
+    else
+      node.at("footprint").fail("expected 'voxels' or 'points', got '" + s + "'");
   }
   c.point_skip_px = node.getIntInRange("point_skip_px", 1, 64, c.point_skip_px);
   c.point_margin_m = node.getNonNegative("point_margin_m", c.point_margin_m);
   c.point_trim_fraction = node.getInRange("point_trim_fraction", 0.0, 0.49, c.point_trim_fraction);
   c.point_min_count = node.getIntInRange("point_min_count", 2, 1000000, c.point_min_count);
   c.column_min_fraction = node.getInRange("column_min_fraction", 0.0, 1.0, c.column_min_fraction);
-  c.raw_box_width_limit_upper_m = node.getPositive("raw_box_width_limit_upper_m", c.raw_box_width_limit_upper_m);
-  c.raw_box_height_limit_upper_m = node.getPositive("raw_box_height_limit_upper_m", c.raw_box_height_limit_upper_m);
+  c.raw_box_width_limit_upper_m =
+      node.getPositive("raw_box_width_limit_upper_m", c.raw_box_width_limit_upper_m);
+  c.raw_box_height_limit_upper_m =
+      node.getPositive("raw_box_height_limit_upper_m", c.raw_box_height_limit_upper_m);
   c.raw_box_height_clamp_m = node.getPositive("raw_box_height_clamp_m", c.raw_box_height_clamp_m);
   c.inflate_coefficient = node.getInRange("inflate_coefficient", 0.1, 10.0, c.inflate_coefficient);
   c.map_refine_floor_m = node.getDouble("map_refine_floor_m", c.map_refine_floor_m);
   if (node.has("square_footprint")) {
     const std::string s = node.getString("square_footprint");
-    if (s == "max") c.square_footprint_max = true;
-    else if (s == "mean") c.square_footprint_max = false;
-    else node.at("square_footprint").fail("expected 'mean' or 'max', got '" + s + "'");
+    if (s == "max")
+      c.square_footprint_max = true;
+    else if (s == "mean")
+      c.square_footprint_max = false;
+    else
+      node.at("square_footprint").fail("expected 'mean' or 'max', got '" + s + "'");
   }
   c.split_components = node.getBool("split_components", c.split_components);
   c.component_gap_voxels =
       node.getIntInRange("component_gap_voxels", 0, 100, c.component_gap_voxels);
   if (node.has("voxels")) {
     const std::string s = node.getString("voxels");
-    if (s == "observed") c.voxels = MapDepthFusionConfig::Voxels::Observed;
-    else if (s == "map") c.voxels = MapDepthFusionConfig::Voxels::Map;
-    else if (s == "hit") c.voxels = MapDepthFusionConfig::Voxels::Hit;
-    else node.at("voxels").fail("expected 'map', 'observed' or 'hit', got '" + s + "'");
+    if (s == "observed")
+      c.voxels = MapDepthFusionConfig::Voxels::Observed;
+    else if (s == "map")
+      c.voxels = MapDepthFusionConfig::Voxels::Map;
+    else if (s == "hit")
+      c.voxels = MapDepthFusionConfig::Voxels::Hit;
+    else
+      node.at("voxels").fail("expected 'map', 'observed' or 'hit', got '" + s + "'");
   }
   if (node.has("hull")) {
     const std::string s = node.getString("hull");
-    if (s == "centres") c.hull_through_centres = true;
-    else if (s == "faces") c.hull_through_centres = false;
-    else node.at("hull").fail("expected 'faces' or 'centres', got '" + s + "'");
+    if (s == "centres")
+      c.hull_through_centres = true;
+    else if (s == "faces")
+      c.hull_through_centres = false;
+    else
+      node.at("hull").fail("expected 'faces' or 'centres', got '" + s + "'");
   }
   return c;
 }
@@ -91,7 +106,8 @@ int labelComponents(const std::vector<std::uint8_t>& marked, int w, int h, int r
 }  // namespace
 
 std::vector<FusedObstacle> MapDepthFusion::refine(const std::vector<RegionProposal>& proposals,
-                                                  const OccupancyMap& map, const DynamicRegionCleaner* cleaner,
+                                                  const OccupancyMap& map,
+                                                  const DynamicRegionCleaner* cleaner,
                                                   const Vec3& camera_position) const {
   std::vector<FusedObstacle> out;
   const double half_res = 0.5 * map.resolution();
@@ -101,7 +117,8 @@ std::vector<FusedObstacle> MapDepthFusion::refine(const std::vector<RegionPropos
   const bool trim = cfg_.column_min_fraction > 0.0;
   std::vector<std::uint8_t> marked;
   std::vector<int> label, top, count;
-  std::vector<std::uint64_t> layers;  // per column: bit k = a voxel in layer lo.z + k (capped at 63)
+  std::vector<std::uint64_t>
+      layers;  // per column: bit k = a voxel in layer lo.z + k (capped at 63)
   std::vector<int> layer_count, max_count;
   for (const RegionProposal& p : proposals) {
     Box3 raw = p.world_box;
@@ -111,14 +128,17 @@ std::vector<FusedObstacle> MapDepthFusion::refine(const std::vector<RegionPropos
     // With split_components they are split first (a person in front of a wall or a tree
     // often shares its u-depth box), and the width limit applies to each part.
     if (too_wide && !cfg_.split_components) continue;
-    if (raw.size.z() > cfg_.raw_box_height_limit_upper_m) raw.size.z() = cfg_.raw_box_height_clamp_m;
+    if (raw.size.z() > cfg_.raw_box_height_limit_upper_m)
+      raw.size.z() = cfg_.raw_box_height_clamp_m;
 
     // Paper: the proposal is enlarged by the inflating factor (per axis). The released code
     // searched a square of side max(width) instead, which lets the proposal of a wall facing
     // the camera take in every obstacle standing in front of it.
     const Vec3 half = 0.5 * cfg_.inflate_coefficient * raw.size;
-    const Vec3 search_min(raw.center.x() - half.x(), raw.center.y() - half.y(), cfg_.map_refine_floor_m);
-    const Vec3 search_max(raw.center.x() + half.x(), raw.center.y() + half.y(), raw.center.z() + half.z());
+    const Vec3 search_min(raw.center.x() - half.x(), raw.center.y() - half.y(),
+                          cfg_.map_refine_floor_m);
+    const Vec3 search_max(raw.center.x() + half.x(), raw.center.y() + half.y(),
+                          raw.center.z() + half.z());
     Index3 lo, hi;
     if (!map.indexRange(search_min, search_max, lo, hi)) continue;
 
@@ -207,7 +227,8 @@ std::vector<FusedObstacle> MapDepthFusion::refine(const std::vector<RegionPropos
             if (!marked[i] || static_cast<int>(pi) != part ||
                 count[i] < cfg_.column_min_fraction * max_count[pi])
               continue;
-            for (int k = 0; k < nz; ++k) layer_count[static_cast<std::size_t>(k)] += (layers[i] >> k) & 1u;
+            for (int k = 0; k < nz; ++k)
+              layer_count[static_cast<std::size_t>(k)] += (layers[i] >> k) & 1u;
           }
         const int full = *std::max_element(layer_count.begin(), layer_count.end());
         for (int k = nz - 1; k >= 0; --k)
@@ -279,7 +300,8 @@ void MapDepthFusion::squareFootprint(double x0, double x1, double y0, double y1,
   box.size.head<2>() = Vec2(sq, sq);
 }
 
-void MapDepthFusion::refineFootprints(std::vector<FusedObstacle>& fused, const DepthFrame& frame) const {
+void MapDepthFusion::refineFootprints(std::vector<FusedObstacle>& fused,
+                                      const DepthFrame& frame) const {
   if (!cfg_.footprint_from_points) return;
   const CameraIntrinsics& in = frame.intrinsics;
   const Mat3 r = frame.world_T_camera.linear();
@@ -290,7 +312,8 @@ void MapDepthFusion::refineFootprints(std::vector<FusedObstacle>& fused, const D
     const Box3& b = f.box;
     const Vec3 lo(b.min().x() - cfg_.point_margin_m, b.min().y() - cfg_.point_margin_m,
                   std::max(b.min().z(), cfg_.map_refine_floor_m));
-    const Vec3 hi(b.max().x() + cfg_.point_margin_m, b.max().y() + cfg_.point_margin_m, b.max().z());
+    const Vec3 hi(b.max().x() + cfg_.point_margin_m, b.max().y() + cfg_.point_margin_m,
+                  b.max().z());
     xs.clear();
     ys.clear();
     // The proposal's pixels, within the image of the region (a part split off a wide
@@ -301,7 +324,8 @@ void MapDepthFusion::refineFootprints(std::vector<FusedObstacle>& fused, const D
     double pu0 = 1e300, pu1 = -1e300, pv0 = 1e300, pv1 = -1e300, z0 = 1e300, z1 = -1e300;
     bool in_front = true;
     for (int k = 0; k < 8 && in_front; ++k) {
-      const Vec3 corner((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(), (k & 4) ? hi.z() : lo.z());
+      const Vec3 corner((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(),
+                        (k & 4) ? hi.z() : lo.z());
       const Vec3 c = r.transpose() * (corner - cam);
       in_front = c.z() > 1e-3;
       z0 = std::min(z0, c.z());
@@ -313,7 +337,9 @@ void MapDepthFusion::refineFootprints(std::vector<FusedObstacle>& fused, const D
     }
     if (in_front) {  // on the proposal's own pixel grid, so the points do not depend on the cut
       const auto first = [step](int start, double from) {
-        return from <= start ? start : start + (static_cast<int>(std::ceil(from)) - start + step - 1) / step * step;
+        return from <= start
+                   ? start
+                   : start + (static_cast<int>(std::ceil(from)) - start + step - 1) / step * step;
       };
       u0 = first(u0, pu0);
       v0 = first(v0, pv0);

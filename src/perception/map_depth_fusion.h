@@ -92,8 +92,9 @@ class MapDepthFusion {
 
   // Refine each proposal from the occupied (or previously cleaned) voxels inside it; a
   // proposal with none is dropped. `cleaner` may be null.
-  std::vector<FusedObstacle> refine(const std::vector<RegionProposal>& proposals, const OccupancyMap& map,
-                                    const DynamicRegionCleaner* cleaner, const Vec3& camera_position) const;
+  std::vector<FusedObstacle> refine(const std::vector<RegionProposal>& proposals,
+                                    const OccupancyMap& map, const DynamicRegionCleaner* cleaner,
+                                    const Vec3& camera_position) const;
 
   // The footprint from the frame's depth points (footprint_from_points; a no-op when off).
   void refineFootprints(std::vector<FusedObstacle>& fused, const DepthFrame& frame) const;

@@ -19,11 +19,11 @@ Vec3 positiveVec3(const ConfigNode& node, const std::string& key, const Vec3& fa
   const Vec3 v = node.getVec3(key);
   for (int k = 0; k < 3; ++k) {
     if (v[k] < 0.0 || (!allow_zero && v[k] == 0.0))
-      node.at(key).fail(allow_zero ? "expected three numbers >= 0" : "expected three positive numbers");
+      node.at(key).fail(allow_zero ? "expected three numbers >= 0"
+                                   : "expected three positive numbers");
   }
   return v;
 }
-
 
 // Everything the end point of a pixel's ray depends on, for one row of the image.
 struct RayEndParams {
@@ -146,9 +146,11 @@ __attribute__((target("avx2"))) void rayEndsAvx2(const float* depth, int n, cons
       r2 = _mm256_blendv_pd(r2, _mm256_mul_pd(r2, f), clip);
     }
     __m256d e0 = _mm256_add_pd(cg0, r0), e1 = _mm256_add_pd(cg1, r1), e2 = _mm256_add_pd(cg2, r2);
-    const __m256d lo0 = _mm256_cmp_pd(e0, eps, _CMP_LT_OQ), lo1 = _mm256_cmp_pd(e1, eps, _CMP_LT_OQ),
+    const __m256d lo0 = _mm256_cmp_pd(e0, eps, _CMP_LT_OQ),
+                  lo1 = _mm256_cmp_pd(e1, eps, _CMP_LT_OQ),
                   lo2 = _mm256_cmp_pd(e2, eps, _CMP_LT_OQ);
-    const __m256d up0 = _mm256_cmp_pd(e0, hi0, _CMP_GT_OQ), up1 = _mm256_cmp_pd(e1, hi1, _CMP_GT_OQ),
+    const __m256d up0 = _mm256_cmp_pd(e0, hi0, _CMP_GT_OQ),
+                  up1 = _mm256_cmp_pd(e1, hi1, _CMP_GT_OQ),
                   up2 = _mm256_cmp_pd(e2, hi2, _CMP_GT_OQ);
     const __m256d oob = _mm256_or_pd(_mm256_or_pd(_mm256_or_pd(lo0, lo1), _mm256_or_pd(lo2, up0)),
                                      _mm256_or_pd(up1, up2));
@@ -170,15 +172,18 @@ __attribute__((target("avx2"))) void rayEndsAvx2(const float* depth, int n, cons
     _mm256_storeu_pd(ex + j, e0);
     _mm256_storeu_pd(ey + j, e1);
     _mm256_storeu_pd(ez + j, e2);
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(vx + j), _mm_min_epi32(_mm256_cvttpd_epi32(e0), nx1));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(vy + j), _mm_min_epi32(_mm256_cvttpd_epi32(e1), ny1));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(vz + j), _mm_min_epi32(_mm256_cvttpd_epi32(e2), nz1));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(vx + j),
+                     _mm_min_epi32(_mm256_cvttpd_epi32(e0), nx1));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(vy + j),
+                     _mm_min_epi32(_mm256_cvttpd_epi32(e1), ny1));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(vz + j),
+                     _mm_min_epi32(_mm256_cvttpd_epi32(e2), nz1));
     // The kinds as bytes: none where too near, else miss where free, clipped or moved,
     // else hit.
     const __m256d miss = _mm256_or_pd(_mm256_or_pd(is_free, clip), moved);
-    const __m256d kd = _mm256_blendv_pd(
-        _mm256_blendv_pd(_mm256_set1_pd(kRayHit), _mm256_set1_pd(kRayMiss), miss),
-        _mm256_setzero_pd(), is_near);
+    const __m256d kd =
+        _mm256_blendv_pd(_mm256_blendv_pd(_mm256_set1_pd(kRayHit), _mm256_set1_pd(kRayMiss), miss),
+                         _mm256_setzero_pd(), is_near);
     const __m128i k32 = _mm256_cvttpd_epi32(kd);
     const int k8 = _mm_cvtsi128_si32(_mm_packus_epi16(_mm_packus_epi32(k32, k32), k32));
     std::memcpy(kind + j, &k8, 4);
@@ -202,7 +207,8 @@ OccupancyMapConfig OccupancyMapConfig::fromConfig(const ConfigNode& node) {
   if (!node.valid()) return c;
   node.expectKeys({"resolution_m", "p_hit", "p_miss", "p_min", "p_max", "p_occ", "depth_min_m",
                    "depth_max_m", "raycast_max_length_m", "depth_filter_margin_px",
-                   "depth_skip_pixel", "raycast_stop_traversals", "cycle_skip_offset", "local_update_range_m", "robot_size_m"});
+                   "depth_skip_pixel", "raycast_stop_traversals", "cycle_skip_offset",
+                   "local_update_range_m", "robot_size_m"});
   c.resolution_m = node.getPositive("resolution_m", c.resolution_m);
   c.p_hit = node.getInRange("p_hit", 0.5, 0.999, c.p_hit);
   c.p_miss = node.getInRange("p_miss", 0.001, 0.5, c.p_miss);
@@ -215,11 +221,14 @@ OccupancyMapConfig OccupancyMapConfig::fromConfig(const ConfigNode& node) {
   c.depth_max_m = node.getPositive("depth_max_m", c.depth_max_m);
   if (c.depth_max_m <= c.depth_min_m) node.fail("depth_max_m must exceed depth_min_m");
   c.raycast_max_length_m = node.getPositive("raycast_max_length_m", c.raycast_max_length_m);
-  c.depth_filter_margin_px = node.getIntInRange("depth_filter_margin_px", 0, 1000, c.depth_filter_margin_px);
+  c.depth_filter_margin_px =
+      node.getIntInRange("depth_filter_margin_px", 0, 1000, c.depth_filter_margin_px);
   c.depth_skip_pixel = node.getIntInRange("depth_skip_pixel", 1, 1000, c.depth_skip_pixel);
-  c.raycast_stop_traversals = node.getIntInRange("raycast_stop_traversals", 0, 1000, c.raycast_stop_traversals);
+  c.raycast_stop_traversals =
+      node.getIntInRange("raycast_stop_traversals", 0, 1000, c.raycast_stop_traversals);
   c.cycle_skip_offset = node.getBool("cycle_skip_offset", c.cycle_skip_offset);
-  c.local_update_range_m = positiveVec3(node, "local_update_range_m", c.local_update_range_m, false);
+  c.local_update_range_m =
+      positiveVec3(node, "local_update_range_m", c.local_update_range_m, false);
   c.robot_size_m = positiveVec3(node, "robot_size_m", c.robot_size_m, true);
   return c;
 }
@@ -248,8 +257,9 @@ OccupancyMap::OccupancyMap(const OccupancyMapConfig& config, const Box3& world_b
   for (int k = 0; k < 3; ++k) scratch_dims_[k] = std::min(2 * r + 1, dims_[k]);
   scratch_stride_[1] = scratch_dims_.x();
   scratch_stride_[2] = scratch_dims_.x() * scratch_dims_.y();
-  scratch_.assign(static_cast<std::size_t>(scratch_dims_.x()) * scratch_dims_.y() * scratch_dims_.z(),
-                  ScratchVoxel{});
+  scratch_.assign(
+      static_cast<std::size_t>(scratch_dims_.x()) * scratch_dims_.y() * scratch_dims_.z(),
+      ScratchVoxel{});
   scratch_origin_.setZero();
   touched_.reserve(1 << 16);
 }
@@ -298,11 +308,13 @@ bool OccupancyMap::isInflatedOccupiedLine(const Vec3& a, const Vec3& b) const {
   return false;
 }
 
-bool OccupancyMap::indexRange(const Vec3& box_min, const Vec3& box_max, Index3& lo, Index3& hi) const {
+bool OccupancyMap::indexRange(const Vec3& box_min, const Vec3& box_max, Index3& lo,
+                              Index3& hi) const {
   // Voxels whose centre lies inside the box.
   for (int k = 0; k < 3; ++k) {
     lo[k] = std::max(0, static_cast<int>(std::ceil((box_min[k] - origin_[k]) / res_ - 0.5)));
-    hi[k] = std::min(dims_[k] - 1, static_cast<int>(std::floor((box_max[k] - origin_[k]) / res_ - 0.5)));
+    hi[k] = std::min(dims_[k] - 1,
+                     static_cast<int>(std::floor((box_max[k] - origin_[k]) / res_ - 0.5)));
     if (lo[k] > hi[k]) return false;
   }
   return true;
@@ -319,9 +331,12 @@ bool OccupancyMap::clearVoxel(int linear_index) {
 }
 
 void OccupancyMap::changeInflation(const Index3& g, int delta) {
-  const int x0 = std::max(0, g.x() - inflate_.x()), x1 = std::min(dims_.x() - 1, g.x() + inflate_.x());
-  const int y0 = std::max(0, g.y() - inflate_.y()), y1 = std::min(dims_.y() - 1, g.y() + inflate_.y());
-  const int z0 = std::max(0, g.z() - inflate_.z()), z1 = std::min(dims_.z() - 1, g.z() + inflate_.z());
+  const int x0 = std::max(0, g.x() - inflate_.x()),
+            x1 = std::min(dims_.x() - 1, g.x() + inflate_.x());
+  const int y0 = std::max(0, g.y() - inflate_.y()),
+            y1 = std::min(dims_.y() - 1, g.y() + inflate_.y());
+  const int z0 = std::max(0, g.z() - inflate_.z()),
+            z1 = std::min(dims_.z() - 1, g.z() + inflate_.z());
   for (int z = z0; z <= z1; ++z) {
     for (int y = y0; y <= y1; ++y) {
       std::uint16_t* row = &inflation_count_[linear(Index3(0, y, z))];

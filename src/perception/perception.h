@@ -31,7 +31,7 @@ struct PerceptionDiagnostics {
     Box3 world_box;
   };
   std::vector<Proposal> proposals;  // the detector's region proposals
-  std::vector<Box3> fused;      // their boxes refined by map-depth fusion
+  std::vector<Box3> fused;          // their boxes refined by map-depth fusion
   struct Track {
     int id{-1};
     int age{0};     // frames with a detection

@@ -16,14 +16,19 @@ GroundTruthPerceptionConfig GroundTruthPerceptionConfig::fromConfig(const Config
 }
 
 PerceptionConfig PerceptionConfig::fromConfig(const ConfigNode& node) {
-  node.expectKeys({"mode", "occupancy_map", "udepth_detector", "map_depth_fusion", "tracker", "dynamic_filter",
-                   "region_cleaning", "ground_truth"});
+  node.expectKeys({"mode", "occupancy_map", "udepth_detector", "map_depth_fusion", "tracker",
+                   "dynamic_filter", "region_cleaning", "ground_truth"});
   PerceptionConfig c;
   const std::string mode = node.getString("mode");
-  if (mode == "vision") c.mode = PerceptionMode::Vision;
-  else if (mode == "ground_truth") c.mode = PerceptionMode::GroundTruth;
-  else if (mode == "map_only") c.mode = PerceptionMode::MapOnly;
-  else node.at("mode").fail("unknown perception mode '" + mode + "' (expected vision, ground_truth or map_only)");
+  if (mode == "vision")
+    c.mode = PerceptionMode::Vision;
+  else if (mode == "ground_truth")
+    c.mode = PerceptionMode::GroundTruth;
+  else if (mode == "map_only")
+    c.mode = PerceptionMode::MapOnly;
+  else
+    node.at("mode").fail("unknown perception mode '" + mode +
+                         "' (expected vision, ground_truth or map_only)");
   c.occupancy_map = OccupancyMapConfig::fromConfig(node.child("occupancy_map"));
   c.udepth_detector = UDepthDetectorConfig::fromConfig(node.child("udepth_detector"));
   c.map_depth_fusion = MapDepthFusionConfig::fromConfig(node.child("map_depth_fusion"));
@@ -75,7 +80,8 @@ PerceptionDiagnostics VisionPerception::diagnostics() const {
   return d;
 }
 
-std::unique_ptr<Perception> makePerception(const PerceptionConfig& config, const Box3& world_bounds) {
+std::unique_ptr<Perception> makePerception(const PerceptionConfig& config,
+                                           const Box3& world_bounds) {
   switch (config.mode) {
     case PerceptionMode::Vision:
       return std::make_unique<VisionPerception>(config, world_bounds);
@@ -87,7 +93,8 @@ std::unique_ptr<Perception> makePerception(const PerceptionConfig& config, const
   return nullptr;
 }
 
-std::unique_ptr<Perception> makePerception(const ConfigNode& perception_cfg, const Box3& world_bounds) {
+std::unique_ptr<Perception> makePerception(const ConfigNode& perception_cfg,
+                                           const Box3& world_bounds) {
   // Mode `none` reads nothing else (it has no parameters).
   if (perception_cfg.getString("mode") == "none") return makeNullPerception(world_bounds);
   return makePerception(PerceptionConfig::fromConfig(perception_cfg), world_bounds);

@@ -46,7 +46,8 @@ struct PerceptionConfig {
 
 class MapOnlyPerception : public Perception {
  public:
-  MapOnlyPerception(const OccupancyMapConfig& config, const Box3& world_bounds) : map_(config, world_bounds) {}
+  MapOnlyPerception(const OccupancyMapConfig& config, const Box3& world_bounds)
+      : map_(config, world_bounds) {}
   void processFrame(const PerceptionInput& input) override;
   const StaticMapView& staticMap() const override { return map_; }
   std::vector<DynamicObstacle> dynamicObstacles() const override { return {}; }
@@ -78,7 +79,9 @@ class VisionPerception : public Perception {
   VisionPerception(const PerceptionConfig& config, const Box3& world_bounds);
   void processFrame(const PerceptionInput& input) override;
   const StaticMapView& staticMap() const override { return map_; }
-  std::vector<DynamicObstacle> dynamicObstacles() const override { return tracker_.dynamicObstacles(); }
+  std::vector<DynamicObstacle> dynamicObstacles() const override {
+    return tracker_.dynamicObstacles();
+  }
   PerceptionDiagnostics diagnostics() const override;
 
   // Intermediate results of the last frame, for tests, benchmarks and visualisation.
@@ -100,7 +103,9 @@ class VisionPerception : public Perception {
 // `perception_cfg` is the root of configs/perception.yaml (or the `perception:` node of a
 // method config); `world_bounds` is the environment's box (the occupancy map's extent).
 // Every mode, `none` (perception/null_perception.h) too. An unknown mode or key is a ConfigError.
-std::unique_ptr<Perception> makePerception(const ConfigNode& perception_cfg, const Box3& world_bounds);
-std::unique_ptr<Perception> makePerception(const PerceptionConfig& config, const Box3& world_bounds);
+std::unique_ptr<Perception> makePerception(const ConfigNode& perception_cfg,
+                                           const Box3& world_bounds);
+std::unique_ptr<Perception> makePerception(const PerceptionConfig& config,
+                                           const Box3& world_bounds);
 
 }  // namespace vigo

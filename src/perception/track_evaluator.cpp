@@ -13,7 +13,8 @@ TrackEvaluatorConfig TrackEvaluatorConfig::fromConfig(const ConfigNode& node) {
 }
 
 std::vector<int> TrackEvaluator::addFrame(const std::vector<DynamicObstacle>& confirmed,
-                              const std::vector<DynamicObstacle>& truth, const std::vector<bool>& truth_in_view) {
+                                          const std::vector<DynamicObstacle>& truth,
+                                          const std::vector<bool>& truth_in_view) {
   if (truth_in_view.size() != truth.size())
     throw std::invalid_argument("TrackEvaluator::addFrame: truth_in_view must parallel truth");
   std::vector<bool> matched_truth(truth.size(), false);

@@ -20,8 +20,8 @@ struct TrackEvalResult {
   double position_error_m{0.0};    // mean 3D distance between matched centres
   double velocity_error_mps{0.0};  // mean norm of the velocity difference
   double size_error_m{0.0};        // mean absolute size difference, averaged over the 3 axes
-  double recall{0.0};              // matched in-view true obstacles / in-view true obstacles, over frames
-  int false_dynamic{0};            // distinct track ids that once matched no true moving obstacle
+  double recall{0.0};    // matched in-view true obstacles / in-view true obstacles, over frames
+  int false_dynamic{0};  // distinct track ids that once matched no true moving obstacle
   // Counts behind the means (for merging and for reporting).
   long matched_samples{0};
   long in_view_samples{0};
@@ -35,8 +35,9 @@ class TrackEvaluator {
   // One frame: the confirmed dynamic obstacles, the true moving obstacles and, parallel to
   // them, whether each true one is in the camera view. Returns, parallel to `confirmed`, the
   // index of the true obstacle each one matched (-1: none, a false dynamic).
-  std::vector<int> addFrame(const std::vector<DynamicObstacle>& confirmed, const std::vector<DynamicObstacle>& truth,
-                const std::vector<bool>& truth_in_view);
+  std::vector<int> addFrame(const std::vector<DynamicObstacle>& confirmed,
+                            const std::vector<DynamicObstacle>& truth,
+                            const std::vector<bool>& truth_in_view);
 
   TrackEvalResult result() const;
 

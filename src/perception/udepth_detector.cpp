@@ -20,18 +20,18 @@ struct UMapRow {
 // the compiler vectorises: 8 columns at a time with AVX2 (no FMA: the same float operations,
 // so the same cells), 4 otherwise.
 #define VIGO_UMAP_ROW_CELLS_BODY                                                              \
-  const float lo = p.lo, hi = p.hi, tz = p.tz, ground = p.ground, inv_bw = p.inv_bw;         \
-  const float last_bin_f = p.last_bin_f;                                                     \
-  const int step = p.step, ncols = p.ncols;                                                  \
-  for (int c = 0; c < ncols; ++c) {                                                          \
-    const float d = row[c * step];                                                           \
-    /* Bitwise & (no short-circuit): the same tests, without branches. */                    \
-    const bool keep = (d > lo) & (d < hi) & !(d * (a_u[c] + b_v) + tz < ground);             \
+  const float lo = p.lo, hi = p.hi, tz = p.tz, ground = p.ground, inv_bw = p.inv_bw;          \
+  const float last_bin_f = p.last_bin_f;                                                      \
+  const int step = p.step, ncols = p.ncols;                                                   \
+  for (int c = 0; c < ncols; ++c) {                                                           \
+    const float d = row[c * step];                                                            \
+    /* Bitwise & (no short-circuit): the same tests, without branches. */                     \
+    const bool keep = (d > lo) & (d < hi) & !(d * (a_u[c] + b_v) + tz < ground);              \
     /* min(last bin, trunc(x)) for a kept d (x > 0); clamped below so that any d converts. */ \
-    const float x = (d - lo) * inv_bw;                                                       \
-    const float xc = x < last_bin_f ? x : last_bin_f;                                        \
-    const int b = static_cast<int>(xc > -1.0f ? xc : -1.0f);                                 \
-    cell_of[c] = keep ? b * ncols + c : -1;                                                  \
+    const float x = (d - lo) * inv_bw;                                                        \
+    const float xc = x < last_bin_f ? x : last_bin_f;                                         \
+    const int b = static_cast<int>(xc > -1.0f ? xc : -1.0f);                                  \
+    cell_of[c] = keep ? b * ncols + c : -1;                                                   \
   }
 
 void umapRowCellsDefault(const float* __restrict row, const float* __restrict a_u, float b_v,
@@ -96,7 +96,8 @@ void UDepthDetector::buildUMap(const DepthFrame& frame) {
                                         : -std::numeric_limits<float>::infinity();
   std::vector<float> a_u(static_cast<std::size_t>(cols_));
   for (int c = 0; c < cols_; ++c)
-    a_u[static_cast<std::size_t>(c)] = static_cast<float>(r(2, 0) * (c * cfg_.column_downsample - in.cx) / in.fx);
+    a_u[static_cast<std::size_t>(c)] =
+        static_cast<float>(r(2, 0) * (c * cfg_.column_downsample - in.cx) / in.fx);
   // Per row, first the u-map cell of every column (-1: left out), in a branch-free loop that
   // the compiler vectorises; then the histogram increments.
   std::vector<int>& cell_of = cell_scratch_;
@@ -119,8 +120,8 @@ void UDepthDetector::buildUMap(const DepthFrame& frame) {
   blurred_.resize(umap_.size());
   const cv::Mat src(bins_, cols_, CV_32F, umap_.data());
   cv::Mat dst(bins_, cols_, CV_32F, blurred_.data());
-  cv::GaussianBlur(src, dst, cv::Size(cfg_.blur_kernel_cols, cfg_.blur_kernel_bins), cfg_.blur_sigma,
-                   cfg_.blur_sigma);
+  cv::GaussianBlur(src, dst, cv::Size(cfg_.blur_kernel_cols, cfg_.blur_kernel_bins),
+                   cfg_.blur_sigma, cfg_.blur_sigma);
 }
 
 // Runs of interesting cells in each u-map row become lines; lines overlapping in columns in
@@ -243,14 +244,16 @@ bool UDepthDetector::backProject(const DepthFrame& frame, const UBox& box, Regio
   const double z = 0.5 * (near + far);
   const double uc = 0.5 * (u_min + u_max), vc = 0.5 * (y_up + y_down);
   out.camera_box.center = Vec3((uc - in.cx) * z / in.fx, (vc - in.cy) * z / in.fy, z);
-  out.camera_box.size = Vec3((u_max - u_min + 1) * z / in.fx, (y_down - y_up + 1) * z / in.fy, far - near);
+  out.camera_box.size =
+      Vec3((u_max - u_min + 1) * z / in.fx, (y_down - y_up + 1) * z / in.fy, far - near);
 
   // Transform all 8 corners and take the axis-aligned hull (the current detector's way; the
   // ICRA-era code only moved the centre, assuming a level camera).
   Vec3 wmin = Vec3::Constant(1e300), wmax = Vec3::Constant(-1e300);
   for (int k = 0; k < 8; ++k) {
     const Vec3 sgn((k & 1) ? 0.5 : -0.5, (k & 2) ? 0.5 : -0.5, (k & 4) ? 0.5 : -0.5);
-    const Vec3 w = frame.world_T_camera * (out.camera_box.center + sgn.cwiseProduct(out.camera_box.size));
+    const Vec3 w =
+        frame.world_T_camera * (out.camera_box.center + sgn.cwiseProduct(out.camera_box.size));
     wmin = wmin.cwiseMin(w);
     wmax = wmax.cwiseMax(w);
   }

@@ -1,7 +1,6 @@
 #include "planning/bspline.h"
 
 #include <Eigen/Dense>
-
 #include <algorithm>
 #include <cmath>
 

@@ -6,7 +6,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <array>
 #include <optional>
 #include <string>
@@ -36,7 +35,7 @@ struct BsplineBoundary {
 
 class BsplineTrajectory {
  public:
-  static constexpr int kOrder = 4;     // cubic
+  static constexpr int kOrder = 4;      // cubic
   static constexpr int kMinPoints = 4;  // one segment
 
   BsplineTrajectory() = default;

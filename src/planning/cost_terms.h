@@ -61,7 +61,7 @@ struct RecedingHorizonParams {
   double prediction_horizon_s{2.0};  // T: apex O_k = O_0 + T v
   double safety_distance_m{1.0};     // d_dyn, added to the obstacle radius
   ObstacleRadius radius{ObstacleRadius::kMinHalfWidth};
-  bool use_prediction{true};         // false: circle at the current position only (w/o RH)
+  bool use_prediction{true};  // false: circle at the current position only (w/o RH)
   // Ours: the field acts only on points within the obstacle's height plus this margin above
   // and below. false: planar, every height (the paper's 2D circles, the released code).
   bool vertical_band{false};

@@ -58,8 +58,8 @@ double egoFittingCost(const ControlPoints& q, const std::vector<Vec3>& ref, doub
     return 0.0;
   double cost = 0.0;
   for (Eigen::Index i = 2; i <= n - 3; ++i) {
-    const Vec3 x = (q.col(i - 1) + 4.0 * q.col(i) + q.col(i + 1)) / 6.0 -
-                   ref[static_cast<std::size_t>(i - 1)];
+    const Vec3 x =
+        (q.col(i - 1) + 4.0 * q.col(i) + q.col(i + 1)) / 6.0 - ref[static_cast<std::size_t>(i - 1)];
     const Vec3 tangent = ref[static_cast<std::size_t>(i)] - ref[static_cast<std::size_t>(i - 2)];
     const double len = tangent.norm();
     Vec3 gx;

@@ -1,7 +1,6 @@
 #include "planning/ego_initial_path.h"
 
 #include <Eigen/Dense>
-
 #include <algorithm>
 #include <cmath>
 
@@ -26,7 +25,7 @@ struct Quintic {
     q.c.col(2) = 0.5 * a0;
     Eigen::Matrix3d m;
     m << t * t * t, t * t * t * t, t * t * t * t * t,  //
-        3 * t * t, 4 * t * t * t, 5 * t * t * t * t,    //
+        3 * t * t, 4 * t * t * t, 5 * t * t * t * t,   //
         6 * t, 12 * t * t, 20 * t * t * t;
     Eigen::Matrix3d rhs;  // rows: position, velocity, acceleration residuals; columns: axes
     rhs.row(0) = (p1 - (p0 + v0 * t + 0.5 * a0 * t * t)).transpose();
@@ -163,19 +162,21 @@ std::optional<EgoInitialPath> egoRandomPolynomialInit(const BsplineState& start,
   side = side.norm() > 1e-6 ? side.normalized() : Vec3::UnitY();
   Rng rng(seed);
   const double scale = 0.989 - 0.978 / (std::max(0, consecutive_failures) + 0.989);
-  const Vec3 mid = 0.5 * (start.position + target) +
-                   side * (rng.uniform(-0.4, 0.4) * d * scale) +
+  const Vec3 mid = 0.5 * (start.position + target) + side * (rng.uniform(-0.4, 0.4) * d * scale) +
                    Vec3::UnitZ() * (rng.uniform(-0.2, 0.2) * d * scale);
   // The released code fits a two-piece minimum-snap curve through the mid-point; here two
   // quintics meet there with the average start-target velocity and zero acceleration (C2,
   // no optimisation of the mid state), each timed by the trapezoid estimate.
-  const double t1 = std::max(egoDurationEstimate((mid - start.position).norm(), params.max_vel, params.max_acc), 0.1);
-  const double t2 = std::max(egoDurationEstimate((target - mid).norm(), params.max_vel, params.max_acc), 0.1);
+  const double t1 = std::max(
+      egoDurationEstimate((mid - start.position).norm(), params.max_vel, params.max_acc), 0.1);
+  const double t2 =
+      std::max(egoDurationEstimate((target - mid).norm(), params.max_vel, params.max_acc), 0.1);
   const Vec3 v_mid = chord / (t1 + t2);
   PiecewiseQuintic curve;
+  curve.pieces.push_back(Quintic::make(start.position, start.velocity, start.acceleration, mid,
+                                       v_mid, Vec3::Zero(), t1));
   curve.pieces.push_back(
-      Quintic::make(start.position, start.velocity, start.acceleration, mid, v_mid, Vec3::Zero(), t1));
-  curve.pieces.push_back(Quintic::make(mid, v_mid, Vec3::Zero(), target, target_vel, Vec3::Zero(), t2));
+      Quintic::make(mid, v_mid, Vec3::Zero(), target, target_vel, Vec3::Zero(), t2));
   return sampleCurve(curve, start, target_vel, dt, params);
 }
 
@@ -189,7 +190,8 @@ std::optional<EgoInitialPath> egoPreviousTrajectoryInit(const BsplineTrajectory&
   std::vector<Vec3> line;
   const int n_old = std::clamp(static_cast<int>(std::floor((end_t - t_now) / dt)), 0, 100000);
   for (int k = 0; k <= n_old; ++k) line.push_back(previous.position(t_now + k * dt));
-  if ((line.back() - previous.position(end_t)).norm() > 1e-9) line.push_back(previous.position(end_t));
+  if ((line.back() - previous.position(end_t)).norm() > 1e-9)
+    line.push_back(previous.position(end_t));
   // Quintic from the old end state to the new target (duration = distance / v_max x 2).
   const BsplineState end = previous.state(end_t);
   const double d = (target - end.position).norm();
@@ -219,7 +221,8 @@ std::optional<EgoInitialPath> egoPreviousTrajectoryInit(const BsplineTrajectory&
   return path;
 }
 
-std::optional<ControlPoints> egoFitInitialPath(const EgoInitialPath& path, const BsplineState& start) {
+std::optional<ControlPoints> egoFitInitialPath(const EgoInitialPath& path,
+                                               const BsplineState& start) {
   auto fitted = BsplineTrajectory::fit(path.points, path.dt, path.boundary);
   if (!fitted || fitted->cols() < 7) return std::nullopt;
   const auto head = BsplineTrajectory::boundaryControlPoints(start.position, start.velocity,

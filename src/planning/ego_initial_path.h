@@ -18,9 +18,10 @@ namespace vigo {
 struct EgoInitialPathParams {
   double max_vel{1.5};
   double max_acc{2.0};
-  double ctrl_pt_dist{0.4};      // m between control points
-  double planning_horizon{7.5};  // m; previous-trajectory init gives up beyond 3x this / ctrl_pt_dist points
-  int max_shrink_steps{10};      // bound of the "divide dt by 1.5 and resample" loops
+  double ctrl_pt_dist{0.4};  // m between control points
+  double planning_horizon{
+      7.5};  // m; previous-trajectory init gives up beyond 3x this / ctrl_pt_dist points
+  int max_shrink_steps{10};  // bound of the "divide dt by 1.5 and resample" loops
 };
 
 // Points dt apart (the curve to fit) and the boundary rows of the fit.
@@ -59,6 +60,7 @@ std::optional<EgoInitialPath> egoPreviousTrajectoryInit(const BsplineTrajectory&
 // the end of the path with the end derivatives (so that it ends at the local target; the
 // released code keeps the least-squares values, a few cm off). nullopt if the fit fails or
 // gives fewer than 7 points.
-std::optional<ControlPoints> egoFitInitialPath(const EgoInitialPath& path, const BsplineState& start);
+std::optional<ControlPoints> egoFitInitialPath(const EgoInitialPath& path,
+                                               const BsplineState& start);
 
 }  // namespace vigo

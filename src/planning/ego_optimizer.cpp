@@ -34,16 +34,18 @@ EgoOptimizerConfig EgoOptimizerConfig::fromConfig(const ConfigNode& optimization
                        "max_linesearch", "max_rebounds", "max_restarts", "rebound_min_evaluations",
                        "rebound_max_smoothness_per_point"});
     c.lbfgs_memory = solver.getIntInRange("memory", 1, 100, c.lbfgs_memory);
-    c.lbfgs_max_iterations = solver.getIntInRange("max_iterations", 1, 100000, c.lbfgs_max_iterations);
+    c.lbfgs_max_iterations =
+        solver.getIntInRange("max_iterations", 1, 100000, c.lbfgs_max_iterations);
     c.rebound_g_epsilon = solver.getPositive("rebound_g_epsilon", c.rebound_g_epsilon);
     c.refine_g_epsilon = solver.getPositive("refine_g_epsilon", c.refine_g_epsilon);
-    c.lbfgs_max_linesearch = solver.getIntInRange("max_linesearch", 1, 1000, c.lbfgs_max_linesearch);
+    c.lbfgs_max_linesearch =
+        solver.getIntInRange("max_linesearch", 1, 1000, c.lbfgs_max_linesearch);
     c.max_rebounds = solver.getIntInRange("max_rebounds", 1, 1000, c.max_rebounds);
     c.max_restarts = solver.getIntInRange("max_restarts", 0, 100, c.max_restarts);
     c.rebound_min_evaluations =
         solver.getIntInRange("rebound_min_evaluations", 0, 100000, c.rebound_min_evaluations);
-    c.rebound_max_smoothness_per_point = solver.getPositive(
-        "rebound_max_smoothness_per_point", c.rebound_max_smoothness_per_point);
+    c.rebound_max_smoothness_per_point =
+        solver.getPositive("rebound_max_smoothness_per_point", c.rebound_max_smoothness_per_point);
   }
   if (astar.valid()) {
     // The shared A* reads its own keys; "planar" is ours to set (EGO searches in 3D).
@@ -442,8 +444,7 @@ EgoOptimizeResult EgoOptimizer::optimize(const ControlPoints& initial, double dt
       result.rebounds += 1;
       continue;
     }
-    if (!usableStatus(status))
-      return fail(result, "L-BFGS error " + std::to_string(status));
+    if (!usableStatus(status)) return fail(result, "L-BFGS error " + std::to_string(status));
     double hit = 0.0;
     if (!curveCollides(BsplineTrajectory(obj.points, dt), map, &hit)) {
       ok = true;

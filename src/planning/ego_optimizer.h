@@ -18,15 +18,15 @@
 namespace vigo {
 
 struct EgoOptimizerConfig {
-  double max_vel{1.5};        // m/s, per axis (shared limit of every method)
-  double max_acc{2.0};        // m/s^2, per axis
+  double max_vel{1.5};  // m/s, per axis (shared limit of every method)
+  double max_acc{2.0};  // m/s^2, per axis
   double lambda_smooth{1.0};
   double lambda_collision{0.5};
   double lambda_feasibility{0.1};
   double lambda_fitness{1.0};
-  double dist0{0.5};          // clearance s_f of the collision hinge (m)
-  double fit_a2{25.0};        // anisotropic fitting: axial a^2
-  double fit_b2{1.0};         // radial b^2
+  double dist0{0.5};    // clearance s_f of the collision hinge (m)
+  double fit_a2{25.0};  // anisotropic fitting: axial a^2
+  double fit_b2{1.0};   // radial b^2
   double feasibility_tolerance{0.05};
   // L-BFGS (liblbfgs, More-Thuente line search).
   int lbfgs_memory{16};
@@ -55,12 +55,12 @@ struct EgoOptimizeResult {
   bool success{false};
   std::string failure;
   BsplineTrajectory trajectory;
-  int lbfgs_runs{0};         // rebound phase runs (each rebound restarts L-BFGS)
-  int rebounds{0};           // in-solve rebound events
-  int restarts{0};           // post-check restarts (lambda_c doubled)
-  int evaluations{0};        // cost evaluations, both phases
+  int lbfgs_runs{0};   // rebound phase runs (each rebound restarts L-BFGS)
+  int rebounds{0};     // in-solve rebound events
+  int restarts{0};     // post-check restarts (lambda_c doubled)
+  int evaluations{0};  // cost evaluations, both phases
   bool refined{false};
-  double exceed_ratio{1.0};  // time stretch of the refine phase (1 = not refined)
+  double exceed_ratio{1.0};      // time stretch of the refine phase (1 = not refined)
   std::vector<GuidePair> pairs;  // {p, v} pairs of the final rebound run
 };
 

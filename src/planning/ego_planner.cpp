@@ -20,10 +20,11 @@ EgoInitialPathParams EgoPlannerConfig::initialPathParams() const {
 
 EgoPlannerConfig EgoPlannerConfig::fromConfig(const ConfigNode& node) {
   node.expectMap();
-  node.expectKeys({"type", "seed", "limits", "manager", "fsm", "map", "traj_server",
-                   "optimization", "solver", "astar"});
+  node.expectKeys({"type", "seed", "limits", "manager", "fsm", "map", "traj_server", "optimization",
+                   "solver", "astar"});
   EgoPlannerConfig c;
-  c.seed = static_cast<std::uint64_t>(node.getIntInRange("seed", 0, std::numeric_limits<int>::max(), 1));
+  c.seed =
+      static_cast<std::uint64_t>(node.getIntInRange("seed", 0, std::numeric_limits<int>::max(), 1));
   if (const ConfigNode n = node.child("limits"); n.valid()) {
     n.expectKeys({"max_vel", "max_acc"});
     c.max_vel = n.getPositive("max_vel", c.max_vel);
@@ -45,17 +46,20 @@ EgoPlannerConfig EgoPlannerConfig::fromConfig(const ConfigNode& node) {
     c.thresh_replan_m = n.getPositive("thresh_replan_m", c.thresh_replan_m);
     c.thresh_no_replan_m = n.getNonNegative("thresh_no_replan_m", c.thresh_no_replan_m);
     c.emergency_time_s = n.getNonNegative("emergency_time_s", c.emergency_time_s);
-    c.safety_check_period_s = n.getInRange("safety_check_period_s", 0.001, 10.0, c.safety_check_period_s);
+    c.safety_check_period_s =
+        n.getInRange("safety_check_period_s", 0.001, 10.0, c.safety_check_period_s);
     c.safety_check_step_s = n.getInRange("safety_check_step_s", 0.001, 1.0, c.safety_check_step_s);
     c.stop_speed_mps = n.getPositive("stop_speed_mps", c.stop_speed_mps);
     c.flight_height_m = n.getDouble("flight_height_m", c.flight_height_m);
-    c.goal_reached_tolerance_m = n.getPositive("goal_reached_tolerance_m", c.goal_reached_tolerance_m);
+    c.goal_reached_tolerance_m =
+        n.getPositive("goal_reached_tolerance_m", c.goal_reached_tolerance_m);
   }
   if (const ConfigNode n = node.child("map"); n.valid()) {
     n.expectKeys({"virtual_ground_m", "virtual_ceil_m"});
     c.virtual_ground_m = n.getDouble("virtual_ground_m", c.virtual_ground_m);
     c.virtual_ceil_m = n.getDouble("virtual_ceil_m", c.virtual_ceil_m);
-    if (c.virtual_ceil_m <= c.virtual_ground_m) n.fail("virtual_ceil_m must be above virtual_ground_m");
+    if (c.virtual_ceil_m <= c.virtual_ground_m)
+      n.fail("virtual_ceil_m must be above virtual_ground_m");
   }
   if (const ConfigNode n = node.child("traj_server"); n.valid()) {
     n.expectKeys({"time_forward_s", "yaw_rate_max_radps", "yaw_step_s", "yaw_min_distance_m",
@@ -64,7 +68,8 @@ EgoPlannerConfig EgoPlannerConfig::fromConfig(const ConfigNode& node) {
     c.yaw_rate_max_radps = n.getPositive("yaw_rate_max_radps", c.yaw_rate_max_radps);
     c.yaw_step_s = n.getInRange("yaw_step_s", 0.001, 1.0, c.yaw_step_s);
     c.yaw_min_distance_m = n.getNonNegative("yaw_min_distance_m", c.yaw_min_distance_m);
-    c.trajectory_sample_step_s = n.getInRange("trajectory_sample_step_s", 0.001, 1.0, c.trajectory_sample_step_s);
+    c.trajectory_sample_step_s =
+        n.getInRange("trajectory_sample_step_s", 0.001, 1.0, c.trajectory_sample_step_s);
   }
   c.optimizer = EgoOptimizerConfig::fromConfig(node.child("optimization"), node.child("solver"),
                                                node.child("astar"), c.max_vel, c.max_acc,
@@ -74,17 +79,24 @@ EgoPlannerConfig EgoPlannerConfig::fromConfig(const ConfigNode& node) {
 
 const char* egoFsmStateName(EgoFsmState s) {
   switch (s) {
-    case EgoFsmState::kInit: return "INIT";
-    case EgoFsmState::kWaitTarget: return "WAIT_TARGET";
-    case EgoFsmState::kGenNewTraj: return "GEN_NEW_TRAJ";
-    case EgoFsmState::kReplanTraj: return "REPLAN_TRAJ";
-    case EgoFsmState::kExecTraj: return "EXEC_TRAJ";
-    case EgoFsmState::kEmergencyStop: return "EMERGENCY_STOP";
+    case EgoFsmState::kInit:
+      return "INIT";
+    case EgoFsmState::kWaitTarget:
+      return "WAIT_TARGET";
+    case EgoFsmState::kGenNewTraj:
+      return "GEN_NEW_TRAJ";
+    case EgoFsmState::kReplanTraj:
+      return "REPLAN_TRAJ";
+    case EgoFsmState::kExecTraj:
+      return "EXEC_TRAJ";
+    case EgoFsmState::kEmergencyStop:
+      return "EMERGENCY_STOP";
   }
   return "?";
 }
 
-EgoReplanResult EgoPlannerManager::reboundReplan(const BsplineState& start, const Vec3& local_target,
+EgoReplanResult EgoPlannerManager::reboundReplan(const BsplineState& start,
+                                                 const Vec3& local_target,
                                                  const Vec3& target_velocity, EgoInitMode mode,
                                                  const BsplineTrajectory* previous, double t_prev,
                                                  int consecutive_failures, std::uint64_t seed,
@@ -95,7 +107,9 @@ EgoReplanResult EgoPlannerManager::reboundReplan(const BsplineState& start, cons
   auto done = [&](bool ok, const std::string& why) {
     r.success = ok;
     r.failure = why;
-    r.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start).count();
+    r.wall_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start)
+            .count();
     return r;
   };
   if ((local_target - start.position).norm() < config_.min_target_distance)
@@ -113,7 +127,8 @@ EgoReplanResult EgoPlannerManager::reboundReplan(const BsplineState& start, cons
       break;
     case EgoInitMode::kPreviousTrajectory:
       if (previous != nullptr)
-        path = egoPreviousTrajectoryInit(*previous, t_prev, local_target, target_velocity, dt, params);
+        path =
+            egoPreviousTrajectoryInit(*previous, t_prev, local_target, target_velocity, dt, params);
       break;
   }
   if (!path) return done(false, "no initial path");
@@ -160,8 +175,9 @@ void EgoPlanner::changeState(EgoFsmState s) {
   state_ = s;
 }
 
-double egoLocalTarget(const Vec3& reference_start, const Vec3& goal, double progress, const Vec3& from,
-                      const EgoPlannerConfig& config, Vec3* target, Vec3* velocity) {
+double egoLocalTarget(const Vec3& reference_start, const Vec3& goal, double progress,
+                      const Vec3& from, const EgoPlannerConfig& config, Vec3* target,
+                      Vec3* velocity) {
   const Vec3 span = goal - reference_start;
   const double length = span.norm();
   *target = goal;
@@ -191,12 +207,14 @@ double egoLocalTarget(const Vec3& reference_start, const Vec3& goal, double prog
     }
   }
   // Zero target velocity within braking distance of the goal.
-  if ((*target - goal).norm() < config.max_vel * config.max_vel / (2.0 * config.max_acc)) *velocity = Vec3::Zero();
+  if ((*target - goal).norm() < config.max_vel * config.max_vel / (2.0 * config.max_acc))
+    *velocity = Vec3::Zero();
   return progress;
 }
 
 void EgoPlanner::localTarget(const Vec3& start, Vec3* target, Vec3* velocity) {
-  last_progress_m_ = egoLocalTarget(reference_start_, goal_, last_progress_m_, start, config_, target, velocity);
+  last_progress_m_ =
+      egoLocalTarget(reference_start_, goal_, last_progress_m_, start, config_, target, velocity);
 }
 
 bool EgoPlanner::callReboundReplan(const BsplineState& start, EgoInitMode mode, double now,
@@ -212,9 +230,9 @@ bool EgoPlanner::callReboundReplan(const BsplineState& start, EgoInitMode mode, 
     ++random_inits_;
   }
   const BsplineTrajectory* previous = trajectory_ ? &*trajectory_ : nullptr;
-  const EgoReplanResult r = manager_.reboundReplan(start, target, velocity, mode, previous,
-                                                   now - trajectory_start_s_, consecutive_failures_,
-                                                   seed, map);
+  const EgoReplanResult r =
+      manager_.reboundReplan(start, target, velocity, mode, previous, now - trajectory_start_s_,
+                             consecutive_failures_, seed, map);
   last_plan_ = r;
   stats_.plan_wall_ms.back() += r.wall_ms;
   if (!r.success) {
@@ -277,7 +295,8 @@ void EgoPlanner::tick(const PlannerInput& input) {
     case EgoFsmState::kGenNewTraj: {
       // From odometry with zero acceleration; random init from the second attempt on.
       const BsplineState start{odom_.position, odom_.velocity, Vec3::Zero()};
-      const EgoInitMode mode = gen_attempts_ == 0 ? EgoInitMode::kPolynomial : EgoInitMode::kRandomPolynomial;
+      const EgoInitMode mode =
+          gen_attempts_ == 0 ? EgoInitMode::kPolynomial : EgoInitMode::kRandomPolynomial;
       ++gen_attempts_;
       stats_.replans += 1;
       stats_.plan_wall_ms.push_back(0.0);
@@ -381,7 +400,8 @@ void EgoPlanner::setTrajectory(const BsplineTrajectory& traj, double start_s, do
   const double max_delta = config_.yaw_rate_max_radps * step;
   for (int k = 1; k < n; ++k) {
     const double t = std::min(k * step, duration);
-    const Vec3 ahead = traj.position(std::min(t + config_.time_forward_s, duration)) - traj.position(t);
+    const Vec3 ahead =
+        traj.position(std::min(t + config_.time_forward_s, duration)) - traj.position(t);
     if (ahead.head<2>().norm() > config_.yaw_min_distance_m) {
       const double diff = wrapAngle(std::atan2(ahead.y(), ahead.x()) - yaw);
       yaw = wrapAngle(yaw + std::clamp(diff, -max_delta, max_delta));

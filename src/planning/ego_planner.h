@@ -134,7 +134,7 @@ class EgoPlanner : public Planner {
   Vec3 goal_{Vec3::Zero()};
   Vec3 reference_start_{Vec3::Zero()};
   double last_progress_m_{0.0};
-  int gen_attempts_{0};         // consecutive GEN_NEW_TRAJ attempts
+  int gen_attempts_{0};          // consecutive GEN_NEW_TRAJ attempts
   int consecutive_failures_{0};  // consecutive failed planning calls
   int random_inits_{0};          // random inits this episode (seeds the generator)
   int emergency_stops_{0};
@@ -154,8 +154,9 @@ class EgoPlanner : public Planner {
 // straight reference from `reference_start` to `goal`, the first point at least
 // planning_horizon from `from`, with the cruise velocity along the reference (zero within
 // braking distance of the goal). Returns the new progress.
-double egoLocalTarget(const Vec3& reference_start, const Vec3& goal, double progress, const Vec3& from,
-                      const EgoPlannerConfig& config, Vec3* target, Vec3* velocity);
+double egoLocalTarget(const Vec3& reference_start, const Vec3& goal, double progress,
+                      const Vec3& from, const EgoPlannerConfig& config, Vec3* target,
+                      Vec3* velocity);
 
 std::unique_ptr<Planner> makeEgoPlanner(const ConfigNode& planner_cfg);
 

@@ -20,8 +20,8 @@ namespace vigo {
 
 // A run of consecutive colliding control points and the free control points around it.
 struct CollisionRun {
-  int first_free{-1};  // index of the free control point before the run
-  int last_free{-1};   // index of the free control point after the run
+  int first_free{-1};          // index of the free control point before the run
+  int last_free{-1};           // index of the free control point after the run
   std::vector<int> colliding;  // the run, in order
 };
 

@@ -11,8 +11,8 @@ namespace vigo {
 AstarConfig AstarConfig::fromConfig(const ConfigNode& node) {
   AstarConfig c;
   if (!node.valid()) return c;
-  node.expectKeys({"max_nodes", "max_iterations", "search_margin_m", "min_height_m",
-                   "max_height_m"});
+  node.expectKeys(
+      {"max_nodes", "max_iterations", "search_margin_m", "min_height_m", "max_height_m"});
   c.max_nodes = node.getIntInRange("max_nodes", 16, 10000000, c.max_nodes);
   c.max_iterations = node.getIntInRange("max_iterations", 16, 10000000, c.max_iterations);
   c.search_margin_m = node.getNonNegative("search_margin_m", c.search_margin_m);
@@ -60,9 +60,7 @@ struct OpenEntry {
   double f;
   std::uint64_t order;  // insertion order: deterministic tie break
   int node;
-  bool operator>(const OpenEntry& o) const {
-    return f != o.f ? f > o.f : order > o.order;
-  }
+  bool operator>(const OpenEntry& o) const { return f != o.f ? f > o.f : order > o.order; }
 };
 
 }  // namespace
@@ -77,13 +75,16 @@ AstarResult OccupancyAstar::search(const Vec3& start, const Vec3& goal,
   }
   // Cells are counted from the start point, so the start is exactly a node.
   const Vec3 rel = (goal - start) / res;
-  const Cell goal_cell{static_cast<int>(std::lround(rel.x())), static_cast<int>(std::lround(rel.y())),
+  const Cell goal_cell{static_cast<int>(std::lround(rel.x())),
+                       static_cast<int>(std::lround(rel.y())),
                        config_.planar ? 0 : static_cast<int>(std::lround(rel.z()))};
   const int margin = static_cast<int>(std::ceil(config_.search_margin_m / res));
   const int x_lo = std::min(0, goal_cell.x) - margin, x_hi = std::max(0, goal_cell.x) + margin;
   const int y_lo = std::min(0, goal_cell.y) - margin, y_hi = std::max(0, goal_cell.y) + margin;
-  const int z_lo = config_.planar ? 0 : static_cast<int>(std::floor((config_.min_height_m - start.z()) / res));
-  const int z_hi = config_.planar ? 0 : static_cast<int>(std::ceil((config_.max_height_m - start.z()) / res));
+  const int z_lo =
+      config_.planar ? 0 : static_cast<int>(std::floor((config_.min_height_m - start.z()) / res));
+  const int z_hi =
+      config_.planar ? 0 : static_cast<int>(std::ceil((config_.max_height_m - start.z()) / res));
   constexpr int kMaxCells = (1 << 20) - 1;
   if (std::max({std::abs(x_lo), std::abs(x_hi), std::abs(y_lo), std::abs(y_hi), std::abs(z_lo),
                 std::abs(z_hi)}) > kMaxCells) {
@@ -183,7 +184,8 @@ AstarResult OccupancyAstar::search(const Vec3& start, const Vec3& goal,
   std::vector<Vec3> rev;
   rev.push_back(goal);
   int steps = 0;
-  for (int n = found; n > 0 && steps <= result.nodes; n = nodes[static_cast<std::size_t>(n)].parent, ++steps)
+  for (int n = found; n > 0 && steps <= result.nodes;
+       n = nodes[static_cast<std::size_t>(n)].parent, ++steps)
     rev.push_back(cellPos(nodes[static_cast<std::size_t>(n)].cell));
   rev.push_back(start);
   result.path.assign(rev.rbegin(), rev.rend());
@@ -227,7 +229,8 @@ std::vector<Vec3> shortcutPath(const std::vector<Vec3>& path, const StaticMapVie
 bool ClearanceMapView::isInflatedOccupied(const Vec3& p) const {
   if (base_.isInflatedOccupied(p)) return true;
   const double d = clearance_ * M_SQRT1_2;
-  static constexpr int kDirs[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
+  static constexpr int kDirs[8][2] = {{1, 0}, {-1, 0}, {0, 1},  {0, -1},
+                                      {1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
   for (const auto& k : kDirs) {
     const double s = (k[0] != 0 && k[1] != 0) ? d : clearance_;
     if (base_.isInflatedOccupied(p + Vec3(k[0] * s, k[1] * s, 0.0))) return true;

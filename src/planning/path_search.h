@@ -15,8 +15,8 @@
 namespace vigo {
 
 struct AstarConfig {
-  int max_nodes{20000};       // nodes created before giving up
-  int max_iterations{20000};  // node expansions before giving up
+  int max_nodes{20000};         // nodes created before giving up
+  int max_iterations{20000};    // node expansions before giving up
   double search_margin_m{3.0};  // the search box is the end points' bounding box plus this
   // Keep the search in the horizontal plane of the start (the 26-neighbourhood without
   // vertical moves); used when the trajectory is planned planar.
@@ -52,7 +52,8 @@ class OccupancyAstar {
 // not cut into them at the corners.
 class ClearanceMapView : public StaticMapView {
  public:
-  ClearanceMapView(const StaticMapView& base, double clearance_m) : base_(base), clearance_(clearance_m) {}
+  ClearanceMapView(const StaticMapView& base, double clearance_m)
+      : base_(base), clearance_(clearance_m) {}
   double resolution() const override { return base_.resolution(); }
   bool isInflatedOccupied(const Vec3& p) const override;
   bool isOccupied(const Vec3& p) const override { return base_.isOccupied(p); }

@@ -23,8 +23,8 @@ struct PlannerInput {
 
 // Counters that the benchmark stores per episode.
 struct PlannerStats {
-  int replans{0};            // planning calls
-  int failures{0};           // planning calls that returned no trajectory
+  int replans{0};                    // planning calls
+  int failures{0};                   // planning calls that returned no trajectory
   std::vector<double> plan_wall_ms;  // wall time of each planning call (timings only)
 };
 

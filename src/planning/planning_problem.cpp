@@ -12,7 +12,8 @@
 
 namespace vigo {
 
-static_assert(std::endian::native == std::endian::little, "problem files are written little-endian");
+static_assert(std::endian::native == std::endian::little,
+              "problem files are written little-endian");
 
 MapSnapshot::MapSnapshot(const Vec3& origin, double resolution, const Eigen::Vector3i& dims,
                          std::vector<std::uint8_t> flags)
@@ -57,7 +58,8 @@ bool MapSnapshot::isInflatedOccupiedLine(const Vec3& a, const Vec3& b) const {
   return false;
 }
 
-MapSnapshot snapshotMap(const StaticMapView& view, const Vec3& origin, const Eigen::Vector3i& dims) {
+MapSnapshot snapshotMap(const StaticMapView& view, const Vec3& origin,
+                        const Eigen::Vector3i& dims) {
   std::vector<std::uint8_t> flags(static_cast<std::size_t>(dims.x()) * dims.y() * dims.z(), 0);
   std::size_t k = 0;
   const double res = view.resolution();
@@ -105,7 +107,8 @@ class Writer {
 
 class Reader {
  public:
-  Reader(std::string path, std::vector<char> bytes) : path_(std::move(path)), buf_(std::move(bytes)) {}
+  Reader(std::string path, std::vector<char> bytes)
+      : path_(std::move(path)), buf_(std::move(bytes)) {}
   template <typename T>
   T pod(const char* what) {
     if (pos_ + sizeof(T) > buf_.size()) fail(std::string("truncated while reading ") + what);
@@ -154,7 +157,8 @@ void writeMap(Writer& w, const MapSnapshot& m) {
   // Runs of equal flag bytes: (length, value) pairs; most of a map is long free or unknown runs.
   std::vector<std::pair<std::uint32_t, std::uint8_t>> runs;
   for (std::uint8_t f : m.flags()) {
-    if (!runs.empty() && runs.back().second == f && runs.back().first < std::numeric_limits<std::uint32_t>::max())
+    if (!runs.empty() && runs.back().second == f &&
+        runs.back().first < std::numeric_limits<std::uint32_t>::max())
       ++runs.back().first;
     else
       runs.emplace_back(1, f);
@@ -183,7 +187,8 @@ MapSnapshot readMap(Reader& r) {
     const auto len = r.pod<std::uint32_t>("map run");
     const auto f = r.pod<std::uint8_t>("map run");
     if (f > 7) r.fail("unknown voxel flags");
-    if (len == 0 || flags.size() + len > static_cast<std::size_t>(voxels)) r.fail("map runs exceed the grid");
+    if (len == 0 || flags.size() + len > static_cast<std::size_t>(voxels))
+      r.fail("map runs exceed the grid");
     flags.insert(flags.end(), len, f);
   }
   if (flags.size() != static_cast<std::size_t>(voxels)) r.fail("map runs do not fill the grid");
@@ -213,13 +218,15 @@ void writeProblemSet(const std::string& path, const ProblemSet& set) {
     }
     w.pod(static_cast<std::uint8_t>(p.recorded_success ? 1 : 0));
     w.pod(static_cast<std::uint32_t>(p.recorded_control_points.cols()));
-    for (Eigen::Index i = 0; i < p.recorded_control_points.cols(); ++i) w.vec(p.recorded_control_points.col(i));
+    for (Eigen::Index i = 0; i < p.recorded_control_points.cols(); ++i)
+      w.vec(p.recorded_control_points.col(i));
     writeMap(w, p.map);
   }
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::invalid_argument(path + ": cannot write (is the directory there and writable?)");
+    if (!out)
+      throw std::invalid_argument(path + ": cannot write (is the directory there and writable?)");
     out.write(w.bytes().data(), static_cast<std::streamsize>(w.bytes().size()));
     out.close();
     if (!out) {
@@ -235,13 +242,16 @@ void writeProblemSet(const std::string& path, const ProblemSet& set) {
 
 ProblemSet readProblemSet(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(path + ": cannot open problem file (make one with `vigo record-problems`)");
+  if (!in)
+    throw std::invalid_argument(
+        path + ": cannot open problem file (make one with `vigo record-problems`)");
   std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   Reader r(path, std::move(bytes));
   for (char c : kMagic)
     if (r.pod<char>("magic") != c) r.fail("wrong magic; not written by `vigo record-problems`");
   const auto version = r.pod<std::uint32_t>("version");
-  if (version != kVersion) r.fail("version " + std::to_string(version) + ", expected " + std::to_string(kVersion));
+  if (version != kVersion)
+    r.fail("version " + std::to_string(version) + ", expected " + std::to_string(kVersion));
   ProblemSet set;
   set.description = r.str("description");
   const auto count = r.pod<std::uint32_t>("problem count");
@@ -275,7 +285,8 @@ ProblemSet readProblemSet(const std::string& path) {
     const auto n_cp = r.pod<std::uint32_t>("control point count");
     if (n_cp > kMaxControlPoints) r.fail("implausible control point count");
     p.recorded_control_points.resize(3, n_cp);
-    for (std::uint32_t i = 0; i < n_cp; ++i) p.recorded_control_points.col(i) = r.vec("control point");
+    for (std::uint32_t i = 0; i < n_cp; ++i)
+      p.recorded_control_points.col(i) = r.vec("control point");
     p.map = readMap(r);
     set.problems.push_back(std::move(p));
   }

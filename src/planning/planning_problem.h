@@ -23,7 +23,8 @@ class MapSnapshot : public StaticMapView {
 
   MapSnapshot() = default;
   // `flags` has dims.x * dims.y * dims.z entries, x fastest.
-  MapSnapshot(const Vec3& origin, double resolution, const Eigen::Vector3i& dims, std::vector<std::uint8_t> flags);
+  MapSnapshot(const Vec3& origin, double resolution, const Eigen::Vector3i& dims,
+              std::vector<std::uint8_t> flags);
 
   double resolution() const override { return res_; }
   bool isInflatedOccupied(const Vec3& p) const override;

@@ -42,18 +42,22 @@ ReguideConfig ReguideConfig::fromConfig(const ConfigNode& optimizer, const Confi
     c.weight_static = o.getPositive("weight_static", c.weight_static);
     c.weight_dynamic = o.getPositive("weight_dynamic", c.weight_dynamic);
     c.inflate_factor = o.getInRange("inflate_factor", 1.0, 100.0, c.inflate_factor);
-    c.max_reguide_iterations = o.getIntInRange("max_reguide_iterations", 1, 1000, c.max_reguide_iterations);
+    c.max_reguide_iterations =
+        o.getIntInRange("max_reguide_iterations", 1, 1000, c.max_reguide_iterations);
     c.lbfgs_memory = o.getIntInRange("lbfgs_memory", 1, 100, c.lbfgs_memory);
-    c.lbfgs_max_iterations = o.getIntInRange("lbfgs_max_iterations", 1, 100000, c.lbfgs_max_iterations);
+    c.lbfgs_max_iterations =
+        o.getIntInRange("lbfgs_max_iterations", 1, 100000, c.lbfgs_max_iterations);
     c.lbfgs_epsilon = o.getPositive("lbfgs_epsilon", c.lbfgs_epsilon);
     c.lbfgs_past = o.getIntInRange("lbfgs_past", 0, 1000, c.lbfgs_past);
     c.lbfgs_delta = o.getNonNegative("lbfgs_delta", c.lbfgs_delta);
-    c.lbfgs_max_linesearch = o.getIntInRange("lbfgs_max_linesearch", 1, 1000, c.lbfgs_max_linesearch);
+    c.lbfgs_max_linesearch =
+        o.getIntInRange("lbfgs_max_linesearch", 1, 1000, c.lbfgs_max_linesearch);
     c.static_safe_distance_m = o.getPositive("static_safe_distance_m", c.static_safe_distance_m);
     c.plan_in_z = o.getBool("plan_in_z", c.plan_in_z);
     c.static_check_step_fraction =
         o.getInRange("static_check_step_fraction", 0.05, 1.0, c.static_check_step_fraction);
-    c.time_refine_iterations = o.getIntInRange("time_refine_iterations", 0, 10, c.time_refine_iterations);
+    c.time_refine_iterations =
+        o.getIntInRange("time_refine_iterations", 0, 10, c.time_refine_iterations);
     c.time_refine_tolerance = o.getNonNegative("time_refine_tolerance", c.time_refine_tolerance);
     c.anchor_scaled_start = o.getBool("anchor_scaled_start", c.anchor_scaled_start);
     c.time_scaling = o.getBool("time_scaling", c.time_scaling);
@@ -82,7 +86,8 @@ ReguideConfig ReguideConfig::fromConfig(const ConfigNode& optimizer, const Confi
                   "check_horizon_s", "collision_margin_m", "check_step_s"});
     c.dynamic_enabled = d.getBool("enabled", c.dynamic_enabled);
     c.field.use_prediction = d.getBool("use_prediction", c.field.use_prediction);
-    c.field.prediction_horizon_s = d.getPositive("prediction_horizon_s", c.field.prediction_horizon_s);
+    c.field.prediction_horizon_s =
+        d.getPositive("prediction_horizon_s", c.field.prediction_horizon_s);
     c.field.safety_distance_m = d.getNonNegative("safety_distance_m", c.field.safety_distance_m);
     const std::string radius = d.getString(
         "obstacle_radius",
@@ -104,7 +109,8 @@ ReguideConfig ReguideConfig::fromConfig(const ConfigNode& optimizer, const Confi
       d.at("check").fail("expected 'predicted' or 'current', got '" + check + "'");
     }
     c.dynamic_check_horizon_s = d.getNonNegative("check_horizon_s", c.dynamic_check_horizon_s);
-    c.dynamic_collision_margin_m = d.getNonNegative("collision_margin_m", c.dynamic_collision_margin_m);
+    c.dynamic_collision_margin_m =
+        d.getNonNegative("collision_margin_m", c.dynamic_collision_margin_m);
     c.dynamic_check_step_s = d.getInRange("check_step_s", 0.005, 1.0, c.dynamic_check_step_s);
   }
   c.guide = GuidePointConfig::fromConfig(guide);
@@ -139,7 +145,8 @@ bool TrajectoryChecks::staticCollision(const BsplineTrajectory& traj, const Stat
       }
       if (!occ) continue;
       any = true;
-      if (flagged != nullptr) (*flagged)[static_cast<std::size_t>(j + 1 + (u >= 0.5 ? 1 : 0))] = true;
+      if (flagged != nullptr)
+        (*flagged)[static_cast<std::size_t>(j + 1 + (u >= 0.5 ? 1 : 0))] = true;
     }
   }
   return any;
@@ -403,14 +410,15 @@ ReguideResult ReguideOptimizer::optimize(const ControlPoints& initial, double dt
       for (int i = obj.first; i <= obj.last; ++i) {
         if (!flagged[static_cast<std::size_t>(i)]) continue;
         bool has_any = false;
-        const bool satisfied = allGuidesSatisfied(points, result.guides, i,
-                                                  config_.static_safe_distance_m, &has_any);
+        const bool satisfied =
+            allGuidesSatisfied(points, result.guides, i, config_.static_safe_distance_m, &has_any);
         if (!has_any || satisfied) required[static_cast<std::size_t>(i)] = any_required = true;
       }
       bool reguided = false;
       if (any_required) {
         std::vector<CollisionRun> runs;
-        for (CollisionRun& run : GuidePointAssigner::findCollisionRuns(flagged, obj.first, obj.last)) {
+        for (CollisionRun& run :
+             GuidePointAssigner::findCollisionRuns(flagged, obj.first, obj.last)) {
           bool needs = false;
           for (int i : run.colliding) needs = needs || required[static_cast<std::size_t>(i)];
           if (needs) runs.push_back(std::move(run));
@@ -439,8 +447,8 @@ ReguideResult ReguideOptimizer::optimize(const ControlPoints& initial, double dt
                              .feasibilityScale(config_.v_max_mps, config_.a_max_mps2,
                                                config_.feasibility_check_step_s)
                        : 1.0;
-    for (int refine = 0; refine < config_.time_refine_iterations &&
-                         scale > 1.0 + config_.time_refine_tolerance;
+    for (int refine = 0;
+         refine < config_.time_refine_iterations && scale > 1.0 + config_.time_refine_tolerance;
          ++refine) {
       obj.dt *= scale;
       anchorStart(&points, obj.dt);
@@ -466,9 +474,9 @@ ReguideResult ReguideOptimizer::optimize(const ControlPoints& initial, double dt
       return result;
     }
   }
-  result.failure = std::string("optimizer: re-guide iterations exhausted with ") +
-                   (sc && dc ? "static and dynamic collision"
-                             : (sc ? "static collision" : "dynamic collision"));
+  result.failure =
+      std::string("optimizer: re-guide iterations exhausted with ") +
+      (sc && dc ? "static and dynamic collision" : (sc ? "static collision" : "dynamic collision"));
   return result;
 }
 

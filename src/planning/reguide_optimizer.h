@@ -57,8 +57,8 @@ struct ReguideConfig {
   int lbfgs_max_linesearch{40};
   double static_safe_distance_m{1.0};  // d_safe of C_static
   GuidePenaltyShape static_penalty{GuidePenaltyShape::kCubic};
-  bool plan_in_z{false};                // false: z stays fixed (z gradient zeroed)
-  bool dynamic_enabled{true};           // false: no C_dynamic and no dynamic check
+  bool plan_in_z{false};       // false: z stays fixed (z gradient zeroed)
+  bool dynamic_enabled{true};  // false: no C_dynamic and no dynamic check
   RecedingHorizonParams field;
   DynamicCheckMode dynamic_check{DynamicCheckMode::kCurrent};
   // The dynamic check looks this far along the trajectory (large: to its end).
@@ -100,14 +100,14 @@ struct ReguideConfig {
 
 struct ReguideResult {
   bool success{false};
-  std::string failure;             // why, when !success
-  BsplineTrajectory trajectory;    // time-scaled to the limits (valid on success)
-  double time_scale{1.0};          // final knot interval / initial knot interval
-  int reguide_iterations{0};       // passes of the Alg. 1 loop
-  int solver_iterations{0};        // L-BFGS iterations summed over the passes
-  int guide_assignments{0};        // runs that got new guide points
+  std::string failure;           // why, when !success
+  BsplineTrajectory trajectory;  // time-scaled to the limits (valid on success)
+  double time_scale{1.0};        // final knot interval / initial knot interval
+  int reguide_iterations{0};     // passes of the Alg. 1 loop
+  int solver_iterations{0};      // L-BFGS iterations summed over the passes
+  int guide_assignments{0};      // runs that got new guide points
   int last_lbfgs_status{0};
-  bool static_collision{false};    // state after the last pass
+  bool static_collision{false};  // state after the last pass
   bool dynamic_collision{false};
   std::vector<GuidePair> guides;
   std::vector<std::vector<Vec3>> detours;

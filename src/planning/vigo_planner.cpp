@@ -20,17 +20,33 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
   }
   const ConfigNode nav = node.child("navigation");
   if (nav.valid()) {
-    nav.expectKeys({"replan_period_s", "max_path_length_m", "flight_height_m", "cruise_speed_mps",
-                    "profile_acceleration_mps2", "knot_interval_s", "min_path_samples",
-                    "min_plan_distance_m", "max_tracking_error_m", "yaw_rate_max_radps",
-                    "yaw_step_s", "yaw_min_speed_mps", "trajectory_sample_step_s",
-                    "escape_directions", "escape_distance_m", "escape_attempts", "escape_max_bearing_deg",
-                    "obstacle_memory_s", "yaw_to_goal", "fallback_path", "fallback_clearance_m"});
+    nav.expectKeys({"replan_period_s",
+                    "max_path_length_m",
+                    "flight_height_m",
+                    "cruise_speed_mps",
+                    "profile_acceleration_mps2",
+                    "knot_interval_s",
+                    "min_path_samples",
+                    "min_plan_distance_m",
+                    "max_tracking_error_m",
+                    "yaw_rate_max_radps",
+                    "yaw_step_s",
+                    "yaw_min_speed_mps",
+                    "trajectory_sample_step_s",
+                    "escape_directions",
+                    "escape_distance_m",
+                    "escape_attempts",
+                    "escape_max_bearing_deg",
+                    "obstacle_memory_s",
+                    "yaw_to_goal",
+                    "fallback_path",
+                    "fallback_clearance_m"});
     c.replan_period_s = nav.getPositive("replan_period_s", c.replan_period_s);
     c.max_path_length_m = nav.getPositive("max_path_length_m", c.max_path_length_m);
     c.flight_height_m = nav.getDouble("flight_height_m", c.flight_height_m);
     c.cruise_speed_mps = nav.getPositive("cruise_speed_mps", c.cruise_speed_mps);
-    c.profile_acceleration_mps2 = nav.getPositive("profile_acceleration_mps2", c.profile_acceleration_mps2);
+    c.profile_acceleration_mps2 =
+        nav.getPositive("profile_acceleration_mps2", c.profile_acceleration_mps2);
     c.knot_interval_s = nav.getInRange("knot_interval_s", 0.01, 1.0, c.knot_interval_s);
     c.min_path_samples = nav.getIntInRange("min_path_samples", 5, 1000, c.min_path_samples);
     c.min_plan_distance_m = nav.getNonNegative("min_plan_distance_m", c.min_plan_distance_m);
@@ -38,15 +54,19 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
     c.yaw_rate_max_radps = nav.getPositive("yaw_rate_max_radps", c.yaw_rate_max_radps);
     c.yaw_step_s = nav.getInRange("yaw_step_s", 0.001, 1.0, c.yaw_step_s);
     c.yaw_min_speed_mps = nav.getNonNegative("yaw_min_speed_mps", c.yaw_min_speed_mps);
-    c.trajectory_sample_step_s = nav.getInRange("trajectory_sample_step_s", 0.001, 1.0, c.trajectory_sample_step_s);
+    c.trajectory_sample_step_s =
+        nav.getInRange("trajectory_sample_step_s", 0.001, 1.0, c.trajectory_sample_step_s);
     c.escape_directions = nav.getIntInRange("escape_directions", 0, 64, c.escape_directions);
     c.escape_distance_m = nav.getPositive("escape_distance_m", c.escape_distance_m);
     c.escape_attempts = nav.getIntInRange("escape_attempts", 0, 64, c.escape_attempts);
-    c.escape_max_bearing_deg = nav.getInRange("escape_max_bearing_deg", 0.0, 180.0, c.escape_max_bearing_deg);
+    c.escape_max_bearing_deg =
+        nav.getInRange("escape_max_bearing_deg", 0.0, 180.0, c.escape_max_bearing_deg);
     c.obstacle_memory_s = nav.getNonNegative("obstacle_memory_s", c.obstacle_memory_s);
     c.yaw_to_goal = nav.getBool("yaw_to_goal", c.yaw_to_goal);
-    const std::string fallback = nav.getString("fallback_path", c.fallback_astar ? "astar" : "none");
-    if (fallback != "astar" && fallback != "none") nav.at("fallback_path").fail("expected 'astar' or 'none', got '" + fallback + "'");
+    const std::string fallback =
+        nav.getString("fallback_path", c.fallback_astar ? "astar" : "none");
+    if (fallback != "astar" && fallback != "none")
+      nav.at("fallback_path").fail("expected 'astar' or 'none', got '" + fallback + "'");
     c.fallback_astar = fallback == "astar";
     c.fallback_clearance_m = nav.getNonNegative("fallback_clearance_m", c.fallback_clearance_m);
   }
@@ -63,10 +83,11 @@ double wrapAngle(double a) { return std::remainder(a, 2.0 * M_PI); }
 
 // Samples dt apart along the polyline `path` with a speed profile that starts at v0, speeds
 // up to the cruise speed and comes to rest at its end (bounded number of samples).
-std::vector<Vec3> pathSamples(const std::vector<Vec3>& path, double v0, double cruise, double acc, double dt,
-                              int min_samples) {
+std::vector<Vec3> pathSamples(const std::vector<Vec3>& path, double v0, double cruise, double acc,
+                              double dt, int min_samples) {
   std::vector<double> arc(path.size(), 0.0);  // arc length at each vertex
-  for (std::size_t i = 1; i < path.size(); ++i) arc[i] = arc[i - 1] + (path[i] - path[i - 1]).norm();
+  for (std::size_t i = 1; i < path.size(); ++i)
+    arc[i] = arc[i - 1] + (path[i] - path[i - 1]).norm();
   const double len = arc.back();
   std::size_t seg = 1;
   auto at = [&](double s) {  // s is non-decreasing over the calls
@@ -95,7 +116,8 @@ std::vector<Vec3> pathSamples(const std::vector<Vec3>& path, double v0, double c
     out.clear();
     seg = 1;
     for (int k = 0; k < min_samples; ++k) {
-      out.push_back(len > 1e-9 ? at(len * k / (min_samples - 1)) : Vec3(a + (b - a) * (static_cast<double>(k) / (min_samples - 1))));
+      out.push_back(len > 1e-9 ? at(len * k / (min_samples - 1))
+                               : Vec3(a + (b - a) * (static_cast<double>(k) / (min_samples - 1))));
     }
   }
   return out;
@@ -108,15 +130,17 @@ std::optional<ControlPoints> initialControlPoints(const BsplineState& start, con
   return initialControlPoints(start, std::vector<Vec3>{start.position, goal}, config);
 }
 
-std::optional<ControlPoints> initialControlPoints(const BsplineState& start, const std::vector<Vec3>& path,
+std::optional<ControlPoints> initialControlPoints(const BsplineState& start,
+                                                  const std::vector<Vec3>& path,
                                                   const VigoPlannerConfig& config) {
   if (path.size() < 2) return std::nullopt;
   const double dt = config.knot_interval_s;
   const Vec3 goal = path.back();
   const Vec3 first = path[1] - path[0];
   const Vec3 dir = first / std::max(first.norm(), 1e-9);
-  const std::vector<Vec3> samples = pathSamples(path, start.velocity.dot(dir), config.cruise_speed_mps,
-                                                config.profile_acceleration_mps2, dt, config.min_path_samples);
+  const std::vector<Vec3> samples =
+      pathSamples(path, start.velocity.dot(dir), config.cruise_speed_mps,
+                  config.profile_acceleration_mps2, dt, config.min_path_samples);
   BsplineBoundary boundary;
   boundary.start_velocity = start.velocity;
   boundary.start_acceleration = start.acceleration;
@@ -124,8 +148,8 @@ std::optional<ControlPoints> initialControlPoints(const BsplineState& start, con
   if (!fitted || fitted->cols() < 7) return std::nullopt;
   ControlPoints ctrl = *fitted;
   // The fit is least squares; the boundary control points must hold the states exactly.
-  const auto head =
-      BsplineTrajectory::boundaryControlPoints(start.position, start.velocity, start.acceleration, dt);
+  const auto head = BsplineTrajectory::boundaryControlPoints(start.position, start.velocity,
+                                                             start.acceleration, dt);
   const Eigen::Index n = ctrl.cols();
   for (int k = 0; k < 3; ++k) {
     ctrl.col(k) = head[static_cast<std::size_t>(k)];
@@ -231,7 +255,8 @@ void VigoPlanner::plan(const PlannerInput& input) {
   Vec3 to_goal = goal - start.position;
   const double goal_dist = to_goal.norm();
   Vec3 local_goal = goal;
-  if (goal_dist > config_.max_path_length_m) local_goal = start.position + to_goal * (config_.max_path_length_m / goal_dist);
+  if (goal_dist > config_.max_path_length_m)
+    local_goal = start.position + to_goal * (config_.max_path_length_m / goal_dist);
   {
     const double len = (local_goal - start.position).norm();
     const int steps = static_cast<int>(std::ceil(len / map.resolution()));
@@ -243,7 +268,8 @@ void VigoPlanner::plan(const PlannerInput& input) {
 
   auto finish = [&](bool ok, const std::string& why) {
     const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start).count();
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start)
+            .count();
     stats_.plan_wall_ms.push_back(ms);
     last_plan_.wall_ms = ms;
     last_plan_.success = ok;
@@ -259,7 +285,8 @@ void VigoPlanner::plan(const PlannerInput& input) {
     yaw_profile_.clear();
   };
 
-  if (map.isInflatedOccupied(local_goal) && (local_goal - start.position).norm() > config_.min_plan_distance_m) {
+  if (map.isInflatedOccupied(local_goal) &&
+      (local_goal - start.position).norm() > config_.min_plan_distance_m) {
     finish(false, "no free local goal on the way to the goal");
     return;
   }
@@ -307,7 +334,8 @@ void VigoPlanner::plan(const PlannerInput& input) {
         result.failure += "; from the A* path: " + second.failure;
       }
     } else {
-      result.failure += path.ok ? "; fit of the A* path failed" : "; no A* path to the local goal: " + path.failure;
+      result.failure += path.ok ? "; fit of the A* path failed"
+                                : "; no A* path to the local goal: " + path.failure;
     }
   }
   last_plan_.reguide_iterations = reguide_iterations;
@@ -320,12 +348,14 @@ void VigoPlanner::plan(const PlannerInput& input) {
     // any other (same costs, same static and dynamic collision checks); the call still counts
     // as a planner failure.
     const bool keep_previous = trajectory_ && !currentTrajectoryCollides(input);
-    if (const auto esc = keep_previous ? std::nullopt : escape(start, input.state.yaw(), map, input.obstacles)) {
+    if (const auto esc =
+            keep_previous ? std::nullopt : escape(start, input.state.yaw(), map, input.obstacles)) {
       setTrajectory(*esc, now, start_yaw);
       stats_.failures += 1;
       last_failure_ = result.failure + " (escaping)";
       const double ms =
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start).count();
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start)
+              .count();
       stats_.plan_wall_ms.push_back(ms);
       last_plan_.wall_ms = ms;
       first_plan_ = false;
@@ -338,8 +368,9 @@ void VigoPlanner::plan(const PlannerInput& input) {
   finish(true, "");
 }
 
-std::optional<BsplineTrajectory> VigoPlanner::escape(const BsplineState& start, double heading, const StaticMapView& map,
-                                                     const std::vector<DynamicObstacle>& obstacles) const {
+std::optional<BsplineTrajectory> VigoPlanner::escape(
+    const BsplineState& start, double heading, const StaticMapView& map,
+    const std::vector<DynamicObstacle>& obstacles) const {
   if (!config_.optimizer.dynamic_enabled || obstacles.empty() || config_.escape_directions <= 0 ||
       config_.escape_attempts <= 0)
     return std::nullopt;
@@ -352,7 +383,8 @@ std::optional<BsplineTrajectory> VigoPlanner::escape(const BsplineState& start, 
     for (int k = 0; k <= 20; ++k) {
       const double t = horizon * k / 20.0;
       const double s = std::min(len, config_.cruise_speed_mps * t);
-      const Vec3 p = len > 1e-9 ? Vec3(start.position + (to - start.position) * (s / len)) : start.position;
+      const Vec3 p =
+          len > 1e-9 ? Vec3(start.position + (to - start.position) * (s / len)) : start.position;
       for (const DynamicObstacle& o : obstacles) {
         const Vec2 c = o.position.head<2>() + t * o.velocity.head<2>();
         worst = std::min(worst, (p.head<2>() - c).norm() - 0.5 * o.size.head<2>().norm());
@@ -363,7 +395,8 @@ std::optional<BsplineTrajectory> VigoPlanner::escape(const BsplineState& start, 
   std::vector<std::pair<double, Vec3>> candidates;
   for (int k = 0; k < config_.escape_directions; ++k) {
     const double a = 2.0 * M_PI * k / config_.escape_directions;
-    if (std::abs(wrapAngle(a - heading)) > config_.escape_max_bearing_deg * M_PI / 180.0 + 1e-9) continue;
+    if (std::abs(wrapAngle(a - heading)) > config_.escape_max_bearing_deg * M_PI / 180.0 + 1e-9)
+      continue;
     Vec3 to = start.position + config_.escape_distance_m * Vec3(std::cos(a), std::sin(a), 0.0);
     if (!config_.optimizer.plan_in_z) to.z() = config_.flight_height_m;
     if (map.isInflatedOccupied(to)) continue;
@@ -373,7 +406,8 @@ std::optional<BsplineTrajectory> VigoPlanner::escape(const BsplineState& start, 
                    [](const auto& a, const auto& b) { return a.first > b.first; });
   const int attempts = std::min<int>(config_.escape_attempts, static_cast<int>(candidates.size()));
   for (int k = 0; k < attempts; ++k) {
-    const auto initial = initialControlPoints(start, candidates[static_cast<std::size_t>(k)].second, config_);
+    const auto initial =
+        initialControlPoints(start, candidates[static_cast<std::size_t>(k)].second, config_);
     if (!initial) continue;
     const ReguideResult r = optimizer_.optimize(*initial, config_.knot_interval_s, map, obstacles);
     if (r.success) return r.trajectory;

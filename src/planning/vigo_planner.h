@@ -35,11 +35,11 @@ struct VigoPlannerConfig {
   double profile_acceleration_mps2{1.8};  // its speed-up / slow-down
   double knot_interval_s{0.2};
   int min_path_samples{5};
-  double min_plan_distance_m{0.05};    // closer than this to the goal at rest: hover
-  double max_tracking_error_m{0.5};    // beyond: start from odometry, not the trajectory
+  double min_plan_distance_m{0.05};  // closer than this to the goal at rest: hover
+  double max_tracking_error_m{0.5};  // beyond: start from odometry, not the trajectory
   double yaw_rate_max_radps{1.5};
   double yaw_step_s{0.02};
-  double yaw_min_speed_mps{0.2};       // below: keep the heading
+  double yaw_min_speed_mps{0.2};          // below: keep the heading
   double trajectory_sample_step_s{0.05};  // currentTrajectory() spacing
   // Escape on failure (ours, not in the paper; see VigoPlanner::escape): when the re-guide
   // optimizer fails while a moving obstacle is near, try local goals this far away in
@@ -79,7 +79,7 @@ struct VigoPlanDiagnostics {
   int solver_iterations{0};
   double wall_ms{0.0};
   Vec3 local_goal{Vec3::Zero()};
-  BsplineState start;     // the state the call planned from (trajectory or odometry)
+  BsplineState start;  // the state the call planned from (trajectory or odometry)
   double start_yaw{0.0};
   std::vector<GuidePair> guides;
   // The moving obstacles the call planned against: the loop's list plus the remembered
@@ -107,7 +107,8 @@ class VigoPlanner : public Planner {
  private:
   void plan(const PlannerInput& input);
   bool currentTrajectoryCollides(const PlannerInput& input) const;
-  std::optional<BsplineTrajectory> escape(const BsplineState& start, double heading, const StaticMapView& map,
+  std::optional<BsplineTrajectory> escape(const BsplineState& start, double heading,
+                                          const StaticMapView& map,
                                           const std::vector<DynamicObstacle>& obstacles) const;
   void setTrajectory(const BsplineTrajectory& traj, double start_s, double start_yaw);
   double yawAt(double time_s) const;
@@ -138,7 +139,8 @@ class VigoPlanner : public Planner {
 std::optional<ControlPoints> initialControlPoints(const BsplineState& start, const Vec3& goal,
                                                   const VigoPlannerConfig& config);
 // The same along a polyline from the start position to the goal (the fallback path).
-std::optional<ControlPoints> initialControlPoints(const BsplineState& start, const std::vector<Vec3>& path,
+std::optional<ControlPoints> initialControlPoints(const BsplineState& start,
+                                                  const std::vector<Vec3>& path,
                                                   const VigoPlannerConfig& config);
 
 std::unique_ptr<Planner> makeVigoPlanner(const ConfigNode& cfg);

@@ -30,8 +30,8 @@ void fromValue(const FieldValue& v, EndEvent& out) {
 // A column reading and writing the member reached by the chain of member pointers Ms.
 template <typename R, auto... Ms>
 constexpr Column<R> column(const char* name, FieldKind kind, int since = 1) {
-  return {name, kind, since, [](const R& r) -> FieldValue { return toValue((r .* ... .* Ms)); },
-          [](R& r, const FieldValue& v) { fromValue(v, (r .* ... .* Ms)); }};
+  return {name, kind, since, [](const R& r) -> FieldValue { return toValue((r.*....*Ms)); },
+          [](R& r, const FieldValue& v) { fromValue(v, (r.*....*Ms)); }};
 }
 
 using K = FieldKind;
@@ -89,40 +89,50 @@ const Column<T> kTimingColumns[] = {
 
 nlohmann::ordered_json valueToJson(FieldKind kind, const FieldValue& v) {
   switch (kind) {
-    case K::Text: return std::get<std::string>(v);
+    case K::Text:
+      return std::get<std::string>(v);
     case K::Integer:
-    case K::Index: return std::get<std::int64_t>(v);
+    case K::Index:
+      return std::get<std::int64_t>(v);
     case K::Real: {
       const double x = std::get<double>(v);
       return std::isnan(x) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(x);
     }
-    case K::Seed: return std::get<std::uint64_t>(v);
-    case K::Outcome: return outcomeName(static_cast<Outcome>(std::get<std::int64_t>(v)));
-    case K::EndEvent: return endEventName(static_cast<EndEvent>(std::get<std::int64_t>(v)));
-    case K::Flag: return std::get<std::int64_t>(v) != 0;
+    case K::Seed:
+      return std::get<std::uint64_t>(v);
+    case K::Outcome:
+      return outcomeName(static_cast<Outcome>(std::get<std::int64_t>(v)));
+    case K::EndEvent:
+      return endEventName(static_cast<EndEvent>(std::get<std::int64_t>(v)));
+    case K::Flag:
+      return std::get<std::int64_t>(v) != 0;
   }
   return nullptr;
 }
 
 FieldValue jsonToValue(FieldKind kind, const nlohmann::json& j) {
   switch (kind) {
-    case K::Text: return j.get<std::string>();
+    case K::Text:
+      return j.get<std::string>();
     case K::Integer:
-    case K::Index: return j.get<std::int64_t>();
-    case K::Real: return j.is_null() ? kNever : j.get<double>();
-    case K::Seed: return j.get<std::uint64_t>();
+    case K::Index:
+      return j.get<std::int64_t>();
+    case K::Real:
+      return j.is_null() ? kNever : j.get<double>();
+    case K::Seed:
+      return j.get<std::uint64_t>();
     case K::Outcome:
       return static_cast<std::int64_t>(outcomeFromName(j.get<std::string>()));
     case K::EndEvent:
       return static_cast<std::int64_t>(endEventFromName(j.get<std::string>()));
-    case K::Flag: return static_cast<std::int64_t>(j.get<bool>() ? 1 : 0);
+    case K::Flag:
+      return static_cast<std::int64_t>(j.get<bool>() ? 1 : 0);
   }
   return std::int64_t{0};
 }
 
 template <typename Rec>
-void writeColumns(nlohmann::ordered_json& j, std::span<const Column<Rec>> columns,
-                  const Rec& r) {
+void writeColumns(nlohmann::ordered_json& j, std::span<const Column<Rec>> columns, const Rec& r) {
   for (const auto& c : columns) j[c.name] = valueToJson(c.kind, c.get(r));
 }
 
@@ -151,16 +161,19 @@ std::span<const Column<EpisodeTimings>> timingColumns() { return kTimingColumns;
 
 std::string fieldText(FieldKind kind, const FieldValue& v) {
   switch (kind) {
-    case K::Text: return "'" + std::get<std::string>(v) + "'";
+    case K::Text:
+      return "'" + std::get<std::string>(v) + "'";
     case K::Integer:
     case K::Index:
-    case K::Flag: return std::to_string(std::get<std::int64_t>(v));
+    case K::Flag:
+      return std::to_string(std::get<std::int64_t>(v));
     case K::Real: {
       char buf[40];
       std::snprintf(buf, sizeof buf, "%.17g", std::get<double>(v));
       return buf;
     }
-    case K::Seed: return std::to_string(std::get<std::uint64_t>(v));
+    case K::Seed:
+      return std::to_string(std::get<std::uint64_t>(v));
     case K::Outcome:
       return std::string("'") + outcomeName(static_cast<Outcome>(std::get<std::int64_t>(v))) + "'";
     case K::EndEvent:

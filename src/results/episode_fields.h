@@ -33,7 +33,7 @@ template <typename Record>
 struct Column {
   const char* name;  // SQL column, JSON key, and the field's name in differences
   FieldKind kind;
-  int since;         // the schema version that added it: older files read the default
+  int since;  // the schema version that added it: older files read the default
   FieldValue (*get)(const Record&);
   void (*set)(Record&, const FieldValue&);
 };

@@ -6,9 +6,12 @@ namespace vigo {
 
 const char* outcomeName(Outcome o) {
   switch (o) {
-    case Outcome::Success: return "success";
-    case Outcome::Collision: return "collision";
-    case Outcome::Freeze: return "freeze";
+    case Outcome::Success:
+      return "success";
+    case Outcome::Collision:
+      return "collision";
+    case Outcome::Freeze:
+      return "freeze";
   }
   return "unknown";
 }
@@ -22,11 +25,16 @@ Outcome outcomeFromName(const std::string& name) {
 
 const char* endEventName(EndEvent e) {
   switch (e) {
-    case EndEvent::GoalReached: return "goal_reached";
-    case EndEvent::StaticContact: return "static_contact";
-    case EndEvent::MovingContact: return "moving_contact";
-    case EndEvent::NoPathTimeout: return "no_path_timeout";
-    case EndEvent::TimeLimit: return "time_limit";
+    case EndEvent::GoalReached:
+      return "goal_reached";
+    case EndEvent::StaticContact:
+      return "static_contact";
+    case EndEvent::MovingContact:
+      return "moving_contact";
+    case EndEvent::NoPathTimeout:
+      return "no_path_timeout";
+    case EndEvent::TimeLimit:
+      return "time_limit";
   }
   return "unknown";
 }

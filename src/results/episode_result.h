@@ -33,7 +33,7 @@ struct EpisodeTimings {
   int frames{0};            // depth frames rendered
   double plan_median_ms{0};
   double plan_p99_ms{0};
-  double facts_ms{0};       // total recording of the failure facts (EpisodeFacts)
+  double facts_ms{0};  // total recording of the failure facts (EpisodeFacts)
 };
 
 // What ended the episode (stored; `vigo failures` classifies from it). Values are stored.
@@ -57,8 +57,8 @@ struct MoverFacts {
   std::string name;
   double first_in_view_s{kNever}, last_in_view_s{kNever};
   double first_dynamic_s{kNever}, last_dynamic_s{kNever};
-  bool in_view_last_frame{false};   // in the last perception frame of the episode
-  bool dynamic_last_frame{false};   // ... (for a collision: the last frame before the contact)
+  bool in_view_last_frame{false};  // in the last perception frame of the episode
+  bool dynamic_last_frame{false};  // ... (for a collision: the last frame before the contact)
 };
 
 // The facts behind a failure, recorded during the episode (deterministic, like every field
@@ -66,7 +66,7 @@ struct MoverFacts {
 struct EpisodeFacts {
   bool recorded{false};  // false: read from a database that predates them (unknown)
   EndEvent end{EndEvent::TimeLimit};
-  int contact_mover{-1};          // index of the moving obstacle hit (MovingContact), else -1
+  int contact_mover{-1};  // index of the moving obstacle hit (MovingContact), else -1
   // The hold (no valid trajectory) in progress at the end, if any: when it began, and the
   // nearest moving obstacle then (index, clearance of the drone's position to its box, m).
   double hold_start_s{kNever};
@@ -78,15 +78,15 @@ struct EpisodeFacts {
 struct EpisodeResult {
   EpisodeKey key;
   Outcome outcome{Outcome::Freeze};
-  std::string reason;            // e.g. "goal reached", "contact with pillar_3", "time limit"
-  double flight_time_s{0};       // simulated time until the outcome
+  std::string reason;       // e.g. "goal reached", "contact with pillar_3", "time limit"
+  double flight_time_s{0};  // simulated time until the outcome
   double path_length_m{0};
   double min_clearance_static_m{0};   // smallest distance of the drone box to static geometry
   double min_clearance_dynamic_m{0};  // ... to moving obstacles (large if none)
   int replans{0};
   int planner_failures{0};
-  std::string digest;            // hex digest of the flown trajectory
-  EpisodeFacts facts;            // what perception knew; what ended the episode
+  std::string digest;  // hex digest of the flown trajectory
+  EpisodeFacts facts;  // what perception knew; what ended the episode
   EpisodeTimings timings;
 };
 

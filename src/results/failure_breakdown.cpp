@@ -29,7 +29,9 @@ const MoverFacts* contactMover(const EpisodeResult& r) {
   return &f.movers[static_cast<std::size_t>(f.contact_mover)];
 }
 
-std::string span(double a, double b) { return a == b ? fixed(a) + " s" : fixed(a) + "-" + fixed(b) + " s"; }
+std::string span(double a, double b) {
+  return a == b ? fixed(a) + " s" : fixed(a) + "-" + fixed(b) + " s";
+}
 
 std::string holdText(const EpisodeFacts& f) {
   if (std::isnan(f.hold_start_s)) return "not holding at the end";
@@ -43,23 +45,34 @@ std::string holdText(const EpisodeFacts& f) {
 
 const std::vector<FailureClass>& allFailureClasses() {
   static const std::vector<FailureClass> all{
-      FailureClass::Unseen,       FailureClass::SeenUnconfirmed,       FailureClass::Lost,
-      FailureClass::Tracked,      FailureClass::Static,                FailureClass::FreezeBlockedByPerson,
-      FailureClass::FreezeStatic, FailureClass::FreezeTimeLimit,       FailureClass::Unknown};
+      FailureClass::Unseen,       FailureClass::SeenUnconfirmed,
+      FailureClass::Lost,         FailureClass::Tracked,
+      FailureClass::Static,       FailureClass::FreezeBlockedByPerson,
+      FailureClass::FreezeStatic, FailureClass::FreezeTimeLimit,
+      FailureClass::Unknown};
   return all;
 }
 
 const char* failureClassName(FailureClass c) {
   switch (c) {
-    case FailureClass::Unseen: return "unseen";
-    case FailureClass::SeenUnconfirmed: return "seen_unconfirmed";
-    case FailureClass::Lost: return "lost";
-    case FailureClass::Tracked: return "tracked";
-    case FailureClass::Static: return "static";
-    case FailureClass::FreezeBlockedByPerson: return "freeze_blocked_by_person";
-    case FailureClass::FreezeStatic: return "freeze_static";
-    case FailureClass::FreezeTimeLimit: return "freeze_time_limit";
-    case FailureClass::Unknown: return "unknown";
+    case FailureClass::Unseen:
+      return "unseen";
+    case FailureClass::SeenUnconfirmed:
+      return "seen_unconfirmed";
+    case FailureClass::Lost:
+      return "lost";
+    case FailureClass::Tracked:
+      return "tracked";
+    case FailureClass::Static:
+      return "static";
+    case FailureClass::FreezeBlockedByPerson:
+      return "freeze_blocked_by_person";
+    case FailureClass::FreezeStatic:
+      return "freeze_static";
+    case FailureClass::FreezeTimeLimit:
+      return "freeze_time_limit";
+    case FailureClass::Unknown:
+      return "unknown";
   }
   return "unknown";
 }
@@ -67,28 +80,36 @@ const char* failureClassName(FailureClass c) {
 const char* failureClassDescription(FailureClass c) {
   switch (c) {
     case FailureClass::Unseen:
-      return "collision with a person who was never in the camera's view and never among perception's "
+      return "collision with a person who was never in the camera's view and never among "
+             "perception's "
              "dynamic obstacles";
     case FailureClass::SeenUnconfirmed:
-      return "collision with a person who was in view at some frame but never among the dynamic obstacles "
+      return "collision with a person who was in view at some frame but never among the dynamic "
+             "obstacles "
              "(every person a map-only method saw and hit)";
     case FailureClass::Lost:
-      return "collision with a person who was among the dynamic obstacles at some frame, but not in the "
+      return "collision with a person who was among the dynamic obstacles at some frame, but not "
+             "in the "
              "last frame before the contact (left the view, or the track died)";
     case FailureClass::Tracked:
-      return "collision with a person who was among the dynamic obstacles in the last frame before the "
+      return "collision with a person who was among the dynamic obstacles in the last frame before "
+             "the "
              "contact (a planning failure)";
     case FailureClass::Static:
       return "collision with static geometry (walls, boxes, pillars, trees, the floor)";
     case FailureClass::FreezeBlockedByPerson:
-      return "no valid trajectory past the freeze timeout, a person within the person radius of the drone "
+      return "no valid trajectory past the freeze timeout, a person within the person radius of "
+             "the drone "
              "when the hold began";
     case FailureClass::FreezeStatic:
-      return "no valid trajectory past the freeze timeout, no person within the person radius when the hold "
+      return "no valid trajectory past the freeze timeout, no person within the person radius when "
+             "the hold "
              "began";
-    case FailureClass::FreezeTimeLimit: return "the time limit ran out";
+    case FailureClass::FreezeTimeLimit:
+      return "the time limit ran out";
     case FailureClass::Unknown:
-      return "facts not recorded (a database of schema version 1), or inconsistent with the outcome";
+      return "facts not recorded (a database of schema version 1), or inconsistent with the "
+             "outcome";
   }
   return "";
 }
@@ -119,36 +140,47 @@ std::string failureFactsText(const EpisodeResult& r, FailureClass c) {
   const EpisodeFacts& f = r.facts;
   const MoverFacts* m = contactMover(r);
   switch (c) {
-    case FailureClass::Unseen: return m->name + ": never in view";
+    case FailureClass::Unseen:
+      return m->name + ": never in view";
     case FailureClass::SeenUnconfirmed:
       return m->name + ": in view " + span(m->first_in_view_s, m->last_in_view_s) +
-             (m->in_view_last_frame ? " (in view in the last frame)" : "") + ", never among the dynamic obstacles";
+             (m->in_view_last_frame ? " (in view in the last frame)" : "") +
+             ", never among the dynamic obstacles";
     case FailureClass::Lost:
-      return m->name + ": among the dynamic obstacles " + span(m->first_dynamic_s, m->last_dynamic_s) +
-             ", not in the last frame (lost " + fixed(r.flight_time_s - m->last_dynamic_s) +
-             " s before the contact; " + (m->in_view_last_frame ? "in view" : "out of view") + " then)";
+      return m->name + ": among the dynamic obstacles " +
+             span(m->first_dynamic_s, m->last_dynamic_s) + ", not in the last frame (lost " +
+             fixed(r.flight_time_s - m->last_dynamic_s) + " s before the contact; " +
+             (m->in_view_last_frame ? "in view" : "out of view") + " then)";
     case FailureClass::Tracked:
       return m->name + ": among the dynamic obstacles since " + fixed(m->first_dynamic_s) + " s" +
-             (std::isnan(m->first_in_view_s) ? "" : " (first in view " + fixed(m->first_in_view_s) + " s)") +
+             (std::isnan(m->first_in_view_s)
+                  ? ""
+                  : " (first in view " + fixed(m->first_in_view_s) + " s)") +
              ", and in the last frame before the contact";
-    case FailureClass::Static: return r.reason;
+    case FailureClass::Static:
+      return r.reason;
     case FailureClass::FreezeBlockedByPerson:
-    case FailureClass::FreezeStatic: return holdText(f);
-    case FailureClass::FreezeTimeLimit: return r.reason + (std::isnan(f.hold_start_s) ? "" : "; " + holdText(f));
+    case FailureClass::FreezeStatic:
+      return holdText(f);
+    case FailureClass::FreezeTimeLimit:
+      return r.reason + (std::isnan(f.hold_start_s) ? "" : "; " + holdText(f));
     case FailureClass::Unknown:
-      return f.recorded ? "facts inconsistent with the outcome (" + std::string(outcomeName(r.outcome)) +
-                              ", end event " + endEventName(f.end) + "): " + r.reason
-                        : "facts not recorded (database of schema version 1): " + r.reason;
+      return f.recorded
+                 ? "facts inconsistent with the outcome (" + std::string(outcomeName(r.outcome)) +
+                       ", end event " + endEventName(f.end) + "): " + r.reason
+                 : "facts not recorded (database of schema version 1): " + r.reason;
   }
   return {};
 }
 
 std::string replayCommand(const std::string& suite_file, const EpisodeKey& key) {
-  return "vigo episode " + (suite_file.empty() ? std::string("SUITE.yaml") : suite_file) + " --env " + key.env +
-         " --goal " + std::to_string(key.goal) + " --run " + std::to_string(key.run) + " --method " + key.method;
+  return "vigo episode " + (suite_file.empty() ? std::string("SUITE.yaml") : suite_file) +
+         " --env " + key.env + " --goal " + std::to_string(key.goal) + " --run " +
+         std::to_string(key.run) + " --method " + key.method;
 }
 
-FailureBreakdown computeFailureBreakdown(const std::vector<EpisodeResult>& episodes, const FailureOptions& options) {
+FailureBreakdown computeFailureBreakdown(const std::vector<EpisodeResult>& episodes,
+                                         const FailureOptions& options) {
   FailureBreakdown b;
   b.options = options;
   const std::size_t n = allFailureClasses().size();
@@ -212,9 +244,9 @@ std::string formatFailuresMarkdown(const FailureBreakdown& b, const FailureSourc
       << "| method | env | run | goal | t (s) | facts | replay |\n|---|---|---|---|---|---|---|\n";
     for (; i < j; ++i) {
       const EpisodeResult& r = b.failures[i].episode;
-      o << "| " << r.key.method << " | " << r.key.env << " | " << r.key.run << " | " << r.key.goal << " | "
-        << fixed(r.flight_time_s) << " | " << failureFactsText(r, c) << " | `" << replayCommand(source.suite_file, r.key)
-        << "` |\n";
+      o << "| " << r.key.method << " | " << r.key.env << " | " << r.key.run << " | " << r.key.goal
+        << " | " << fixed(r.flight_time_s) << " | " << failureFactsText(r, c) << " | `"
+        << replayCommand(source.suite_file, r.key) << "` |\n";
     }
   }
   return o.str();
@@ -228,7 +260,8 @@ std::string formatFailuresJson(const FailureBreakdown& b, const FailureSource& s
   root["person_radius_m"] = b.options.person_radius_m;
   ordered_json classes = ordered_json::array();
   for (FailureClass c : allFailureClasses())
-    classes.push_back(ordered_json{{"name", failureClassName(c)}, {"description", failureClassDescription(c)}});
+    classes.push_back(
+        ordered_json{{"name", failureClassName(c)}, {"description", failureClassDescription(c)}});
   root["classes"] = std::move(classes);
   ordered_json methods = ordered_json::array();
   for (const auto& m : b.methods) {

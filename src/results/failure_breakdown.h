@@ -51,11 +51,13 @@ const char* failureClassName(FailureClass c);
 const char* failureClassDescription(FailureClass c);
 
 struct FailureOptions {
-  double person_radius_m{3.0};  // freeze_blocked_by_person: a moving obstacle this near at the hold's start
+  double person_radius_m{
+      3.0};  // freeze_blocked_by_person: a moving obstacle this near at the hold's start
 };
 
 // The class of one episode; nullopt for a success.
-std::optional<FailureClass> classifyEpisode(const EpisodeResult& r, const FailureOptions& options = {});
+std::optional<FailureClass> classifyEpisode(const EpisodeResult& r,
+                                            const FailureOptions& options = {});
 
 // The facts behind the class in one line, e.g. "person_2: among the dynamic obstacles 3.43-4.10
 // s, not in the last frame (lost 0.83 s before the contact; out of view then)".
@@ -85,7 +87,7 @@ FailureBreakdown computeFailureBreakdown(const std::vector<EpisodeResult>& episo
 
 // Where the breakdown came from, for its header and replay commands.
 struct FailureSource {
-  std::string db;          // the database file
+  std::string db;  // the database file
   std::string suite_name;
   std::string suite_file;  // as `vigo bench` was given it (experiments.config)
 };

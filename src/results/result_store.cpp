@@ -172,15 +172,20 @@ bool isMethod(const char* column) { return std::string_view(column) == "method";
 std::string sqlType(const char* name, FieldKind kind, bool nullable) {
   switch (kind) {
     case FieldKind::Text:
-    case FieldKind::Seed: return "TEXT NOT NULL";
-    case FieldKind::Integer: return nullable ? "INTEGER" : "INTEGER NOT NULL";
-    case FieldKind::Real: return "REAL";
+    case FieldKind::Seed:
+      return "TEXT NOT NULL";
+    case FieldKind::Integer:
+      return nullable ? "INTEGER" : "INTEGER NOT NULL";
+    case FieldKind::Real:
+      return "REAL";
     case FieldKind::Outcome:
       return std::string("INTEGER NOT NULL CHECK (") + name + " IN (0, 1, 2))";
     case FieldKind::EndEvent:
       return std::string("INTEGER CHECK (") + name + " IS NULL OR " + name + " IN (0, 1, 2, 3, 4))";
-    case FieldKind::Index: return "INTEGER";
-    case FieldKind::Flag: return "INTEGER NOT NULL";
+    case FieldKind::Index:
+      return "INTEGER";
+    case FieldKind::Flag:
+      return "INTEGER NOT NULL";
   }
   return "";
 }
@@ -188,7 +193,8 @@ std::string sqlType(const char* name, FieldKind kind, bool nullable) {
 template <typename Rec>
 void addColumnsSql(std::string& sql, std::span<const Column<Rec>> columns, bool nullable) {
   for (const auto& c : columns)
-    if (!isMethod(c.name)) sql += std::string("  ") + c.name + " " + sqlType(c.name, c.kind, nullable) + ",\n";
+    if (!isMethod(c.name))
+      sql += std::string("  ") + c.name + " " + sqlType(c.name, c.kind, nullable) + ",\n";
 }
 
 std::string schemaSql() {
@@ -240,10 +246,10 @@ const char* const kRequiredTablesV2[] = {"episode_movers"};
 
 // Where each group of columns sits in a row of episodeSelect().
 struct SelectLayout {
-  int facts{0};         // first fact column
-  int has_timings{0};   // 1 when the episode has a timings row
-  int timings{0};       // first timing column
-  int id{0};            // episodes.id
+  int facts{0};        // first fact column
+  int has_timings{0};  // 1 when the episode has a timings row
+  int timings{0};      // first timing column
+  int id{0};           // episodes.id
 };
 SelectLayout selectLayout() {
   SelectLayout l;
@@ -296,18 +302,31 @@ template <typename Rec>
 void readColumn(const Statement& s, int i, const Column<Rec>& c, Rec& rec, const fs::path& file,
                 const std::string& where) {
   switch (c.kind) {
-    case FieldKind::Text: c.set(rec, s.text(i)); return;
-    case FieldKind::Integer: c.set(rec, s.int64(i)); return;
-    case FieldKind::Real: c.set(rec, s.real(i)); return;
-    case FieldKind::Seed: c.set(rec, parseSeed(file, s.text(i), where)); return;
-    case FieldKind::Index: c.set(rec, s.isNull(i) ? std::int64_t{-1} : s.int64(i)); return;
-    case FieldKind::Flag: c.set(rec, std::int64_t{s.int64(i) != 0 ? 1 : 0}); return;
+    case FieldKind::Text:
+      c.set(rec, s.text(i));
+      return;
+    case FieldKind::Integer:
+      c.set(rec, s.int64(i));
+      return;
+    case FieldKind::Real:
+      c.set(rec, s.real(i));
+      return;
+    case FieldKind::Seed:
+      c.set(rec, parseSeed(file, s.text(i), where));
+      return;
+    case FieldKind::Index:
+      c.set(rec, s.isNull(i) ? std::int64_t{-1} : s.int64(i));
+      return;
+    case FieldKind::Flag:
+      c.set(rec, std::int64_t{s.int64(i) != 0 ? 1 : 0});
+      return;
     case FieldKind::Outcome:
     case FieldKind::EndEvent: {
       const std::int64_t v = s.int64(i);
       const std::int64_t max = c.kind == FieldKind::Outcome ? 2 : 4;
       if (v < 0 || v > max)
-        fail(file, std::string("damaged: ") + c.name + " value " + std::to_string(v) + " of " + where);
+        fail(file,
+             std::string("damaged: ") + c.name + " value " + std::to_string(v) + " of " + where);
       c.set(rec, v);
       return;
     }
@@ -350,16 +369,24 @@ template <typename Rec>
 void bindColumn(Statement& s, int i, const Column<Rec>& c, const Rec& rec) {
   const FieldValue v = c.get(rec);
   switch (c.kind) {
-    case FieldKind::Text: s.bind(i, std::get<std::string>(v)); return;
-    case FieldKind::Seed: s.bind(i, std::to_string(std::get<std::uint64_t>(v))); return;
-    case FieldKind::Real: s.bind(i, std::get<double>(v)); return;  // NaN is stored as NULL
+    case FieldKind::Text:
+      s.bind(i, std::get<std::string>(v));
+      return;
+    case FieldKind::Seed:
+      s.bind(i, std::to_string(std::get<std::uint64_t>(v)));
+      return;
+    case FieldKind::Real:
+      s.bind(i, std::get<double>(v));
+      return;  // NaN is stored as NULL
     case FieldKind::Index:
       if (std::get<std::int64_t>(v) >= 0) s.bind(i, std::get<std::int64_t>(v));
       return;
     case FieldKind::Integer:
     case FieldKind::Flag:
     case FieldKind::Outcome:
-    case FieldKind::EndEvent: s.bind(i, std::get<std::int64_t>(v)); return;
+    case FieldKind::EndEvent:
+      s.bind(i, std::get<std::int64_t>(v));
+      return;
   }
 }
 
@@ -422,7 +449,8 @@ FileKind inspect(sqlite3* db, const fs::path& file, std::int64_t* version = null
                      ", this program reads versions " + std::to_string(kOldestReadableVersion) +
                      " to " + std::to_string(kSchemaVersion));
     std::vector<const char*> required(std::begin(kRequiredTables), std::end(kRequiredTables));
-    if (user_version >= 2) required.insert(required.end(), std::begin(kRequiredTablesV2), std::end(kRequiredTablesV2));
+    if (user_version >= 2)
+      required.insert(required.end(), std::begin(kRequiredTablesV2), std::end(kRequiredTablesV2));
     for (const char* table : required) {
       bool found = false;
       for (const auto& o : objects) found = found || o == table;
@@ -545,7 +573,8 @@ struct ResultStore::Impl {
       }
     }
     {
-      Statement s(db, path, "INSERT INTO enums(name, value, description) VALUES ('end_event', ?, ?)");
+      Statement s(db, path,
+                  "INSERT INTO enums(name, value, description) VALUES ('end_event', ?, ?)");
       for (EndEvent e : {EndEvent::GoalReached, EndEvent::StaticContact, EndEvent::MovingContact,
                          EndEvent::NoPathTimeout, EndEvent::TimeLimit}) {
         s.bind(1, static_cast<int>(e)).bind(2, std::string(endEventName(e))).run();
@@ -814,8 +843,8 @@ std::size_t ResultStore::addEpisodesInOneTransaction(const std::vector<EpisodeRe
 
 std::vector<EpisodeResult> ResultStore::episodes(bool include_timings) const {
   // BINARY collation on names: the same order as std::string comparison of EpisodeId.
-  const std::string sql =
-      episodeSelect(impl_->schema_version) + "WHERE e.experiment_id = ? ORDER BY m.name, e.env, e.run, e.goal";
+  const std::string sql = episodeSelect(impl_->schema_version) +
+                          "WHERE e.experiment_id = ? ORDER BY m.name, e.env, e.run, e.goal";
   Statement s(impl_->db, impl_->path, sql.c_str());
   s.bind(1, impl_->experiment_id);
   std::vector<EpisodeResult> out;

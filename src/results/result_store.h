@@ -7,7 +7,8 @@
 //   methods(id, name UNIQUE, settings)
 //   enums(name, value, description)            -- ('outcome', 0 success / 1 collision / 2 freeze),
 //                                                 ('end_event', 0 goal_reached / 1 static_contact /
-//                                                  2 moving_contact / 3 no_path_timeout / 4 time_limit)
+//                                                  2 moving_contact / 3 no_path_timeout / 4
+//                                                  time_limit)
 //   episodes(id, experiment_id, method_id, <episodeColumns()>, <factColumns()>,
 //            UNIQUE(experiment_id, method_id, env, run, goal))
 //   episode_movers(episode_id, mover, <moverColumns()>, PRIMARY KEY(episode_id, mover))

@@ -18,8 +18,9 @@
 
 namespace vigo {
 
-std::vector<EpisodeTask> planEpisodes(const SuiteSpec& suite, const std::vector<std::string>& methods,
-                                      int runs, int shard_index, int shard_count) {
+std::vector<EpisodeTask> planEpisodes(const SuiteSpec& suite,
+                                      const std::vector<std::string>& methods, int runs,
+                                      int shard_index, int shard_count) {
   std::vector<EpisodeTask> all;
   for (const auto& env : suite.environments)
     for (int run = 0; run < runs; ++run)
@@ -27,7 +28,8 @@ std::vector<EpisodeTask> planEpisodes(const SuiteSpec& suite, const std::vector<
         for (const auto& m : methods) all.push_back(EpisodeTask{m, env.name, run, goal});
   std::vector<EpisodeTask> mine;
   for (std::size_t i = 0; i < all.size(); ++i)
-    if (static_cast<int>(i % static_cast<std::size_t>(shard_count)) == shard_index - 1) mine.push_back(all[i]);
+    if (static_cast<int>(i % static_cast<std::size_t>(shard_count)) == shard_index - 1)
+      mine.push_back(all[i]);
   return mine;
 }
 
@@ -70,7 +72,8 @@ EpisodeResult deserializeResult(const std::string& line) {
   return nlohmann::json::parse(line).get<EpisodeResult>();
 }
 
-std::string experimentDigest(const SuiteSpec& suite, const std::vector<std::string>& method_settings) {
+std::string experimentDigest(const SuiteSpec& suite,
+                             const std::vector<std::string>& method_settings) {
   TrajectoryDigest d;  // FNV-1a over bytes, reused for text
   auto addText = [&](const std::string& s) {
     for (char c : s) d.add(static_cast<double>(static_cast<unsigned char>(c)));
@@ -92,8 +95,8 @@ namespace {
 
 // A worker process: reads task indices (one per line) on `in`, writes one result line per
 // task on `out`; "ERROR <message>" on failure.
-[[noreturn]] void workerMain(const EpisodeRunner& runner, const std::vector<EpisodeTask>& tasks, int in,
-                             int out) {
+[[noreturn]] void workerMain(const EpisodeRunner& runner, const std::vector<EpisodeTask>& tasks,
+                             int in, int out) {
   FILE* fin = fdopen(in, "r");
   FILE* fout = fdopen(out, "w");
   char buf[64];
@@ -131,8 +134,8 @@ struct Worker {
 
 }  // namespace
 
-std::size_t runBatch(const EpisodeRunner& runner, const std::vector<EpisodeTask>& tasks, ResultStore& store,
-                     const BatchOptions& options) {
+std::size_t runBatch(const EpisodeRunner& runner, const std::vector<EpisodeTask>& tasks,
+                     ResultStore& store, const BatchOptions& options) {
   const std::set<EpisodeId> done = store.completedEpisodes();
   std::vector<long> todo;
   BatchProgress progress;
@@ -158,7 +161,8 @@ std::size_t runBatch(const EpisodeRunner& runner, const std::vector<EpisodeTask>
   // Start the workers. The parent never renders, so children inherit no GL state.
   for (auto& w : workers) {
     int down[2], up[2];
-    if (pipe(down) != 0 || pipe(up) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+    if (pipe(down) != 0 || pipe(up) != 0)
+      throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
     const pid_t pid = fork();
     if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
     if (pid == 0) {
@@ -202,7 +206,8 @@ std::size_t runBatch(const EpisodeRunner& runner, const std::vector<EpisodeTask>
         if (w.task >= 0) fds.push_back(pollfd{w.from_fd, POLLIN, 0});
       if (fds.empty()) break;
       const int rc = poll(fds.data(), fds.size(), 200);
-      if (rc < 0 && errno != EINTR) throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
+      if (rc < 0 && errno != EINTR)
+        throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
       if (options.should_stop && options.should_stop()) {
         failure = "interrupted";
         break;
@@ -211,18 +216,22 @@ std::size_t runBatch(const EpisodeRunner& runner, const std::vector<EpisodeTask>
       for (auto& w : workers) {
         if (w.task < 0) continue;
         bool ready = false;
-        for (const auto& f : fds) ready = ready || (f.fd == w.from_fd && (f.revents & (POLLIN | POLLHUP)));
+        for (const auto& f : fds)
+          ready = ready || (f.fd == w.from_fd && (f.revents & (POLLIN | POLLHUP)));
         if (!ready) continue;
         char* line = nullptr;
         size_t cap = 0;
         const ssize_t n = getline(&line, &cap, w.from_child);
         std::string text = n > 0 ? std::string(line, static_cast<std::size_t>(n)) : std::string();
         std::free(line);
-        if (n <= 0) throw std::runtime_error("a worker process died while running " + tasks[w.task].method + "/" +
-                                             tasks[w.task].env + "/run " + std::to_string(tasks[w.task].run) +
-                                             "/goal " + std::to_string(tasks[w.task].goal));
+        if (n <= 0)
+          throw std::runtime_error("a worker process died while running " + tasks[w.task].method +
+                                   "/" + tasks[w.task].env + "/run " +
+                                   std::to_string(tasks[w.task].run) + "/goal " +
+                                   std::to_string(tasks[w.task].goal));
         if (!text.empty() && text.back() == '\n') text.pop_back();
-        if (text.rfind("ERROR ", 0) == 0) throw std::runtime_error("episode failed: " + text.substr(6));
+        if (text.rfind("ERROR ", 0) == 0)
+          throw std::runtime_error("episode failed: " + text.substr(6));
         const EpisodeResult r = deserializeResult(text);
         store.addEpisode(r);
         ++ran;
@@ -232,7 +241,8 @@ std::size_t runBatch(const EpisodeRunner& runner, const std::vector<EpisodeTask>
         progress.freeze += r.outcome == Outcome::Freeze;
         if (options.on_result) options.on_result(progress, r);
         w.task = -1;
-        if (next < todo.size() && !(options.should_stop && options.should_stop())) send(w, todo[next++]);
+        if (next < todo.size() && !(options.should_stop && options.should_stop()))
+          send(w, todo[next++]);
       }
     }
   } catch (...) {

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "results/episode_result.h"
-#include "runner/episode_runner.h"
 #include "results/result_store.h"
+#include "runner/episode_runner.h"
 #include "sim/scenario.h"
 
 namespace vigo {
@@ -23,8 +23,9 @@ struct EpisodeTask {
 
 // Every episode of the suite in a fixed order (environment, run, goal, method); shard K of N
 // (1-based) keeps the tasks whose index is K-1 modulo N.
-std::vector<EpisodeTask> planEpisodes(const SuiteSpec& suite, const std::vector<std::string>& methods,
-                                      int runs, int shard_index, int shard_count);
+std::vector<EpisodeTask> planEpisodes(const SuiteSpec& suite,
+                                      const std::vector<std::string>& methods, int runs,
+                                      int shard_index, int shard_count);
 
 struct BatchProgress {
   std::size_t done{0}, total{0};
@@ -75,6 +76,7 @@ EpisodeResult deserializeResult(const std::string& line);
 
 // Digest of the inputs that define an experiment: the suite and environment files and the
 // resolved method settings.
-std::string experimentDigest(const SuiteSpec& suite, const std::vector<std::string>& method_settings);
+std::string experimentDigest(const SuiteSpec& suite,
+                             const std::vector<std::string>& method_settings);
 
 }  // namespace vigo

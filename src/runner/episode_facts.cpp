@@ -60,7 +60,8 @@ void FactsRecorder::addFrame(const DepthFrame& frame, const std::vector<DynamicO
   }
 }
 
-void FactsRecorder::holdBegan(double t, const Vec3& drone, const std::vector<DynamicObstacle>& truth) {
+void FactsRecorder::holdBegan(double t, const Vec3& drone,
+                              const std::vector<DynamicObstacle>& truth) {
   facts_.hold_start_s = t;
   facts_.hold_mover = -1;
   facts_.hold_mover_clearance_m = kNever;

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "results/episode_result.h"
 #include "core/depth_image.h"
 #include "core/types.h"
+#include "results/episode_result.h"
 
 namespace vigo {
 
@@ -18,7 +18,8 @@ namespace vigo {
 // perceived index). Returns, parallel to `truth`, the index of the matched perceived obstacle
 // or -1.
 std::vector<int> matchDynamicToTruth(const std::vector<DynamicObstacle>& perceived,
-                                     const std::vector<DynamicObstacle>& truth, double radius_m = 1.0);
+                                     const std::vector<DynamicObstacle>& truth,
+                                     double radius_m = 1.0);
 
 // Distance from a point to an obstacle's (axis-aligned) box; negative inside.
 double boxClearance(const Vec3& point, const DynamicObstacle& obstacle);

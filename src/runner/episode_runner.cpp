@@ -51,8 +51,8 @@ MethodSpec EpisodeRunner::method(const std::string& name) const {
   return m;
 }
 
-EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string& method_name, int run,
-                                 int goal, const EpisodeOptions& options) const {
+EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string& method_name,
+                                 int run, int goal, const EpisodeOptions& options) const {
   const auto wall0 = Clock::now();
   const EnvironmentSpec& env = suite_.environment(env_name);
   if (goal < 1 || goal > env.numTrajectories())
@@ -64,7 +64,8 @@ EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string&
   const EpisodeSpec& ep = suite_.episode;
 
   EpisodeResult result;
-  result.key = EpisodeKey{method_name, env_name, run, goal, episodeSeed(suite_.seed, env_name, run, goal)};
+  result.key =
+      EpisodeKey{method_name, env_name, run, goal, episodeSeed(suite_.seed, env_name, run, goal)};
   const Vec3 start = env.goals[goal - 1];
   const Vec3 target = env.goals[goal];
   const double start_yaw = std::atan2(target.y() - start.y(), target.x() - start.x());
@@ -182,7 +183,8 @@ EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string&
         result.outcome = Outcome::Freeze;
         const std::string why = planner->lastFailure();
         std::ostringstream s;
-        s << "no valid trajectory for " << ep.freeze_timeout_s << " s" << (why.empty() ? "" : ": " + why);
+        s << "no valid trajectory for " << ep.freeze_timeout_s << " s"
+          << (why.empty() ? "" : ": " + why);
         result.reason = s.str();
         result.flight_time_s = t;
         facts.ended(EndEvent::NoPathTimeout);
@@ -194,7 +196,8 @@ EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string&
       holding = false;
     }
     if (options.trace && (k % std::max(1L, std::lround(odom_period / dt))) == 0)
-      options.trace->samples.push_back(TraceSample{t, state.position, state.velocity, state.yaw(), sp->position, holding});
+      options.trace->samples.push_back(
+          TraceSample{t, state.position, state.velocity, state.yaw(), sp->position, holding});
 
     const auto tp = Clock::now();
     world.step(*sp);

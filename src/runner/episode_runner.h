@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "core/depth_image.h"
 #include "results/episode_result.h"
 #include "runner/method_registry.h"
-#include "core/depth_image.h"
 #include "sim/scenario.h"
 #include "sim/world.h"
 
@@ -40,10 +40,12 @@ struct EpisodeOptions {
   // Called once per depth frame after the planner has ticked at that time, with everything a
   // picture of the episode needs (videos); nullptr = none.
   std::function<void(const DepthFrame& frame, World& world, const Perception& perception,
-                     const Planner& planner)> on_view;
+                     const Planner& planner)>
+      on_view;
   // Called after every planner tick with what the planner was given (e.g. to record the
   // planning problems of an episode); nullptr = none.
-  std::function<void(const PlannerInput& input, const Planner& planner, const Perception& perception)>
+  std::function<void(const PlannerInput& input, const Planner& planner,
+                     const Perception& perception)>
       on_planner_tick;
 };
 
@@ -56,7 +58,9 @@ class EpisodeRunner {
   const SuiteSpec& suite() const { return suite_; }
   // Keys merged into every method's resolved configuration (parameter sweeps), e.g.
   // {planner: {dynamic_cost: {prediction_horizon_s: 1.0}}}.
-  void setMethodOverride(const YAML::Node& override_node) { override_ = YAML::Clone(override_node); }
+  void setMethodOverride(const YAML::Node& override_node) {
+    override_ = YAML::Clone(override_node);
+  }
   MethodSpec method(const std::string& name) const;
   const std::string& configsDir() const { return configs_dir_; }
 

@@ -28,14 +28,19 @@ MethodSpec loadMethod(const std::string& name, const std::string& configs_dir) {
             names.insert(e.path().stem().string());
       std::string known;
       for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
-      const std::string who = chain.empty() ? "method" : "base method (from " + chain.back().file() + ")";
-      throw ConfigError(p.string(), 0, "", "unknown " + who + " '" + current + "': no such file (known methods: " + known + ")");
+      const std::string who =
+          chain.empty() ? "method" : "base method (from " + chain.back().file() + ")";
+      throw ConfigError(
+          p.string(), 0, "",
+          "unknown " + who + " '" + current + "': no such file (known methods: " + known + ")");
     }
-    if (!seen.insert(current).second) throw ConfigError(p.string(), 0, "base", "cycle of base methods");
+    if (!seen.insert(current).second)
+      throw ConfigError(p.string(), 0, "base", "cycle of base methods");
     ConfigNode n = loadConfigFile(p.string());
     if (!n.has("planner") && !n.has("base"))
-      throw ConfigError(p.string(), 0, "planner",
-                        "'" + current + "' is not a method: it has neither a 'planner' section nor a 'base'");
+      throw ConfigError(
+          p.string(), 0, "planner",
+          "'" + current + "' is not a method: it has neither a 'planner' section nor a 'base'");
     n.expectKeys({"base", "description", "planner", "perception"});
     chain.push_back(n);
     if (!n.has("base")) break;
@@ -65,7 +70,8 @@ std::unique_ptr<Planner> makePlanner(const MethodSpec& method) {
   p.at("type").fail("unknown planner type '" + type + "' (expected vigo, ego or straight)");
 }
 
-std::unique_ptr<Perception> makeMethodPerception(const MethodSpec& method, const Box3& world_bounds) {
+std::unique_ptr<Perception> makeMethodPerception(const MethodSpec& method,
+                                                 const Box3& world_bounds) {
   return makePerception(method.node().at("perception"), world_bounds);
 }
 

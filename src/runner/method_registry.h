@@ -14,8 +14,8 @@ namespace vigo {
 
 struct MethodSpec {
   std::string name;
-  std::string file;       // the method's own file
-  YAML::Node resolved;    // after applying every `base:`
+  std::string file;     // the method's own file
+  YAML::Node resolved;  // after applying every `base:`
   std::string settings() const { return yamlToString(resolved); }
   ConfigNode node() const { return ConfigNode(resolved, file, ""); }
 };
@@ -25,7 +25,8 @@ struct MethodSpec {
 MethodSpec loadMethod(const std::string& name, const std::string& configs_dir);
 
 std::unique_ptr<Planner> makePlanner(const MethodSpec& method);
-std::unique_ptr<Perception> makeMethodPerception(const MethodSpec& method, const Box3& world_bounds);
+std::unique_ptr<Perception> makeMethodPerception(const MethodSpec& method,
+                                                 const Box3& world_bounds);
 
 // Where configs/ is: next to the suite's scenarios/ folder if present, else the source tree.
 std::string defaultConfigsDir(const std::string& suite_file);

@@ -17,8 +17,8 @@ ProblemSet recordProblems(const EpisodeRunner& runner, const RecordOptions& opti
   for (const auto& name : envs) {
     const int goals = suite.environment(name).numTrajectories();
     if (options.goal > goals)
-      throw std::invalid_argument("record: environment '" + name + "' has goals 1.." + std::to_string(goals) +
-                                  ", not " + std::to_string(options.goal));
+      throw std::invalid_argument("record: environment '" + name + "' has goals 1.." +
+                                  std::to_string(goals) + ", not " + std::to_string(options.goal));
     total += options.runs * (options.goal > 0 ? 1 : goals);
   }
 
@@ -27,13 +27,15 @@ ProblemSet recordProblems(const EpisodeRunner& runner, const RecordOptions& opti
   const MethodSpec method = runner.method(options.method);
   const ConfigNode planner_cfg = method.node().at("planner");
   if (planner_cfg.getString("type") != "vigo")
-    throw ConfigError(method.file, 0, "planner.type",
-                      "record-problems records the planning calls of a ViGO planner (type: vigo), not '" +
-                          planner_cfg.getString("type") + "'");
+    throw ConfigError(
+        method.file, 0, "planner.type",
+        "record-problems records the planning calls of a ViGO planner (type: vigo), not '" +
+            planner_cfg.getString("type") + "'");
   const std::string mode = method.node().at("perception").getString("mode");
   if (mode != "vision" && mode != "map_only")
-    throw ConfigError(method.file, 0, "perception.mode",
-                      "record-problems needs an occupancy map (vision or map_only), not '" + mode + "'");
+    throw ConfigError(
+        method.file, 0, "perception.mode",
+        "record-problems needs an occupancy map (vision or map_only), not '" + mode + "'");
 
   ProblemSet set;
   set.description = "suite " + suite.file + ", method " + options.method + ", every " +
@@ -54,10 +56,12 @@ ProblemSet recordProblems(const EpisodeRunner& runner, const RecordOptions& opti
           if (calls++ % options.every != 0) return;
           const PlannerDiagnostics planned = planner.diagnostics();
           if (!planned.last_call)
-            throw std::logic_error("record-problems: the planner does not report its planning calls");
+            throw std::logic_error(
+                "record-problems: the planner does not report its planning calls");
           const PlannerDiagnostics::Call& call = *planned.last_call;
           const std::optional<PerceptionDiagnostics::Grid> grid = perception.diagnostics().map_grid;
-          if (!grid) throw std::logic_error("record-problems: the static map is not an occupancy map");
+          if (!grid)
+            throw std::logic_error("record-problems: the static map is not an occupancy map");
           RecordedProblem p;
           p.env = name;
           p.run = run;
@@ -69,7 +73,8 @@ ProblemSet recordProblems(const EpisodeRunner& runner, const RecordOptions& opti
           p.obstacles = call.obstacles;
           p.map = snapshotMap(*in.map, grid->origin, grid->dims);
           p.recorded_success = call.success;
-          if (p.recorded_success && call.trajectory.cols() > 0) p.recorded_control_points = call.trajectory;
+          if (p.recorded_success && call.trajectory.cols() > 0)
+            p.recorded_control_points = call.trajectory;
           set.problems.push_back(std::move(p));
         };
         runner.run(name, options.method, run, goal, eo);
@@ -121,8 +126,8 @@ ReplayResult replayEgo(const RecordedProblem& problem, const EgoPlannerConfig& c
   goal.z() = config.flight_height_m;  // EGO flies its goals at the fixed height
   Vec3 target, velocity;
   egoLocalTarget(start.position, goal, 0.0, start.position, config, &target, &velocity);
-  const EgoReplanResult res =
-      manager.reboundReplan(start, target, velocity, EgoInitMode::kPolynomial, nullptr, 0.0, 0, 0, map);
+  const EgoReplanResult res = manager.reboundReplan(
+      start, target, velocity, EgoInitMode::kPolynomial, nullptr, 0.0, 0, 0, map);
   ReplayResult r;
   r.success = res.success;
   r.wall_ms = res.wall_ms;

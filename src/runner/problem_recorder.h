@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "runner/episode_runner.h"
 #include "planning/ego_planner.h"
 #include "planning/planning_problem.h"
 #include "planning/vigo_planner.h"
+#include "runner/episode_runner.h"
 
 namespace vigo {
 

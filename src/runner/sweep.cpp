@@ -9,7 +9,8 @@ namespace fs = std::filesystem;
 
 SweepSpec loadSweep(const std::string& path) {
   const ConfigNode root = loadConfigFile(path);
-  root.expectKeys({"name", "description", "suite", "methods", "runs", "parameter", "key", "values"});
+  root.expectKeys(
+      {"name", "description", "suite", "methods", "runs", "parameter", "key", "values"});
   SweepSpec s;
   s.file = path;
   s.name = root.getString("name");
@@ -22,14 +23,15 @@ SweepSpec loadSweep(const std::string& path) {
   s.runs = root.getIntInRange("runs", 1, 100000, -1);
   const ConfigNode param = root.at("parameter");
   s.parameter = param.asString();
-  if (s.parameter != "obstacle_speed" && s.parameter != "obstacle_count" && s.parameter != "forest_density" &&
-      s.parameter != "config")
+  if (s.parameter != "obstacle_speed" && s.parameter != "obstacle_count" &&
+      s.parameter != "forest_density" && s.parameter != "config")
     param.fail("unknown parameter '" + s.parameter +
                "' (expected obstacle_speed, obstacle_count, forest_density or config)");
   if (s.parameter == "config") {
     s.config_key = root.getString("key");
     if (s.config_key.empty() || s.config_key.find("..") != std::string::npos)
-      root.at("key").fail("expected a dotted key path such as planner.dynamic_cost.prediction_horizon_s");
+      root.at("key").fail(
+          "expected a dotted key path such as planner.dynamic_cost.prediction_horizon_s");
   } else if (root.has("key")) {
     root.at("key").fail("'key' is only for parameter: config");
   }
@@ -37,7 +39,8 @@ SweepSpec loadSweep(const std::string& path) {
   for (const auto& v : values.elements()) {
     if (s.parameter == "obstacle_speed" && !(v.asDouble() > 0)) v.fail("expected a positive speed");
     if (s.parameter == "obstacle_count" && v.asInt() < 0) v.fail("expected a count >= 0");
-    if (s.parameter == "forest_density" && (v.asDouble() < 0 || v.asDouble() > 2)) v.fail("expected a density in [0, 2]");
+    if (s.parameter == "forest_density" && (v.asDouble() < 0 || v.asDouble() > 2))
+      v.fail("expected a density in [0, 2]");
     s.values.push_back(YAML::Clone(v.yaml()));
   }
   if (s.values.empty()) values.fail("expected at least one value");

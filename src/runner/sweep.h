@@ -14,13 +14,13 @@ namespace vigo {
 struct SweepSpec {
   std::string name;
   std::string file;
-  std::string suite_file;             // resolved path
-  std::vector<std::string> methods;   // empty = the suite's
-  int runs{-1};                       // -1 = the suite's
+  std::string suite_file;            // resolved path
+  std::vector<std::string> methods;  // empty = the suite's
+  int runs{-1};                      // -1 = the suite's
   // obstacle_speed | obstacle_count | forest_density | config
   std::string parameter;
-  std::string config_key;             // for `config`: dotted path in the method file, e.g.
-                                      // planner.dynamic_cost.prediction_horizon_s
+  std::string config_key;  // for `config`: dotted path in the method file, e.g.
+                           // planner.dynamic_cost.prediction_horizon_s
   std::vector<YAML::Node> values;
 };
 

@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-
 namespace vigo {
 
 namespace {
@@ -15,11 +14,14 @@ TrackEvalResult pool(const TrackEvalResult& a, const TrackEvalResult& b) {
   r.in_view_matched = a.in_view_matched + b.in_view_matched;
   const double n = static_cast<double>(r.matched_samples);
   if (n > 0) {
-    r.position_error_m = (a.position_error_m * a.matched_samples + b.position_error_m * b.matched_samples) / n;
-    r.velocity_error_mps = (a.velocity_error_mps * a.matched_samples + b.velocity_error_mps * b.matched_samples) / n;
+    r.position_error_m =
+        (a.position_error_m * a.matched_samples + b.position_error_m * b.matched_samples) / n;
+    r.velocity_error_mps =
+        (a.velocity_error_mps * a.matched_samples + b.velocity_error_mps * b.matched_samples) / n;
     r.size_error_m = (a.size_error_m * a.matched_samples + b.size_error_m * b.matched_samples) / n;
   }
-  r.recall = r.in_view_samples > 0 ? static_cast<double>(r.in_view_matched) / r.in_view_samples : 0.0;
+  r.recall =
+      r.in_view_samples > 0 ? static_cast<double>(r.in_view_matched) / r.in_view_samples : 0.0;
   r.false_dynamic = a.false_dynamic + b.false_dynamic;
   return r;
 }
@@ -41,9 +43,10 @@ TrackEvalResult pool(const TrackEvalResult& a, const TrackEvalResult& b) {
 //     T,env,run,goal,time,track id,track age,dynamic flag,measured box x,y,size x,y,z,
 //     nearest true obstacle index (-1 if none within 1 m),its x,y,vx,vy,camera x,y,cut by the
 //     image's side (0/1)
-void writeSamples(std::ostream& os, const std::string& env, int run, int goal, const PerceptionInput& in,
-                  const Perception& p, const std::vector<DynamicObstacle>& confirmed,
-                  const std::vector<int>& match, const std::vector<bool>& in_view) {
+void writeSamples(std::ostream& os, const std::string& env, int run, int goal,
+                  const PerceptionInput& in, const Perception& p,
+                  const std::vector<DynamicObstacle>& confirmed, const std::vector<int>& match,
+                  const std::vector<bool>& in_view) {
   const auto& truth = in.true_moving_obstacles;
   const Vec3 cam = in.frame->world_T_camera.translation();
   const double t = in.frame->time_s;
@@ -67,12 +70,13 @@ void writeSamples(std::ostream& os, const std::string& env, int run, int goal, c
     }
     matched[best] = true;
     const DynamicObstacle& o = truth[best];
-    os << "M," << env << ',' << run << ',' << goal << ',' << t << ',' << c.id << ',' << age << ',' << best << ','
-       << (o.position - cam).head<2>().norm() << ',' << o.position.x() << ',' << o.position.y() << ','
-       << o.velocity.x() << ',' << o.velocity.y() << ',' << c.position.x() << ',' << c.position.y() << ','
-       << c.position.z() << ',' << c.velocity.x() << ',' << c.velocity.y() << ',' << c.size.x() << ','
-       << c.size.y() << ',' << c.size.z() << ',' << cam.x() << ',' << cam.y() << ',' << meas.center.x() << ','
-       << meas.center.y() << ',' << meas.size.x() << ',' << meas.size.y() << "\n";
+    os << "M," << env << ',' << run << ',' << goal << ',' << t << ',' << c.id << ',' << age << ','
+       << best << ',' << (o.position - cam).head<2>().norm() << ',' << o.position.x() << ','
+       << o.position.y() << ',' << o.velocity.x() << ',' << o.velocity.y() << ',' << c.position.x()
+       << ',' << c.position.y() << ',' << c.position.z() << ',' << c.velocity.x() << ','
+       << c.velocity.y() << ',' << c.size.x() << ',' << c.size.y() << ',' << c.size.z() << ','
+       << cam.x() << ',' << cam.y() << ',' << meas.center.x() << ',' << meas.center.y() << ','
+       << meas.size.x() << ',' << meas.size.y() << "\n";
   }
   for (std::size_t i = 0; i < truth.size(); ++i) {
     if (!in_view[i]) continue;
@@ -95,9 +99,11 @@ void writeSamples(std::ostream& os, const std::string& env, int run, int goal, c
     }
     for (const PerceptionDiagnostics::Proposal& r : seen.proposals)
       dp = std::min(dp, (r.world_box.center.head<2>() - q).norm());
-    os << "V," << env << ',' << run << ',' << goal << ',' << t << ',' << i << ',' << (truth[i].position - cam).head<2>().norm()
-       << ',' << (matched[i] ? 1 : 0) << ',' << dt_near << ',' << age << ',' << votes << ',' << dyn << ',' << df << ','
-       << fsize.x() << ',' << fsize.y() << ',' << fsize.z() << ',' << dp << ',' << truth[i].velocity.head<2>().norm() << "\n";
+    os << "V," << env << ',' << run << ',' << goal << ',' << t << ',' << i << ','
+       << (truth[i].position - cam).head<2>().norm() << ',' << (matched[i] ? 1 : 0) << ','
+       << dt_near << ',' << age << ',' << votes << ',' << dyn << ',' << df << ',' << fsize.x()
+       << ',' << fsize.y() << ',' << fsize.z() << ',' << dp << ','
+       << truth[i].velocity.head<2>().norm() << "\n";
   }
   for (const PerceptionDiagnostics::Track& tr : seen.tracks) {
     if (tr.missed > 0 || !tr.last_measured) continue;
@@ -110,10 +116,11 @@ void writeSamples(std::ostream& os, const std::string& env, int run, int goal, c
     }
     const Vec3 tp = near >= 0 ? truth[near].position : Vec3::Zero();
     const Vec3 tv = near >= 0 ? truth[near].velocity : Vec3::Zero();
-    os << "T," << env << ',' << run << ',' << goal << ',' << t << ',' << tr.id << ',' << tr.age << ','
-       << (tr.dynamic ? 1 : 0) << ',' << m.center.x() << ',' << m.center.y() << ',' << m.size.x() << ','
-       << m.size.y() << ',' << m.size.z() << ',' << near << ',' << tp.x() << ',' << tp.y() << ',' << tv.x() << ','
-       << tv.y() << ',' << cam.x() << ',' << cam.y() << ',' << (tr.cut_by_view ? 1 : 0) << "\n";
+    os << "T," << env << ',' << run << ',' << goal << ',' << t << ',' << tr.id << ',' << tr.age
+       << ',' << (tr.dynamic ? 1 : 0) << ',' << m.center.x() << ',' << m.center.y() << ','
+       << m.size.x() << ',' << m.size.y() << ',' << m.size.z() << ',' << near << ',' << tp.x()
+       << ',' << tp.y() << ',' << tv.x() << ',' << tv.y() << ',' << cam.x() << ',' << cam.y() << ','
+       << (tr.cut_by_view ? 1 : 0) << "\n";
   }
 }
 
@@ -136,7 +143,8 @@ TrackEvalReport evaluateTracking(const EpisodeRunner& runner, const TrackEvalOpt
           const std::vector<DynamicObstacle> confirmed = p.dynamicObstacles();
           const std::vector<bool> in_view =
               obstaclesInView(*in.frame, in.true_moving_obstacles, options.visible_range_m);
-          const std::vector<int> match = episode.addFrame(confirmed, in.true_moving_obstacles, in_view);
+          const std::vector<int> match =
+              episode.addFrame(confirmed, in.true_moving_obstacles, in_view);
           if (options.samples != nullptr)
             writeSamples(*options.samples, name, run, goal, in, p, confirmed, match, in_view);
         };

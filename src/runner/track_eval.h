@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "perception/track_evaluator.h"
 #include "runner/episode_runner.h"
 #include "runner/visibility.h"  // obstaclesInView
-#include "perception/track_evaluator.h"
 
 namespace vigo {
 
@@ -16,7 +16,7 @@ struct TrackEvalOptions {
   std::string method{"vigo"};
   std::vector<std::string> envs;  // empty = all of the suite's
   int runs{1};
-  double visible_range_m{5.0};    // true obstacles farther than this count as not in view
+  double visible_range_m{5.0};  // true obstacles farther than this count as not in view
   // Optional: one CSV line per matched track sample and per in-view true obstacle (for
   // breaking the errors down); null = none.
   std::ostream* samples{nullptr};

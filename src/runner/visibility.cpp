@@ -7,8 +7,8 @@ namespace vigo {
 
 namespace {
 // The pixel of world point `w` shows it, or something no nearer than `slack` in front of it.
-bool pointShown(const DepthFrame& frame, const Iso3& cam_T_world, const Vec3& w, double min_z, double max_z,
-                double slack) {
+bool pointShown(const DepthFrame& frame, const Iso3& cam_T_world, const Vec3& w, double min_z,
+                double max_z, double slack) {
   const CameraIntrinsics& k = frame.intrinsics;
   const Vec3 p = cam_T_world * w;
   if (!(p.z() > min_z && p.z() < max_z)) return false;
@@ -21,17 +21,19 @@ bool pointShown(const DepthFrame& frame, const Iso3& cam_T_world, const Vec3& w,
 double slackOf(const DynamicObstacle& o) { return 0.5 * o.size.head<2>().norm() + 0.3; }
 }  // namespace
 
-std::vector<bool> obstaclesInView(const DepthFrame& frame, const std::vector<DynamicObstacle>& truth,
-                                  double range_m) {
+std::vector<bool> obstaclesInView(const DepthFrame& frame,
+                                  const std::vector<DynamicObstacle>& truth, double range_m) {
   std::vector<bool> out;
   out.reserve(truth.size());
   const Iso3 cam_T_world = frame.world_T_camera.inverse();
   // The pixel sees the obstacle's front face (within its half depth) or nothing closer.
-  for (const auto& o : truth) out.push_back(pointShown(frame, cam_T_world, o.position, 0.2, range_m, slackOf(o)));
+  for (const auto& o : truth)
+    out.push_back(pointShown(frame, cam_T_world, o.position, 0.2, range_m, slackOf(o)));
   return out;
 }
 
-std::vector<bool> obstaclesVisible(const DepthFrame& frame, const std::vector<DynamicObstacle>& truth) {
+std::vector<bool> obstaclesVisible(const DepthFrame& frame,
+                                   const std::vector<DynamicObstacle>& truth) {
   std::vector<bool> out;
   out.reserve(truth.size());
   const Iso3 cam_T_world = frame.world_T_camera.inverse();

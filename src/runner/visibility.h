@@ -12,8 +12,8 @@ namespace vigo {
 
 // A true obstacle is in view when its centre projects into the image within the range and the
 // rendered depth at that pixel shows it (not hidden behind static geometry). Table I's test.
-std::vector<bool> obstaclesInView(const DepthFrame& frame, const std::vector<DynamicObstacle>& truth,
-                                  double range_m);
+std::vector<bool> obstaclesInView(const DepthFrame& frame,
+                                  const std::vector<DynamicObstacle>& truth, double range_m);
 
 // The more generous test of the failure facts: in view when any of three points of the
 // obstacle's box at its centre height (the centre, and the left and right edges as seen from
@@ -21,6 +21,7 @@ std::vector<bool> obstaclesInView(const DepthFrame& frame, const std::vector<Dyn
 // the image within the camera's valid range and its pixel shows nothing nearer than the
 // obstacle (a valid depth no less than the point's depth minus the obstacle's half diagonal
 // and 0.3 m).
-std::vector<bool> obstaclesVisible(const DepthFrame& frame, const std::vector<DynamicObstacle>& truth);
+std::vector<bool> obstaclesVisible(const DepthFrame& frame,
+                                   const std::vector<DynamicObstacle>& truth);
 
 }  // namespace vigo

@@ -91,7 +91,8 @@ DepthCamera::DepthCamera(World& world, const CameraSpec& spec, std::uint64_t noi
   mjv_makeScene(m, &scn_, 2000);
   mjr_makeContext(m, &con_, mjFONTSCALE_50);
   mjr_setBuffer(mjFB_OFFSCREEN, &con_);
-  if (con_.currentBuffer != mjFB_OFFSCREEN) throw MujocoError("off-screen framebuffer not available");
+  if (con_.currentBuffer != mjFB_OFFSCREEN)
+    throw MujocoError("off-screen framebuffer not available");
   cam_.type = mjCAMERA_FIXED;
   cam_.fixedcamid = world_.cameraId();
   for (int g = 0; g < mjNGROUP; ++g) opt_.geomgroup[g] = 0;

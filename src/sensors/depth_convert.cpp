@@ -71,8 +71,8 @@ struct NoiseDraws {
 
 // Four buffer values to metres (the scalar toMetres, lane by lane).
 __attribute__((target("avx2"))) inline __m128 toMetres4(__m128i u, __m256d scale, __m256d nf,
-                                                          __m256d fv, __m256d fmn, __m128 one,
-                                                          __m128 zmin, __m128 zmax) {
+                                                        __m256d fv, __m256d fmn, __m128 one,
+                                                        __m128 zmin, __m128 zmax) {
   const __m128 b = _mm256_cvtpd_ps(_mm256_mul_pd(_mm256_cvtepi32_pd(u), scale));
   const __m256d den = _mm256_sub_pd(fv, _mm256_mul_pd(_mm256_cvtps_pd(b), fmn));
   const __m128 z = _mm256_cvtpd_ps(_mm256_div_pd(nf, den));
@@ -82,9 +82,8 @@ __attribute__((target("avx2"))) inline __m128 toMetres4(__m128i u, __m256d scale
 }
 
 __attribute__((target("avx2,popcnt"))) void convertAvx2(const std::uint32_t* buffer,
-                                                         const DepthConversion& c,
-                                                         NoiseDraws* noise, float k,
-                                                         float* out) {
+                                                        const DepthConversion& c, NoiseDraws* noise,
+                                                        float k, float* out) {
   const __m256d scale = _mm256_set1_pd(1.0 / static_cast<double>(0xffffff));
   const __m256d nf = _mm256_set1_pd(c.near_m * c.far_m), fv = _mm256_set1_pd(c.far_m);
   const __m256d fmn = _mm256_set1_pd(c.far_m - c.near_m);
@@ -101,8 +100,8 @@ __attribute__((target("avx2,popcnt"))) void convertAvx2(const std::uint32_t* buf
     int col = 0;
     long valid_in_row = 0;
     for (; col + 8 <= c.width; col += 8) {
-      const __m256i u = _mm256_srli_epi32(
-          _mm256_loadu_si256(reinterpret_cast<const __m256i*>(src + col)), 8);
+      const __m256i u =
+          _mm256_srli_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(src + col)), 8);
       const __m256 z = _mm256_set_m128(
           toMetres4(_mm256_extracti128_si256(u, 1), scale, nf, fv, fmn, one, zmin4, zmax4),
           toMetres4(_mm256_castsi256_si128(u), scale, nf, fv, fmn, one, zmin4, zmax4));
@@ -127,10 +126,9 @@ __attribute__((target("avx2,popcnt"))) void convertAvx2(const std::uint32_t* buf
       if (!m) continue;
       const __m256i idx = _mm256_load_si256(reinterpret_cast<const __m256i*>(expand.idx[m]));
       const __m256 g = _mm256_permutevar8x32_ps(_mm256_loadu_ps(draws + j), idx);
-      const __m256 zn =
-          _mm256_add_ps(z, _mm256_mul_ps(_mm256_mul_ps(_mm256_mul_ps(g, kv), z), z));
-      const __m256 out_of_range = _mm256_or_ps(_mm256_cmp_ps(zn, zmin, _CMP_LT_OQ),
-                                               _mm256_cmp_ps(zn, zmax, _CMP_GT_OQ));
+      const __m256 zn = _mm256_add_ps(z, _mm256_mul_ps(_mm256_mul_ps(_mm256_mul_ps(g, kv), z), z));
+      const __m256 out_of_range =
+          _mm256_or_ps(_mm256_cmp_ps(zn, zmin, _CMP_LT_OQ), _mm256_cmp_ps(zn, zmax, _CMP_GT_OQ));
       z = _mm256_blendv_ps(z, _mm256_andnot_ps(out_of_range, zn), valid);
       j += __builtin_popcount(static_cast<unsigned>(m));
       _mm256_storeu_ps(dst + col, z);

@@ -11,9 +11,9 @@ namespace vigo {
 
 struct DepthConversion {
   int width{0}, height{0};
-  double near_m{0.0}, far_m{0.0};  // the frustum's clip distances
+  double near_m{0.0}, far_m{0.0};              // the frustum's clip distances
   float min_range_m{0.0f}, max_range_m{0.0f};  // valid z-depth range (else 0)
-  double fx{0.0};                  // focal length (px), for the noise model
+  double fx{0.0};                              // focal length (px), for the noise model
 };
 
 // `buffer`: width x height depth values as glReadPixels returns them for GL_UNSIGNED_INT from

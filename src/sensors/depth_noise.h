@@ -10,9 +10,9 @@ namespace vigo {
 
 struct DepthNoiseConfig {
   bool enabled{true};
-  double baseline_m{0.05};       // stereo baseline b
-  double subpixel_px{0.08};      // disparity noise sigma_d
-  double dropout_prob{0.0};      // per-pixel probability of an invalid reading
+  double baseline_m{0.05};   // stereo baseline b
+  double subpixel_px{0.08};  // disparity noise sigma_d
+  double dropout_prob{0.0};  // per-pixel probability of an invalid reading
 };
 
 // sigma(z) = z^2 * sigma_d / (f * b): axial noise of a stereo depth camera.

@@ -29,22 +29,26 @@ std::string buildMjcf(const EnvironmentSpec& env, const std::vector<MovingObstac
     // extent 1 keeps znear/zfar absolute (they scale with the extent).
     << "  <statistic extent=\"1\" center=\"0 0 1\"/>\n"
     << "  <visual>\n"
-    << "    <global offwidth=\"" << camera.width << "\" offheight=\"" << camera.height << "\"/>\n"
+    << "    <global offwidth=\"" << camera.width << "\" offheight=\"" << camera.height
+    << "\"/>\n"
     // No multisampling, no shadows, coarse tessellation: the measured fast recipe.
-    << "    <quality shadowsize=\"0\" offsamples=\"0\" numslices=\"16\" numstacks=\"2\" numquads=\"1\"/>\n"
+    << "    <quality shadowsize=\"0\" offsamples=\"0\" numslices=\"16\" numstacks=\"2\" "
+       "numquads=\"1\"/>\n"
     << "    <map znear=\"0.05\" zfar=\"50\"/>\n"
     << "  </visual>\n"
     << "  <worldbody>\n";
   const Vec3 c = 0.5 * (env.bounds_min + env.bounds_max);
   const Vec3 e = env.bounds_max - env.bounds_min;
   x << "    <geom name=\"floor\" type=\"plane\" pos=\"" << c.x() << " " << c.y() << " 0\" size=\""
-    << 0.5 * e.x() + 5 << " " << 0.5 * e.y() + 5
+    << 0.5 * e.x() + 5 << " "
+    << 0.5 * e.y() + 5
     // The third size is the rendering grid spacing: one quad, or the plane costs 10^5 triangles.
     << " " << std::max(e.x(), e.y()) + 10 << "\" group=\"" << kWorldGeomGroup << "\"/>\n";
   for (const auto& s : env.shapes) {
     if (s.kind == StaticShape::Kind::Box) {
       x << "    <geom name=\"" << s.name << "\" type=\"box\" pos=\"" << v3(s.center) << "\" size=\""
-        << v3(0.5 * s.size) << "\" euler=\"0 0 " << s.yaw << "\" group=\"" << kWorldGeomGroup << "\"/>\n";
+        << v3(0.5 * s.size) << "\" euler=\"0 0 " << s.yaw << "\" group=\"" << kWorldGeomGroup
+        << "\"/>\n";
     } else {
       x << "    <geom name=\"" << s.name << "\" type=\"cylinder\" pos=\"" << v3(s.center)
         << "\" size=\"" << s.radius() << " " << 0.5 * s.size.z() << "\" group=\"" << kWorldGeomGroup
@@ -52,19 +56,21 @@ std::string buildMjcf(const EnvironmentSpec& env, const std::vector<MovingObstac
     }
   }
   for (const auto& m : movers) {
-    x << "    <body name=\"" << m.name << "\" mocap=\"true\" pos=\"" << v3(m.trajectory.position(0.0))
-      << "\">\n      <geom name=\"" << m.name << "\" type=\"box\" size=\"" << v3(0.5 * m.size)
-      << "\" group=\"" << kWorldGeomGroup << "\"/>\n    </body>\n";
+    x << "    <body name=\"" << m.name << "\" mocap=\"true\" pos=\""
+      << v3(m.trajectory.position(0.0)) << "\">\n      <geom name=\"" << m.name
+      << "\" type=\"box\" size=\"" << v3(0.5 * m.size) << "\" group=\"" << kWorldGeomGroup
+      << "\"/>\n    </body>\n";
   }
   x << "    <body name=\"drone\" pos=\"" << v3(start) << "\" euler=\"0 0 " << start_yaw << "\">\n"
     << "      <freejoint name=\"drone_free\"/>\n"
-    << "      <inertial pos=\"0 0 0\" mass=\"" << drone.mass_kg << "\" diaginertia=\"" << v3(drone.inertia)
-    << "\"/>\n"
+    << "      <inertial pos=\"0 0 0\" mass=\"" << drone.mass_kg << "\" diaginertia=\""
+    << v3(drone.inertia) << "\"/>\n"
     << "      <geom name=\"drone_hull\" type=\"box\" size=\"" << v3(0.5 * drone.hull_size)
-    << "\" group=\"" << kDroneGeomGroup << "\" mass=\"0\"/>\n"
+    << "\" group=\"" << kDroneGeomGroup
+    << "\" mass=\"0\"/>\n"
     // MuJoCo cameras look along their -z with +y up; this one looks along body +x.
-    << "      <camera name=\"depth\" pos=\"" << v3(camera.offset) << "\" xyaxes=\"0 -1 0 0 0 1\" fovy=\""
-    << fovy_deg << "\"/>\n"
+    << "      <camera name=\"depth\" pos=\"" << v3(camera.offset)
+    << "\" xyaxes=\"0 -1 0 0 0 1\" fovy=\"" << fovy_deg << "\"/>\n"
     << "    </body>\n"
     << "  </worldbody>\n"
     << "</mujoco>\n";

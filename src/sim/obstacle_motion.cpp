@@ -19,8 +19,12 @@ double turnAngle(const Vec2& a, const Vec2& b) {
 ObstacleTrajectory::ObstacleTrajectory(std::vector<Vec2> points, double speed_mps, bool periodic,
                                        double time_offset_s, double height_m,
                                        double turn_rate_rad_s, LegTiming leg_timing)
-    : points_(std::move(points)), speed_(speed_mps), turn_rate_(turn_rate_rad_s),
-      periodic_(periodic), offset_(time_offset_s), z_(0.5 * height_m) {
+    : points_(std::move(points)),
+      speed_(speed_mps),
+      turn_rate_(turn_rate_rad_s),
+      periodic_(periodic),
+      offset_(time_offset_s),
+      z_(0.5 * height_m) {
   const std::size_t n = points_.size();
   if (n == 0) return;
   // The pause at each point: the turn from the last direction walked to the next one.

@@ -10,7 +10,7 @@ namespace vigo {
 
 // How long a straight leg between two waypoints lasts.
 enum class LegTiming {
-  Exact,         // length / speed: the leg is walked at the speed
+  Exact,  // length / speed: the leg is walked at the speed
   // max(1, floor(length / speed)) seconds, as the authors' Gazebo obstaclePathPlugin timed its
   // legs (int(distance / velocity)): a leg whose time is not whole is walked a bit faster.
   WholeSeconds,
@@ -53,8 +53,8 @@ class ObstacleTrajectory {
   };
   Where where(double t) const;
   std::vector<Vec2> points_;
-  std::vector<double> arrive_;  // arrival time at each point
-  std::vector<double> depart_;  // departure time: arrival plus the turn in place
+  std::vector<double> arrive_;     // arrival time at each point
+  std::vector<double> depart_;     // departure time: arrival plus the turn in place
   std::vector<double> leg_speed_;  // walking speed on the leg from each point to the next
   double speed_{0.0};
   double turn_rate_{0.0};

@@ -132,8 +132,8 @@ MovingObstacleSpec parseMoving(const ConfigNode& n, int index) {
   m.size = n.getVec3("size", m.size);
   if ((m.size.array() <= 0).any()) n.at("size").fail("expected positive sizes");
   if (pattern == "patrol") {
-    n.expectKeys({"pattern", "name", "speed", "turn_rate_rad_s", "leg_timing", "size", "waypoints",
-                  "loop"});
+    n.expectKeys(
+        {"pattern", "name", "speed", "turn_rate_rad_s", "leg_timing", "size", "waypoints", "loop"});
     m.pattern = MovingObstacleSpec::Pattern::Patrol;
     for (const auto& w : n.at("waypoints").elements()) m.waypoints.push_back(asVec2(w));
     if (m.waypoints.size() < 2) n.at("waypoints").fail("expected at least 2 waypoints");
@@ -225,7 +225,8 @@ const char* legTimingName(LegTiming timing) {
 }
 
 void setObstacleCount(EnvironmentSpec& env, int count) {
-  if (count >= 0 && static_cast<std::size_t>(count) < env.moving.size()) env.moving.resize(static_cast<std::size_t>(count));
+  if (count >= 0 && static_cast<std::size_t>(count) < env.moving.size())
+    env.moving.resize(static_cast<std::size_t>(count));
 }
 
 EnvironmentSpec parseEnvironment(const ConfigNode& root) {
@@ -256,7 +257,8 @@ EnvironmentSpec parseEnvironment(const ConfigNode& root) {
 
   if (root.has("static")) {
     int i = 0;
-    for (const auto& s : root.at("static").elements()) env.shapes.push_back(parseShape(s, i++, wall_height));
+    for (const auto& s : root.at("static").elements())
+      env.shapes.push_back(parseShape(s, i++, wall_height));
   }
   if (root.has("forest")) env.forest = parseForest(root.at("forest"));
   if (root.has("moving")) {
@@ -282,14 +284,17 @@ EnvironmentSpec parseEnvironment(const ConfigNode& root) {
   return env;
 }
 
-EnvironmentSpec loadEnvironment(const std::string& path) { return parseEnvironment(loadConfigFile(path)); }
+EnvironmentSpec loadEnvironment(const std::string& path) {
+  return parseEnvironment(loadConfigFile(path));
+}
 
 const EnvironmentSpec& SuiteSpec::environment(const std::string& env_name) const {
   for (const auto& e : environments)
     if (e.name == env_name) return e;
   std::string names;
   for (const auto& e : environments) names += (names.empty() ? "" : ", ") + e.name;
-  throw ConfigError(file, 0, "environments", "no environment named '" + env_name + "' (have: " + names + ")");
+  throw ConfigError(file, 0, "environments",
+                    "no environment named '" + env_name + "' (have: " + names + ")");
 }
 
 SuiteSpec loadSuite(const std::string& path) {
@@ -315,10 +320,12 @@ SuiteSpec loadSuite(const std::string& path) {
     cam.rate_hz = c.getInRange("rate_hz", 1.0, 500.0, cam.rate_hz);
     cam.min_range_m = c.getPositive("min_range", cam.min_range_m);
     cam.max_range_m = c.getPositive("max_range", cam.max_range_m);
-    if (cam.max_range_m <= cam.min_range_m) c.at("max_range").fail("expected max_range > min_range");
+    if (cam.max_range_m <= cam.min_range_m)
+      c.at("max_range").fail("expected max_range > min_range");
     if (c.has("noise")) {
       const std::string n = c.getString("noise");
-      if (n != "none" && n != "d435i") c.at("noise").fail("expected 'none' or 'd435i', got '" + n + "'");
+      if (n != "none" && n != "d435i")
+        c.at("noise").fail("expected 'none' or 'd435i', got '" + n + "'");
       cam.noise = n == "d435i";
     }
     cam.baseline_m = c.getPositive("baseline", cam.baseline_m);
@@ -336,7 +343,8 @@ SuiteSpec loadSuite(const std::string& path) {
     ep.goal_tolerance_m = e.getPositive("goal_tolerance", ep.goal_tolerance_m);
     if (e.has("vehicle")) {
       const std::string v = e.getString("vehicle");
-      if (v != "dynamic" && v != "ideal") e.at("vehicle").fail("expected 'dynamic' or 'ideal', got '" + v + "'");
+      if (v != "dynamic" && v != "ideal")
+        e.at("vehicle").fail("expected 'dynamic' or 'ideal', got '" + v + "'");
       ep.ideal_vehicle = v == "ideal";
     }
     ep.physics_hz = e.getInRange("physics_hz", 50.0, 5000.0, ep.physics_hz);
@@ -387,8 +395,7 @@ std::uint64_t episodeSeed(std::uint64_t suite_seed, const std::string& env, int 
 std::vector<MovingObstacle> instantiateMovingObstacles(const EnvironmentSpec& env,
                                                        std::uint64_t run_seed,
                                                        const Vec3& drone_start,
-                                                       double start_clearance_m,
-                                                       double horizon_s) {
+                                                       double start_clearance_m, double horizon_s) {
   std::vector<MovingObstacle> out;
   for (std::size_t i = 0; i < env.moving.size(); ++i) {
     const MovingObstacleSpec& spec = env.moving[i];

@@ -50,8 +50,8 @@ struct MovingObstacleSpec {
   // authors' Gazebo obstaclePathPlugin turned every obstacle in place at 0.8 rad/s (almost 4 s
   // standing at each reversal, at 0.5 m/s); our people reverse at once by default, a harder
   // test of tracking and avoidance (with 0.8 rad/s, EGO's success on the CI episodes rose from
-  // 15 to 19 of 21). `vigo track-eval --obstacle-speed 0.5 --turn-rate 0.8` measures Table I in their
-  // conditions.
+  // 15 to 19 of 21). `vigo track-eval --obstacle-speed 0.5 --turn-rate 0.8` measures Table I in
+  // their conditions.
   double turn_rate_rad_s{0.0};
   // Patrol only: p0 .. pn p0 as a closed loop (the authors' <loop>1) instead of back and forth.
   bool loop{false};
@@ -121,10 +121,10 @@ EnvironmentSpec loadEnvironment(const std::string& path);
 EnvironmentSpec parseEnvironment(const ConfigNode& root);
 
 // Variations of an environment for parameter sweeps (applied after loading).
-void setForestDensity(EnvironmentSpec& env, double density_per_m2);  // regenerates the forest
-void setObstacleSpeed(EnvironmentSpec& env, double speed_mps);      // every moving obstacle
+void setForestDensity(EnvironmentSpec& env, double density_per_m2);      // regenerates the forest
+void setObstacleSpeed(EnvironmentSpec& env, double speed_mps);           // every moving obstacle
 void setObstacleTurnRate(EnvironmentSpec& env, double turn_rate_rad_s);  // every moving obstacle
-void setObstacleCount(EnvironmentSpec& env, int count);             // keep the first `count`
+void setObstacleCount(EnvironmentSpec& env, int count);                  // keep the first `count`
 // A suite's `moving:` block, to every moving obstacle of the environment.
 void applyMovingOverride(EnvironmentSpec& env, const MovingOverride& moving);
 
@@ -141,8 +141,7 @@ struct MovingObstacle {
 std::vector<MovingObstacle> instantiateMovingObstacles(const EnvironmentSpec& env,
                                                        std::uint64_t run_seed,
                                                        const Vec3& drone_start,
-                                                       double start_clearance_m,
-                                                       double horizon_s);
+                                                       double start_clearance_m, double horizon_s);
 
 // Seeds: run r of a suite; episode (run, goal) seed.
 std::uint64_t runSeed(std::uint64_t suite_seed, const std::string& env, int run);

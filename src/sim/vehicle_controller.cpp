@@ -43,7 +43,8 @@ ControlOutput GeometricController::compute(const VehicleState& s, const Setpoint
   const Vec3 er = 0.5 * vee(rd.transpose() * r - r.transpose() * rd);
   const Vec3 ew = s.angular_velocity;  // desired body rate taken as zero
   const Vec3 jw = inertia_.cwiseProduct(s.angular_velocity);
-  out.torque_body = -gains_.kr.cwiseProduct(er) - gains_.kw.cwiseProduct(ew) + s.angular_velocity.cross(jw);
+  out.torque_body =
+      -gains_.kr.cwiseProduct(er) - gains_.kw.cwiseProduct(ew) + s.angular_velocity.cross(jw);
   return out;
 }
 

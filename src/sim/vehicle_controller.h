@@ -7,16 +7,16 @@
 namespace vigo {
 
 struct ControllerGains {
-  Vec3 kx{6.0, 6.0, 8.0};    // position (per kg)
-  Vec3 kv{4.0, 4.0, 5.0};    // velocity (per kg)
-  Vec3 kr{1.6, 1.6, 0.8};    // attitude (N m / rad)
+  Vec3 kx{6.0, 6.0, 8.0};     // position (per kg)
+  Vec3 kv{4.0, 4.0, 5.0};     // velocity (per kg)
+  Vec3 kr{1.6, 1.6, 0.8};     // attitude (N m / rad)
   Vec3 kw{0.22, 0.22, 0.15};  // angular rate (N m s / rad)
   double max_tilt_rad{0.6};
   double max_thrust_to_weight{2.5};
 };
 
 struct ControlOutput {
-  double thrust_n{0.0};     // along body z
+  double thrust_n{0.0};  // along body z
   Vec3 torque_body{Vec3::Zero()};
 };
 

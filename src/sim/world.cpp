@@ -6,9 +6,12 @@
 
 namespace vigo {
 
-World::World(const EnvironmentSpec& env, std::vector<MovingObstacle> movers, const CameraSpec& camera,
-             const EpisodeSpec& episode, const Vec3& start, double start_yaw)
-    : env_(env), movers_(std::move(movers)), episode_(episode),
+World::World(const EnvironmentSpec& env, std::vector<MovingObstacle> movers,
+             const CameraSpec& camera, const EpisodeSpec& episode, const Vec3& start,
+             double start_yaw)
+    : env_(env),
+      movers_(std::move(movers)),
+      episode_(episode),
       controller_(drone_.mass_kg, drone_.inertia, ControllerGains{}) {
   m_ = loadModelFromString(buildMjcf(env_, movers_, camera, episode_, drone_, start, start_yaw));
   d_ = mj_makeData(m_);

@@ -10,11 +10,11 @@
 #include <opencv2/videoio.hpp>
 #include <string>
 
-#include "viz/episode_map.h"
 #include "core/depth_image.h"
 #include "perception/perception.h"
 #include "planning/planner.h"
 #include "sim/world.h"
+#include "viz/episode_map.h"
 
 namespace vigo {
 

@@ -37,7 +37,9 @@ CmdResult sh(const std::string& args) {
 }
 
 std::string dir() {
-  const fs::path d = fs::temp_directory_path() / ("vigo_bench_cli_" + std::to_string(getpid()));  // per process: concurrent runs never share files
+  const fs::path d = fs::temp_directory_path() /
+                     ("vigo_bench_cli_" +
+                      std::to_string(getpid()));  // per process: concurrent runs never share files
   fs::create_directories(d);
   return d.string();
 }
@@ -53,8 +55,8 @@ std::string db(const std::string& name) {
 std::string rows(const std::string& path) {
   std::ostringstream s;
   for (const auto& r : vigo::ResultStore::openReadOnly(path).episodes(false))
-    s << r.key.method << "/" << r.key.env << "/" << r.key.run << "/" << r.key.goal << " " << vigo::outcomeName(r.outcome)
-      << " " << r.digest << " " << r.flight_time_s << "\n";
+    s << r.key.method << "/" << r.key.env << "/" << r.key.run << "/" << r.key.goal << " "
+      << vigo::outcomeName(r.outcome) << " " << r.digest << " " << r.flight_time_s << "\n";
   return s.str();
 }
 
@@ -90,8 +92,8 @@ TEST(BenchCli, KilledRunResumesToTheSameTable) {
   // Start, kill -9 after a while, resume.
   const pid_t pid = fork();
   if (pid == 0) {
-    execl(kVigo.c_str(), "vigo", "bench", kTiny.c_str(), "--methods", "straight,straight_silent", "--runs", "1",
-          "-q", "--jobs", "1", "--db", killed.c_str(), static_cast<char*>(nullptr));
+    execl(kVigo.c_str(), "vigo", "bench", kTiny.c_str(), "--methods", "straight,straight_silent",
+          "--runs", "1", "-q", "--jobs", "1", "--db", killed.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   // Kill it once some (not all) episodes are stored: poll the database (bounded wait).
@@ -111,10 +113,12 @@ TEST(BenchCli, KilledRunResumesToTheSameTable) {
   const CmdResult again = sh("bench " + kTiny + " " + kMethods + " -q --jobs 2 --db " + killed);
   EXPECT_NE(again.code, 0);  // exists: refuses without --resume
   EXPECT_NE(again.out.find("--resume"), std::string::npos) << again.out;
-  const CmdResult resumed = sh("bench " + kTiny + " " + kMethods + " -q --jobs 2 --resume --db " + killed);
+  const CmdResult resumed =
+      sh("bench " + kTiny + " " + kMethods + " -q --jobs 2 --resume --db " + killed);
   ASSERT_EQ(resumed.code, 0) << resumed.out;
   EXPECT_EQ(rows(killed), rows(full));
-  const CmdResult t1 = sh("table --db " + full + " --format json"), t2 = sh("table --db " + killed + " --format json");
+  const CmdResult t1 = sh("table --db " + full + " --format json"),
+                  t2 = sh("table --db " + killed + " --format json");
   EXPECT_EQ(t1.code, 0);
   EXPECT_EQ(t1.out, t2.out);
   EXPECT_NE(t1.out.find("\"success_rate\""), std::string::npos) << t1.out;
@@ -155,7 +159,10 @@ TEST(BenchCli, BadInputLeavesExistingDataUntouched) {
 
   // Merging databases of different suites is refused.
   const std::string other = db("other.sqlite"), out = db("out.sqlite");
-  ASSERT_EQ(sh("bench " + std::string(VIGO_SOURCE_DIR) + "/tests/data/noisy_suite.yaml --methods straight --runs 1 -q --db " + other).code, 0);
+  ASSERT_EQ(sh("bench " + std::string(VIGO_SOURCE_DIR) +
+               "/tests/data/noisy_suite.yaml --methods straight --runs 1 -q --db " + other)
+                .code,
+            0);
   r = sh("merge " + out + " " + good + " " + other);
   EXPECT_NE(r.code, 0);
   EXPECT_FALSE(fs::exists(out));
@@ -166,9 +173,11 @@ TEST(BenchCli, CheckAgainstABaseline) {
   const std::string ok = dir() + "/baseline_ok.json", bad = dir() + "/baseline_bad.json";
   std::ofstream(ok) << R"({"tolerance": 0.1, "methods": {"straight": {"success_rate": 0.75}}})";
   std::ofstream(bad) << R"({"tolerance": 0.1, "methods": {"straight": {"success_rate": 0.95}}})";
-  CmdResult r = sh("bench " + kTiny + " --methods straight --runs 1 -q --db " + d + " --check " + ok);
+  CmdResult r =
+      sh("bench " + kTiny + " --methods straight --runs 1 -q --db " + d + " --check " + ok);
   EXPECT_EQ(r.code, 0) << r.out;
-  r = sh("bench " + kTiny + " --methods straight --runs 1 -q --resume --db " + d + " --check " + bad);
+  r = sh("bench " + kTiny + " --methods straight --runs 1 -q --resume --db " + d + " --check " +
+         bad);
   EXPECT_EQ(r.code, 4) << r.out;
   EXPECT_NE(r.out.find("straight"), std::string::npos) << r.out;
 }
@@ -176,7 +185,8 @@ TEST(BenchCli, CheckAgainstABaseline) {
 TEST(BenchCli, SweepWritesOneTablePerValue) {
   const std::string out = dir() + "/sweep";
   fs::remove_all(out);
-  CmdResult r = sh("sweep " + std::string(VIGO_SOURCE_DIR) + "/tests/data/sweep_speed.yaml --out " + out);
+  CmdResult r =
+      sh("sweep " + std::string(VIGO_SOURCE_DIR) + "/tests/data/sweep_speed.yaml --out " + out);
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("obstacle_speed = 0.5"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("obstacle_speed = 1.5"), std::string::npos) << r.out;

@@ -1,6 +1,5 @@
 // End-to-end tests of the `vigo` program: determinism across processes and clear errors.
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <array>
@@ -46,7 +45,8 @@ std::string readFile(const std::string& path) {
 }
 
 std::string tmp(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("vigo_cli_tests_" + std::to_string(getpid()));
+  const auto d =
+      std::filesystem::temp_directory_path() / ("vigo_cli_tests_" + std::to_string(getpid()));
   std::filesystem::create_directories(d);
   return (d / name).string();
 }
@@ -56,7 +56,8 @@ std::string tmp(const std::string& name) {
 TEST(Cli, HelpExplainsTheCommands) {
   const CmdResult r = run("--help");
   EXPECT_EQ(r.code, 0);
-  for (const char* c : {"check", "render", "episode"}) EXPECT_NE(r.out.find(c), std::string::npos) << c;
+  for (const char* c : {"check", "render", "episode"})
+    EXPECT_NE(r.out.find(c), std::string::npos) << c;
 }
 
 TEST(Cli, CheckPrintsASummaryAndListsEnvironments) {
@@ -69,7 +70,9 @@ TEST(Cli, CheckPrintsASummaryAndListsEnvironments) {
 }
 
 TEST(Cli, SameEpisodeSameDigestInTwoProcesses) {
-  const std::string args = "episode " + kRoot + "/tests/data/noisy_suite.yaml --env course --goal 2 --run 1 --method straight";
+  const std::string args =
+      "episode " + kRoot +
+      "/tests/data/noisy_suite.yaml --env course --goal 2 --run 1 --method straight";
   const CmdResult a = run(args), b = run(args);
   ASSERT_EQ(a.code, 0) << a.out;
   ASSERT_EQ(b.code, 0) << b.out;
@@ -81,7 +84,9 @@ TEST(Cli, SameEpisodeSameDigestInTwoProcesses) {
 
 TEST(Cli, SameRenderSameBytesInTwoProcesses) {
   const std::string a = tmp("render_a.png"), b = tmp("render_b.png");
-  const std::string args = "render " + kRoot + "/tests/data/noisy_suite.yaml --env course --pose 0,0,1,0.3 --run 1 --out ";
+  const std::string args =
+      "render " + kRoot +
+      "/tests/data/noisy_suite.yaml --env course --pose 0,0,1,0.3 --run 1 --out ";
   ASSERT_EQ(run(args + a).code, 0);
   ASSERT_EQ(run(args + b).code, 0);
   const std::string ba = readFile(a), bb = readFile(b);
@@ -92,7 +97,8 @@ TEST(Cli, SameRenderSameBytesInTwoProcesses) {
 TEST(Cli, EpisodeDumpWritesFramesAndTrajectory) {
   const auto dir = tmp("dump");
   std::filesystem::remove_all(dir);
-  const CmdResult r = run("episode " + kTiny + " --env course --goal 2 --method straight --dump " + dir);
+  const CmdResult r =
+      run("episode " + kTiny + " --env course --goal 2 --method straight --dump " + dir);
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_TRUE(std::filesystem::exists(dir + "/trajectory.csv"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/depth_00000.png"));
@@ -114,9 +120,12 @@ TEST(Cli, BadInputFailsWithAClearMessage) {
       {"check /no/such/suite.yaml", {"/no/such/suite.yaml", "cannot open"}},
       {"episode " + kTiny + " --env nowhere --goal 1", {"no environment named 'nowhere'"}},
       {"episode " + kTiny + " --env course --goal 9", {"goal 9 out of range"}},
-      {"episode " + kTiny + " --env course --goal 1 --method teleport", {"unknown method 'teleport'"}},
-      {"render " + kTiny + " --env course --pose 1,2,x,0 --out " + tmp("x.png"), {"--pose", "not a number"}},
-      {"render " + kTiny + " --env course --pose 1,2 --out " + tmp("x.png"), {"--pose", "expected 4"}},
+      {"episode " + kTiny + " --env course --goal 1 --method teleport",
+       {"unknown method 'teleport'"}},
+      {"render " + kTiny + " --env course --pose 1,2,x,0 --out " + tmp("x.png"),
+       {"--pose", "not a number"}},
+      {"render " + kTiny + " --env course --pose 1,2 --out " + tmp("x.png"),
+       {"--pose", "expected 4"}},
       {"episode " + kTiny, {"--env"}},
       {"track-eval " + kTiny + " --turn-rate -1", {"--turn-rate", "not in range 0"}},
       {"track-eval " + kTiny + " --obstacle-speed 0", {"--obstacle-speed", "not in range 0.01"}},
@@ -128,6 +137,7 @@ TEST(Cli, BadInputFailsWithAClearMessage) {
   for (const auto& c : cases) {
     const CmdResult r = run(c.args);
     EXPECT_EQ(r.code, 2) << c.args << " -> " << r.out;
-    for (const auto& e : c.expect) EXPECT_NE(r.out.find(e), std::string::npos) << c.args << " -> " << r.out;
+    for (const auto& e : c.expect)
+      EXPECT_NE(r.out.find(e), std::string::npos) << c.args << " -> " << r.out;
   }
 }

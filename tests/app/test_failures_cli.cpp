@@ -94,8 +94,9 @@ TEST(FailuresCli, MarkdownAndJsonOfAScriptedDatabase) {
   ASSERT_EQ(md.code, 0) << md.out;
   EXPECT_NE(md.out.find("| vigo | 2 | 50.00 % (1) |"), std::string::npos) << md.out;
   EXPECT_NE(md.out.find("## tracked (1)"), std::string::npos) << md.out;
-  EXPECT_NE(md.out.find("vigo episode " + kSuite + " --env crossing --goal 1 --run 2 --method vigo"),
-            std::string::npos)
+  EXPECT_NE(
+      md.out.find("vigo episode " + kSuite + " --env crossing --goal 1 --run 2 --method vigo"),
+      std::string::npos)
       << md.out;
   const CmdResult js = run("failures --db " + db + " --format json --method vigo --env crossing");
   ASSERT_EQ(js.code, 0) << js.out;
@@ -134,8 +135,10 @@ TEST(FailuresCli, AVersion1DatabaseGivesTableAndUnknownFailures) {
   ASSERT_EQ(sqlite3_open(old.c_str(), &h), SQLITE_OK);
   ASSERT_EQ(sqlite3_exec(h,
                          "DROP VIEW episodes_readable; DROP TABLE episode_movers; "
-                         "ALTER TABLE episodes DROP COLUMN end_event; ALTER TABLE episodes DROP COLUMN contact_mover; "
-                         "ALTER TABLE episodes DROP COLUMN hold_start_s; ALTER TABLE episodes DROP COLUMN hold_mover; "
+                         "ALTER TABLE episodes DROP COLUMN end_event; ALTER TABLE episodes DROP "
+                         "COLUMN contact_mover; "
+                         "ALTER TABLE episodes DROP COLUMN hold_start_s; ALTER TABLE episodes DROP "
+                         "COLUMN hold_mover; "
                          "ALTER TABLE episodes DROP COLUMN hold_mover_clearance_m; "
                          "ALTER TABLE timings DROP COLUMN facts_ms; PRAGMA user_version = 1;",
                          nullptr, nullptr, nullptr),

@@ -80,22 +80,26 @@ TEST(GazeboTranslation, SmallWorld) {
   fs::create_directories(dir);
   std::ofstream(dir / "tiny.world") << kWorld;
   int code = -1;
-  const std::string fragment = run("/usr/bin/python3 '" + std::string(VIGO_SOURCE_DIR) +
-                                       "/tools/gazebo_world_to_yaml.py' '" + (dir / "tiny.world").string() + "'",
-                                   &code);
+  const std::string fragment =
+      run("/usr/bin/python3 '" + std::string(VIGO_SOURCE_DIR) +
+              "/tools/gazebo_world_to_yaml.py' '" + (dir / "tiny.world").string() + "'",
+          &code);
   ASSERT_EQ(code, 0) << fragment;
   EXPECT_NE(fragment.find("Left out: room_Wall_9"), std::string::npos) << fragment;
   EXPECT_NE(fragment.find("box_1_1_2: no <state> entry"), std::string::npos) << fragment;
-  const EnvironmentSpec env = parseEnvironment(parseConfigText(
-      "name: tiny\nbounds: {min: [-5, -5, 0], max: [10, 10, 3]}\nstart: [0, -4]\ngoals: [[2, -4]]\n" + fragment,
-      "tiny.yaml"));
+  const EnvironmentSpec env =
+      parseEnvironment(parseConfigText("name: tiny\nbounds: {min: [-5, -5, 0], max: [10, 10, "
+                                       "3]}\nstart: [0, -4]\ngoals: [[2, -4]]\n" +
+                                           fragment,
+                                       "tiny.yaml"));
   ASSERT_EQ(env.shapes.size(), 2u);  // the wall and the box; no slab, no ground plane
   EXPECT_EQ(env.shapes[0].name, "room_Wall_0");
   EXPECT_NEAR((env.shapes[0].center - Vec3(0, 4, 1.25)).norm(), 0.0, 1e-9);  // at the state pose
   EXPECT_EQ(env.shapes[0].size, Vec3(10.15, 0.15, 2.5));
   EXPECT_NEAR(env.shapes[0].yaw, 1.5708, 1e-12);
   EXPECT_EQ(env.shapes[1].name, "box_1_1_2");
-  EXPECT_NEAR((env.shapes[1].center - Vec3(6.5, 6, 1)).norm(), 0.0, 1e-9);  // model pose * link pose
+  EXPECT_NEAR((env.shapes[1].center - Vec3(6.5, 6, 1)).norm(), 0.0,
+              1e-9);  // model pose * link pose
   ASSERT_EQ(env.moving.size(), 2u);
   const MovingObstacleSpec& p1 = env.moving[0];
   EXPECT_EQ(p1.name, "person1");

@@ -13,7 +13,8 @@ void BM_DepthFrame(benchmark::State& state, const std::string& env_name, bool no
   SuiteSpec s = loadSuite(std::string(VIGO_SOURCE_DIR) + "/scenarios/paper.yaml");
   s.camera.noise = noise;
   const EnvironmentSpec& env = s.environment(env_name);
-  auto movers = instantiateMovingObstacles(env, runSeed(s.seed, env.name, 0), env.goals[0], 1.5, 40);
+  auto movers =
+      instantiateMovingObstacles(env, runSeed(s.seed, env.name, 0), env.goals[0], 1.5, 40);
   World world(env, std::move(movers), s.camera, s.episode, env.goals[0], 0.0);
   DepthCamera cam(world, s.camera, 1);
   DepthFrame frame;

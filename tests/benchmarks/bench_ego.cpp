@@ -13,10 +13,10 @@
 #include <vector>
 
 #include "../planning/grid_map.h"
-#include "runner/problem_recorder.h"
-#include "recorded_problems.h"
 #include "core/rng.h"
 #include "planning/ego_planner.h"
+#include "recorded_problems.h"
+#include "runner/problem_recorder.h"
 
 namespace vigo {
 namespace {
@@ -30,8 +30,8 @@ struct Problem {
   Vec3 target_velocity{Vec3::Zero()};
 };
 
-// Pillars (radius 0.15-0.35 m) in a 10 x 8 m box ahead of the start, `density` per m^2 (0.25-0.4 here),
-// none within 1 m of the start or the target.
+// Pillars (radius 0.15-0.35 m) in a 10 x 8 m box ahead of the start, `density` per m^2 (0.25-0.4
+// here), none within 1 m of the start or the target.
 Problem pillarField(std::uint64_t seed, double density) {
   Problem p;
   p.map = std::make_unique<GridMap>(Vec3(-2, -5, 0), Vec3(14, 10, 3), 0.1, 0.25);
@@ -43,7 +43,8 @@ Problem pillarField(std::uint64_t seed, double density) {
   const int count = static_cast<int>(density * 10.0 * 8.0);
   for (int k = 0; k < count; ++k) {
     const Vec2 c(rng.uniform(0.5, 10.5), rng.uniform(-4.0, 4.0));
-    if ((c - p.start.position.head<2>()).norm() < 1.0 || (c - p.target.head<2>()).norm() < 1.0) continue;
+    if ((c - p.start.position.head<2>()).norm() < 1.0 || (c - p.target.head<2>()).norm() < 1.0)
+      continue;
     p.map->addCylinder(c, rng.uniform(0.15, 0.35), 0.0, 3.0);
   }
   return p;
@@ -72,7 +73,8 @@ Problem corridor(std::uint64_t seed) {
 }
 
 EgoPlannerConfig egoConfig() {
-  return EgoPlannerConfig::fromConfig(loadConfigFile(std::string(VIGO_SOURCE_DIR) + "/configs/ego.yaml").at("planner"));
+  return EgoPlannerConfig::fromConfig(
+      loadConfigFile(std::string(VIGO_SOURCE_DIR) + "/configs/ego.yaml").at("planner"));
 }
 
 void runProblems(benchmark::State& state, const std::vector<Problem>& problems) {
@@ -83,8 +85,8 @@ void runProblems(benchmark::State& state, const std::vector<Problem>& problems) 
   for (auto _ : state) {
     for (const Problem& p : problems) {
       const EgoMapView map(*p.map, cfg.virtual_ground_m, cfg.virtual_ceil_m);
-      const EgoReplanResult r = manager.reboundReplan(p.start, p.target, p.target_velocity,
-                                                      EgoInitMode::kPolynomial, nullptr, 0.0, 0, 0, map);
+      const EgoReplanResult r = manager.reboundReplan(
+          p.start, p.target, p.target_velocity, EgoInitMode::kPolynomial, nullptr, 0.0, 0, 0, map);
       benchmark::DoNotOptimize(r.success);
       ms.push_back(r.wall_ms);
       successes += r.success ? 1 : 0;
@@ -98,7 +100,8 @@ void runProblems(benchmark::State& state, const std::vector<Problem>& problems) 
 
 void BM_EgoReplanPillarField(benchmark::State& state) {
   std::vector<Problem> problems;
-  for (std::uint64_t seed = 1; seed <= 40; ++seed) problems.push_back(pillarField(seed, 0.25 + 0.05 * (seed % 4)));
+  for (std::uint64_t seed = 1; seed <= 40; ++seed)
+    problems.push_back(pillarField(seed, 0.25 + 0.05 * (seed % 4)));
   runProblems(state, problems);
 }
 BENCHMARK(BM_EgoReplanPillarField)->Unit(benchmark::kMillisecond)->Iterations(5);
@@ -133,5 +136,6 @@ void recordedReplan(benchmark::State& state, const ProblemSet* set) {
 }  // namespace vigo
 
 int main(int argc, char** argv) {
-  return vigo::benchtools::recordedBenchmarkMain(argc, argv, "BM_EgoReplanRecorded", vigo::recordedReplan);
+  return vigo::benchtools::recordedBenchmarkMain(argc, argv, "BM_EgoReplanRecorded",
+                                                 vigo::recordedReplan);
 }

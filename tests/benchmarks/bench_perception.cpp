@@ -54,8 +54,9 @@ void runFlight(benchmark::State& state, const std::string& mode) {
   std::size_t dynamic_reports = 0;
   for (auto _ : state) {
     const double t = i / 30.0;
-    const DepthFrame f = test::renderDepth(corridorAt(t), test::levelCameraPose(Vec3(t, 0.0, 1.0), 0.0), t,
-                                           test::d435Intrinsics(), noise, &rng);
+    const DepthFrame f =
+        test::renderDepth(corridorAt(t), test::levelCameraPose(Vec3(t, 0.0, 1.0), 0.0), t,
+                          test::d435Intrinsics(), noise, &rng);
     PerceptionInput in;
     in.frame = &f;
     const auto t0 = std::chrono::steady_clock::now();
@@ -68,18 +69,29 @@ void runFlight(benchmark::State& state, const std::string& mode) {
     ++i;
   }
   std::sort(ms.begin(), ms.end());
-  const auto pct = [&ms](double q) { return ms[std::min(ms.size() - 1, static_cast<std::size_t>(q * (ms.size() - 1) + 0.5))]; };
+  const auto pct = [&ms](double q) {
+    return ms[std::min(ms.size() - 1, static_cast<std::size_t>(q * (ms.size() - 1) + 0.5))];
+  };
   state.counters["median_ms"] = pct(0.5);
   state.counters["p99_ms"] = pct(0.99);
   state.counters["max_ms"] = ms.back();
-  state.counters["dyn_per_frame"] = static_cast<double>(dynamic_reports) / std::max<std::size_t>(1, ms.size());
+  state.counters["dyn_per_frame"] =
+      static_cast<double>(dynamic_reports) / std::max<std::size_t>(1, ms.size());
 }
 
 void BM_VisionPipeline(benchmark::State& state) { runFlight(state, "vision"); }
 void BM_MapOnly(benchmark::State& state) { runFlight(state, "map_only"); }
 
-BENCHMARK(BM_VisionPipeline)->Iterations(kFrames)->Repetitions(5)->UseManualTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_MapOnly)->Iterations(kFrames)->Repetitions(3)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VisionPipeline)
+    ->Iterations(kFrames)
+    ->Repetitions(5)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MapOnly)
+    ->Iterations(kFrames)
+    ->Repetitions(3)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace vigo

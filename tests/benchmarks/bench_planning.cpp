@@ -12,10 +12,10 @@
 #include <vector>
 
 #include "../planning/grid_map.h"
-#include "runner/problem_recorder.h"
-#include "recorded_problems.h"
 #include "core/rng.h"
 #include "planning/vigo_planner.h"
+#include "recorded_problems.h"
+#include "runner/problem_recorder.h"
 
 namespace vigo {
 namespace {
@@ -86,15 +86,18 @@ Problem corridorProblem(std::uint64_t seed, int movers) {
 const std::vector<Problem>& problems() {
   static const std::vector<Problem> set = [] {
     std::vector<Problem> v;
-    for (std::uint64_t s = 0; s < 24; ++s) v.push_back(pillarProblem(1000 + s, static_cast<int>(s % 4)));
-    for (std::uint64_t s = 0; s < 16; ++s) v.push_back(corridorProblem(2000 + s, static_cast<int>(s % 4)));
+    for (std::uint64_t s = 0; s < 24; ++s)
+      v.push_back(pillarProblem(1000 + s, static_cast<int>(s % 4)));
+    for (std::uint64_t s = 0; s < 16; ++s)
+      v.push_back(corridorProblem(2000 + s, static_cast<int>(s % 4)));
     return v;
   }();
   return set;
 }
 
 VigoPlannerConfig vigoConfig() {
-  return VigoPlannerConfig::fromConfig(loadConfigFile(std::string(VIGO_SOURCE_DIR) + "/configs/vigo.yaml").at("planner"));
+  return VigoPlannerConfig::fromConfig(
+      loadConfigFile(std::string(VIGO_SOURCE_DIR) + "/configs/vigo.yaml").at("planner"));
 }
 
 void recordedReplan(benchmark::State& state, const ProblemSet* set) {
@@ -109,7 +112,10 @@ void recordedReplan(benchmark::State& state, const ProblemSet* set) {
       ms.push_back(r.wall_ms);
       reguides += r.reguide_iterations;
       successes += r.success ? 1 : 0;
-      agree += (r.success == p.recorded_success && (!r.success || r.control_points == p.recorded_control_points)) ? 1 : 0;
+      agree += (r.success == p.recorded_success &&
+                (!r.success || r.control_points == p.recorded_control_points))
+                   ? 1
+                   : 0;
       ++plans;
     }
   }
@@ -154,5 +160,6 @@ BENCHMARK(BM_VigoReplanSynthetic)->Iterations(400)->Unit(benchmark::kMillisecond
 }  // namespace vigo
 
 int main(int argc, char** argv) {
-  return vigo::benchtools::recordedBenchmarkMain(argc, argv, "BM_VigoReplanRecorded", vigo::recordedReplan);
+  return vigo::benchtools::recordedBenchmarkMain(argc, argv, "BM_VigoReplanRecorded",
+                                                 vigo::recordedReplan);
 }

@@ -35,7 +35,8 @@ inline std::string takeProblemsArgument(int* argc, char** argv) {
 inline ProblemSet loadProblemsOrExit(const std::string& path) {
   try {
     ProblemSet set = readProblemSet(path);
-    std::cerr << path << ": " << set.problems.size() << " recorded planning problems (" << set.description << ")\n";
+    std::cerr << path << ": " << set.problems.size() << " recorded planning problems ("
+              << set.description << ")\n";
     return set;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
@@ -47,13 +48,15 @@ inline ProblemSet loadProblemsOrExit(const std::string& path) {
 inline double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5))];
+  return v[std::min(v.size() - 1,
+                    static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5))];
 }
 
 inline void reportTimes(benchmark::State& state, const std::vector<double>& ms) {
   double sum = 0.0;
   for (double v : ms) sum += v;
-  state.counters["mean_ms"] = ms.empty() ? 0.0 : sum / static_cast<double>(ms.size());  // EGO-Planner reports means
+  state.counters["mean_ms"] =
+      ms.empty() ? 0.0 : sum / static_cast<double>(ms.size());  // EGO-Planner reports means
   state.counters["median_ms"] = quantile(ms, 0.5);
   state.counters["p99_ms"] = quantile(ms, 0.99);
   state.counters["max_ms"] = ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end());

@@ -71,9 +71,9 @@ struct DepthNoise {
 // Render z-depth of `boxes` seen from `world_T_camera`. Pixels with no hit, or outside the
 // camera's valid range, are 0. Ray through pixel (u, v) has optical direction
 // ((u - cx)/fx, (v - cy)/fy, 1), so its parameter is the z-depth.
-inline DepthFrame renderDepth(const std::vector<Box3>& boxes, const Iso3& world_T_camera, double time_s,
-                              const CameraIntrinsics& in = d435Intrinsics(), const DepthNoise& noise = {},
-                              Rng* rng = nullptr) {
+inline DepthFrame renderDepth(const std::vector<Box3>& boxes, const Iso3& world_T_camera,
+                              double time_s, const CameraIntrinsics& in = d435Intrinsics(),
+                              const DepthNoise& noise = {}, Rng* rng = nullptr) {
   DepthFrame f;
   f.time_s = time_s;
   f.intrinsics = in;
@@ -94,7 +94,8 @@ inline DepthFrame renderDepth(const std::vector<Box3>& boxes, const Iso3& world_
     double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300;
     bool in_front = true;
     for (int k = 0; k < 8; ++k) {
-      const Vec3 w((k & 1) ? c.max.x() : c.min.x(), (k & 2) ? c.max.y() : c.min.y(), (k & 4) ? c.max.z() : c.min.z());
+      const Vec3 w((k & 1) ? c.max.x() : c.min.x(), (k & 2) ? c.max.y() : c.min.y(),
+                   (k & 4) ? c.max.z() : c.min.z());
       const Vec3 p = camera_T_world * w;
       if (p.z() < 0.05) {
         in_front = false;

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <cstdio>
+#include <deque>
 
 #include "test_support.h"
 
@@ -31,13 +31,16 @@ CrossingResult runCrossing(const PerceptionConfig& config, double camera_speed, 
   test::DepthNoise dn;
   dn.enabled = noise;
   CrossingResult r;
-  const double settle_frames = 30;  // frames after the first confirmation before velocity is checked
+  const double settle_frames =
+      30;  // frames after the first confirmation before velocity is checked
   for (int i = 0; i < frames; ++i) {
     const double t = i / kRate;
     const Vec3 cam(camera_speed * t, 0.0, 1.0);
     const Box3 person = test::personBox(person_x, -2.0 + 1.0 * t);
-    const std::vector<Box3> scene{test::groundSlab(), test::makeBox(Vec3(9, -6, 0), Vec3(9.5, 6, 3)), person};
-    const DepthFrame f = test::renderDepth(scene, test::levelCameraPose(cam, 0.0), t, test::d435Intrinsics(), dn, &rng);
+    const std::vector<Box3> scene{test::groundSlab(),
+                                  test::makeBox(Vec3(9, -6, 0), Vec3(9.5, 6, 3)), person};
+    const DepthFrame f = test::renderDepth(scene, test::levelCameraPose(cam, 0.0), t,
+                                           test::d435Intrinsics(), dn, &rng);
     in.frame = &f;
     p.processFrame(in);
     const auto dyn = p.dynamicObstacles();
@@ -53,16 +56,20 @@ CrossingResult runCrossing(const PerceptionConfig& config, double camera_speed, 
         r.mean_velocity_error_after_settle += ev;
         ++r.settled;
         if (ev <= 0.15) ++r.within_015;
-        r.worst_position_error_after_settle = std::max(
-            r.worst_position_error_after_settle, (o.position.head<2>() - person.center.head<2>()).norm());
+        r.worst_position_error_after_settle =
+            std::max(r.worst_position_error_after_settle,
+                     (o.position.head<2>() - person.center.head<2>()).norm());
       }
     }
   }
   if (r.settled > 0) r.mean_velocity_error_after_settle /= r.settled;
-  std::printf("first dynamic frame %d, dynamic frames %d, velocity error mean %.3f worst %.3f (%d/%d frames "
-              "within 0.15 m/s), worst position error %.3f\n",
-              r.first_dynamic_frame, r.frames_dynamic, r.mean_velocity_error_after_settle,
-              r.worst_velocity_error_after_settle, r.within_015, r.settled, r.worst_position_error_after_settle);
+  std::printf(
+      "first dynamic frame %d, dynamic frames %d, velocity error mean %.3f worst %.3f (%d/%d "
+      "frames "
+      "within 0.15 m/s), worst position error %.3f\n",
+      r.first_dynamic_frame, r.frames_dynamic, r.mean_velocity_error_after_settle,
+      r.worst_velocity_error_after_settle, r.within_015, r.settled,
+      r.worst_position_error_after_settle);
   return r;
 }
 
@@ -120,7 +127,8 @@ TEST(DynamicTracking, StaticPillarsFromMovingDroneAreNeverDynamic) {
   test::DepthNoise dn;
   dn.enabled = true;
   PerceptionInput in;
-  const std::vector<Box3> scene{test::groundSlab(), test::makeBox(Vec3(5.0, 0.8, 0), Vec3(5.4, 1.2, 3)),
+  const std::vector<Box3> scene{test::groundSlab(),
+                                test::makeBox(Vec3(5.0, 0.8, 0), Vec3(5.4, 1.2, 3)),
                                 test::makeBox(Vec3(6.5, -1.4, 0), Vec3(7.0, -0.9, 3)),
                                 test::makeBox(Vec3(14, -6, 0), Vec3(14.5, 6, 3))};
   int tracked_frames = 0;
@@ -158,6 +166,7 @@ TEST(DynamicTracking, MinVotesDelaysConfirmation) {
       filter.classify(1.2, centers, box, state);
       if (state.dynamic && first_dynamic < 0) first_dynamic = k + 1;
     }
-    EXPECT_EQ(first_dynamic, std::max(min_votes, fc.static_thresh + 1));  // sum <= static_thresh: static
+    EXPECT_EQ(first_dynamic,
+              std::max(min_votes, fc.static_thresh + 1));  // sum <= static_thresh: static
   }
 }

@@ -15,10 +15,12 @@ const Vec3 kCamera{0.0, 0.0, 1.0};
 MapDepthFusionConfig plusFusion() { return test::plusPerceptionStruct().map_depth_fusion; }
 
 // The map after `frames` identical frames of the scene, then one frame of `last` (if any).
-OccupancyMap mapOf(const std::vector<Box3>& scene, int frames, const std::vector<Box3>* last = nullptr) {
+OccupancyMap mapOf(const std::vector<Box3>& scene, int frames,
+                   const std::vector<Box3>* last = nullptr) {
   OccupancyMap map(test::plusPerceptionStruct().occupancy_map, test::testWorld());
   const Iso3 pose = test::levelCameraPose(kCamera, 0.0);
-  for (int i = 0; i < frames; ++i) map.integrateDepthFrame(test::renderDepth(scene, pose, i / 30.0));
+  for (int i = 0; i < frames; ++i)
+    map.integrateDepthFrame(test::renderDepth(scene, pose, i / 30.0));
   if (last != nullptr) map.integrateDepthFrame(test::renderDepth(*last, pose, frames / 30.0));
   return map;
 }
@@ -29,7 +31,8 @@ RegionProposal proposalAround(const Vec3& c) {
   return p;
 }
 
-std::vector<FusedObstacle> fuse(const MapDepthFusionConfig& c, const OccupancyMap& map, const Vec3& around) {
+std::vector<FusedObstacle> fuse(const MapDepthFusionConfig& c, const OccupancyMap& map,
+                                const Vec3& around) {
   return MapDepthFusion(c).refine({proposalAround(around)}, map, nullptr, kCamera);
 }
 
@@ -126,7 +129,8 @@ TEST(FusionBias, PointFootprintIsWhereThePersonIsNow) {
   const double y_now = 0.37 + (frames - 1) / 30.0;
   DepthFrame now;
   for (int i = 0; i < frames; ++i) {
-    now = test::renderDepth({test::groundSlab(), test::personBox(4.53, 0.37 + i / 30.0)}, pose, i / 30.0);
+    now = test::renderDepth({test::groundSlab(), test::personBox(4.53, 0.37 + i / 30.0)}, pose,
+                            i / 30.0);
     map.integrateDepthFrame(now);
   }
   RegionProposal p = proposalAround(Vec3(4.5, y_now, 0.9));

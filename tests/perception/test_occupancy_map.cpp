@@ -20,7 +20,8 @@ OccupancyMapConfig exactRaycastConfig() {
 }
 
 struct WallScene {
-  explicit WallScene(const OccupancyMapConfig& c = exactRaycastConfig()) : map(c, test::testWorld()) {}
+  explicit WallScene(const OccupancyMapConfig& c = exactRaycastConfig())
+      : map(c, test::testWorld()) {}
   OccupancyMap map;
   Iso3 pose = test::levelCameraPose(Vec3(2.0, 0.0, 1.55), 0.0);
   std::vector<Box3> boxes{makeBox(Vec3(5.05, -6, 0), Vec3(5.5, 6, 3))};
@@ -41,7 +42,8 @@ TEST(OccupancyMap, WallFillsExactlyItsVoxelsAndClearsTheSpaceInFront) {
       EXPECT_TRUE(s.map.isUnknown(Vec3(5.15, y, z))) << y << " " << z;
       // Voxels in front of the wall and well inside the view frustum (hfov 79, vfov 64 deg).
       for (double x = 2.55; x < 5.0; x += 0.1) {
-        if (std::abs(y) + 0.15 > 0.8 * (x - 2.0) || std::abs(z - 1.55) + 0.15 > 0.6 * (x - 2.0)) continue;
+        if (std::abs(y) + 0.15 > 0.8 * (x - 2.0) || std::abs(z - 1.55) + 0.15 > 0.6 * (x - 2.0))
+          continue;
         EXPECT_TRUE(s.map.isFree(Vec3(x, y, z))) << x << " " << y << " " << z;
       }
     }
@@ -70,7 +72,8 @@ TEST(OccupancyMap, EarlyRayStopKeepsNearlyAllFreeSpace) {
   for (double y = -1.95; y <= 1.95; y += 0.1)
     for (double z = 0.55; z <= 2.55; z += 0.1)
       for (double x = 2.55; x < 5.0; x += 0.1) {
-        if (std::abs(y) + 0.15 > 0.8 * (x - 2.0) || std::abs(z - 1.55) + 0.15 > 0.6 * (x - 2.0)) continue;
+        if (std::abs(y) + 0.15 > 0.8 * (x - 2.0) || std::abs(z - 1.55) + 0.15 > 0.6 * (x - 2.0))
+          continue;
         ++total;
         free += s.map.isFree(Vec3(x, y, z)) ? 1 : 0;
       }
@@ -122,15 +125,16 @@ TEST(OccupancyMap, InvalidPixelsAreFreeRaysUpToTheRaycastLength) {
   OccupancyMap map(test::shippedPerceptionStruct().occupancy_map, test::testWorld());
   const DepthFrame f = test::renderDepth({}, test::levelCameraPose(Vec3(2.0, 0.0, 1.55), 0.0), 0.0);
   map.integrateDepthFrame(f);
-  EXPECT_TRUE(map.isFree(Vec3(6.85, 0.0, 1.55)));    // 4.85 m away
+  EXPECT_TRUE(map.isFree(Vec3(6.85, 0.0, 1.55)));     // 4.85 m away
   EXPECT_TRUE(map.isUnknown(Vec3(7.25, 0.0, 1.55)));  // beyond 5 m
   EXPECT_FALSE(map.isOccupied(Vec3(6.95, 0.0, 1.55)));
-  EXPECT_TRUE(map.isUnknown(Vec3(0.5, 0.0, 1.55)));   // behind the camera
+  EXPECT_TRUE(map.isUnknown(Vec3(0.5, 0.0, 1.55)));  // behind the camera
 }
 
 TEST(OccupancyMap, ObstacleThatMovesAwayIsClearedByRays) {
   WallScene s;
-  s.boxes = {makeBox(Vec3(4.05, -0.5, 0), Vec3(4.5, 0.5, 3)), makeBox(Vec3(5.05, -6, 0), Vec3(5.5, 6, 3))};
+  s.boxes = {makeBox(Vec3(4.05, -0.5, 0), Vec3(4.5, 0.5, 3)),
+             makeBox(Vec3(5.05, -6, 0), Vec3(5.5, 6, 3))};
   s.frames(6);
   EXPECT_TRUE(s.map.isOccupied(Vec3(4.05, 0, 1.55)));
   s.boxes = {makeBox(Vec3(5.05, -6, 0), Vec3(5.5, 6, 3))};
@@ -154,7 +158,8 @@ int ghostVoxelsAfterAPersonLeaves(const OccupancyMapConfig& cfg, const Vec3& per
     EXPECT_TRUE(s.map.indexRange(person.min(), person.max(), lo, hi));
     for (int z = lo.z(); z <= hi.z(); ++z)
       for (int y = lo.y(); y <= hi.y(); ++y)
-        for (int x = lo.x(); x <= hi.x(); ++x) n += s.map.isOccupiedAt(s.map.linear(Index3(x, y, z))) ? 1 : 0;
+        for (int x = lo.x(); x <= hi.x(); ++x)
+          n += s.map.isOccupiedAt(s.map.linear(Index3(x, y, z))) ? 1 : 0;
     return n;
   };
   s.boxes = {person, wall};
@@ -173,7 +178,7 @@ TEST(OccupancyMap, PersonThatLeavesIsClearedWithOurRayStopAndAStillCamera) {
   fixed_grid.cycle_skip_offset = false;
   int fixed_total = 0;
   for (const Vec3& corner : {Vec3(3.05, -0.25, 0), Vec3(3.05, 0.35, 0), Vec3(3.55, -0.85, 0),
-                            Vec3(4.05, 0.45, 0), Vec3(2.85, -0.55, 0)}) {
+                             Vec3(4.05, 0.45, 0), Vec3(2.85, -0.55, 0)}) {
     EXPECT_EQ(ghostVoxelsAfterAPersonLeaves(plus, corner), 0) << corner.transpose();
     fixed_total += ghostVoxelsAfterAPersonLeaves(fixed_grid, corner);
   }

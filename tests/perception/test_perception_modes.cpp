@@ -25,7 +25,8 @@ TEST(PerceptionConfig, ShippedFileLoadsWithTheAuthorsDefaults) {
 }
 
 TEST(PerceptionConfig, UnknownKeyIsAConfigErrorNamingIt) {
-  const ConfigNode c = parseConfigText("mode: vision\noccupancy_map:\n  resolution_m: 0.1\n  p_hitt: 0.7\n", "p.yaml");
+  const ConfigNode c = parseConfigText(
+      "mode: vision\noccupancy_map:\n  resolution_m: 0.1\n  p_hitt: 0.7\n", "p.yaml");
   try {
     makePerception(c, test::testWorld());
     FAIL();
@@ -33,8 +34,9 @@ TEST(PerceptionConfig, UnknownKeyIsAConfigErrorNamingIt) {
     EXPECT_EQ(e.key(), "occupancy_map.p_hitt");
     EXPECT_EQ(e.line(), 4);
   }
-  EXPECT_THROW(makePerception(parseConfigText("mode: vision\ntraker: {}\n", "p.yaml"), test::testWorld()),
-               ConfigError);
+  EXPECT_THROW(
+      makePerception(parseConfigText("mode: vision\ntraker: {}\n", "p.yaml"), test::testWorld()),
+      ConfigError);
 }
 
 TEST(PerceptionConfig, UnknownModeAndBadValuesAreConfigErrors) {
@@ -45,20 +47,29 @@ TEST(PerceptionConfig, UnknownModeAndBadValuesAreConfigErrors) {
     EXPECT_EQ(e.key(), "mode");
     EXPECT_NE(std::string(e.what()).find("lidar"), std::string::npos);
   }
-  EXPECT_THROW(makePerception(parseConfigText("occupancy_map: {}\n", "p.yaml"), test::testWorld()), ConfigError);
-  EXPECT_THROW(makePerception(parseConfigText("mode: vision\noccupancy_map: {p_hit: 1.5}\n", "p.yaml"),
-                              test::testWorld()),
+  EXPECT_THROW(makePerception(parseConfigText("occupancy_map: {}\n", "p.yaml"), test::testWorld()),
                ConfigError);
-  EXPECT_THROW(makePerception(parseConfigText("mode: vision\nmap_depth_fusion: {square_footprint: min}\n", "p.yaml"),
-                              test::testWorld()),
-               ConfigError);
+  EXPECT_THROW(
+      makePerception(parseConfigText("mode: vision\noccupancy_map: {p_hit: 1.5}\n", "p.yaml"),
+                     test::testWorld()),
+      ConfigError);
+  EXPECT_THROW(
+      makePerception(
+          parseConfigText("mode: vision\nmap_depth_fusion: {square_footprint: min}\n", "p.yaml"),
+          test::testWorld()),
+      ConfigError);
 }
 
 TEST(PerceptionModes, FactoryBuildsEachMode) {
-  EXPECT_NE(dynamic_cast<VisionPerception*>(makePerception(withMode("vision"), test::testWorld()).get()), nullptr);
-  EXPECT_NE(dynamic_cast<GroundTruthPerception*>(makePerception(withMode("ground_truth"), test::testWorld()).get()),
+  EXPECT_NE(
+      dynamic_cast<VisionPerception*>(makePerception(withMode("vision"), test::testWorld()).get()),
+      nullptr);
+  EXPECT_NE(dynamic_cast<GroundTruthPerception*>(
+                makePerception(withMode("ground_truth"), test::testWorld()).get()),
             nullptr);
-  EXPECT_NE(dynamic_cast<MapOnlyPerception*>(makePerception(withMode("map_only"), test::testWorld()).get()), nullptr);
+  EXPECT_NE(dynamic_cast<MapOnlyPerception*>(
+                makePerception(withMode("map_only"), test::testWorld()).get()),
+            nullptr);
 }
 
 TEST(PerceptionModes, GroundTruthReturnsTheTrueObstaclesInView) {
@@ -70,7 +81,8 @@ TEST(PerceptionModes, GroundTruthReturnsTheTrueObstaclesInView) {
   PerceptionInput in;
   in.true_moving_obstacles = {ahead, behind, far};
   for (int i = 0; i < 6; ++i) {
-    const DepthFrame f = test::renderDepth({person}, test::levelCameraPose(Vec3(0, 0, 1), 0.0), i / 30.0);
+    const DepthFrame f =
+        test::renderDepth({person}, test::levelCameraPose(Vec3(0, 0, 1), 0.0), i / 30.0);
     in.frame = &f;
     p->processFrame(in);
   }
@@ -92,7 +104,8 @@ TEST(PerceptionModes, MapOnlyBuildsTheMapAndReportsNoObstacles) {
   PerceptionInput in;
   in.true_moving_obstacles = {DynamicObstacle{1, person.center, Vec3(0, 1, 0), person.size}};
   for (int i = 0; i < 6; ++i) {
-    const DepthFrame f = test::renderDepth({person}, test::levelCameraPose(Vec3(0, 0, 1), 0.0), i / 30.0);
+    const DepthFrame f =
+        test::renderDepth({person}, test::levelCameraPose(Vec3(0, 0, 1), 0.0), i / 30.0);
     in.frame = &f;
     p->processFrame(in);
   }
@@ -104,10 +117,10 @@ TEST(CameraView, RangeAndFieldOfView) {
   const Iso3 cam = test::levelCameraPose(Vec3(0, 0, 1), M_PI / 2);  // looking along +y
   CameraViewConfig v;
   EXPECT_TRUE(isInCameraView(Vec3(0, 5, 1), cam, v));
-  EXPECT_TRUE(isInCameraView(Vec3(3, 4, 1), cam, v));    // 37 deg off axis, inside +-45
-  EXPECT_FALSE(isInCameraView(Vec3(4, 3, 1), cam, v));   // 53 deg
+  EXPECT_TRUE(isInCameraView(Vec3(3, 4, 1), cam, v));     // 37 deg off axis, inside +-45
+  EXPECT_FALSE(isInCameraView(Vec3(4, 3, 1), cam, v));    // 53 deg
   EXPECT_FALSE(isInCameraView(Vec3(0, 7.5, 1), cam, v));  // beyond 7 m
-  EXPECT_FALSE(isInCameraView(Vec3(0, -2, 1), cam, v));  // behind
+  EXPECT_FALSE(isInCameraView(Vec3(0, -2, 1), cam, v));   // behind
 }
 
 }  // namespace

@@ -12,7 +12,8 @@ int occupiedIn(const OccupancyMap& map, const Vec3& lo_p, const Vec3& hi_p) {
   int n = 0;
   for (int z = lo.z(); z <= hi.z(); ++z)
     for (int y = lo.y(); y <= hi.y(); ++y)
-      for (int x = lo.x(); x <= hi.x(); ++x) n += map.isOccupiedAt(map.linear(Index3(x, y, z))) ? 1 : 0;
+      for (int x = lo.x(); x <= hi.x(); ++x)
+        n += map.isOccupiedAt(map.linear(Index3(x, y, z))) ? 1 : 0;
   return n;
 }
 
@@ -41,7 +42,8 @@ void runPassage(P& p, double wall_x = 4.8, bool noise = false) {
     p.processFrame(in);
   }
   for (int i = 90; i < 100; ++i) {
-    const DepthFrame f = test::renderDepth({test::groundSlab()}, test::levelCameraPose(cam, M_PI), i / 30.0);
+    const DepthFrame f =
+        test::renderDepth({test::groundSlab()}, test::levelCameraPose(cam, M_PI), i / 30.0);
     in.frame = &f;
     p.processFrame(in);
   }

@@ -57,7 +57,8 @@ Followed followReversal(const DynamicObstacleTrackerConfig& tc, double speed, Me
   const int reverse_at = 60;
   int settled = -1;
   for (int i = 0; i < 120; ++i) {
-    const double y = i < reverse_at ? -1.0 + speed * i * kDt : -1.0 + speed * (2 * reverse_at - i) * kDt;
+    const double y =
+        i < reverse_at ? -1.0 + speed * i * kDt : -1.0 + speed * (2 * reverse_at - i) * kDt;
     tracker.update({measure(y)}, i * kDt);
     EXPECT_EQ(tracker.tracks().size(), 1u);
     if (i < reverse_at) continue;
@@ -170,7 +171,6 @@ TEST(EdgeConsistency, OneSidedGrowthIsNeverConfirmedDynamic) {
   }
 }
 
-
 // The reported position of a confirmed obstacle is the filtered centre predicted ahead by
 // latency_compensation_s at the reported velocity; every measured centre is first moved away
 // from the camera by surface_offset_m + surface_offset_per_m2 * d^2 at its distance d, so the
@@ -201,8 +201,10 @@ TEST(ReportedPosition, CorrectsLatencyAndSurfaceBias) {
     confirmed = true;
     ASSERT_EQ(out.size(), 1u);
     const Track& t = tracker.tracks().front();
-    EXPECT_NEAR((out.front().position.head<2>() - (t.box.center.head<2>() + 0.05 * t.reported_velocity)).norm(),
-                0.0, 1e-12);
+    EXPECT_NEAR(
+        (out.front().position.head<2>() - (t.box.center.head<2>() + 0.05 * t.reported_velocity))
+            .norm(),
+        0.0, 1e-12);
     if (i >= 60) {  // converged: the true position and velocity
       EXPECT_NEAR(t.box.center.x(), x, 0.005) << "frame " << i;
       EXPECT_NEAR(t.reported_velocity.x(), -1.0, 0.01) << "frame " << i;
@@ -222,12 +224,12 @@ TEST(ReportedPosition, CorrectsLatencyAndSurfaceBias) {
   EXPECT_GT(biased.tracks().front().reported_velocity.x(), -0.95);
   // Released values: the reported position is the filtered centre.
   DynamicObstacleTracker released(DynamicObstacleTrackerConfig{}, plus.dynamic_filter);
-  for (int i = 0; i < 60; ++i) released.update({test::personBox(3.0, -1.0 + i * kDt)}, i * kDt, camera);
+  for (int i = 0; i < 60; ++i)
+    released.update({test::personBox(3.0, -1.0 + i * kDt)}, i * kDt, camera);
   ASSERT_FALSE(released.dynamicObstacles().empty());
   EXPECT_EQ(released.dynamicObstacles().front().position.head<2>(),
             released.tracks().front().box.center.head<2>());
 }
-
 
 // A person-shaped box walking at 1 m/s is confirmed dynamic; the same box with its proposal
 // cut by the image's side (the flag the vision pipeline sets from image_border_px) never is.
@@ -248,7 +250,6 @@ TEST(ImageBorder, ABoxCutByTheViewIsNeverConfirmedDynamic) {
       EXPECT_GT(dynamic_frames, 10);
   }
 }
-
 
 // The change detector follows an instant reversal within 5 frames, sooner than the
 // velocity-consistency gate alone, with one restart.
@@ -325,12 +326,13 @@ TEST(SizeJump, ReportedVelocityHoldsWhileThePersonIsHidden) {
       tracker.update({b}, i * kDt);
       ASSERT_EQ(tracker.tracks().size(), 1u);
       if (i >= 50 && i < 60)
-        worst[c] = std::max(worst[c], (tracker.tracks().front().reported_velocity - Vec2(0.0, 1.0)).norm());
+        worst[c] = std::max(worst[c],
+                            (tracker.tracks().front().reported_velocity - Vec2(0.0, 1.0)).norm());
     }
     EXPECT_EQ(tracker.tracks().front().restarts, 0);
   }
-  std::printf("worst reported velocity error while hidden: %.3f m/s (hold), %.3f m/s (off)\n", worst[0],
-              worst[1]);
+  std::printf("worst reported velocity error while hidden: %.3f m/s (hold), %.3f m/s (off)\n",
+              worst[0], worst[1]);
   EXPECT_LT(worst[0], 0.1);
   EXPECT_GT(worst[1], 2.0 * worst[0]);
 }
@@ -349,7 +351,8 @@ TEST(ChangeDetector, BadKeysAreRejected) {
   YAML::Node n;
   n["change_time_min_frames"] = 0.5;
   n["change_time_max_frames"] = 0.2;
-  EXPECT_THROW(DynamicObstacleTrackerConfig::fromConfig(ConfigNode(n, "test.yaml", "")), ConfigError);
+  EXPECT_THROW(DynamicObstacleTrackerConfig::fromConfig(ConfigNode(n, "test.yaml", "")),
+               ConfigError);
 }
 
 }  // namespace

@@ -17,34 +17,34 @@ class GridMap : public StaticMapView {
   // The map covers [origin, origin + extent); outside counts as occupied.
   GridMap(const Vec3& origin, const Vec3& extent, double resolution, double inflation_m)
       : origin_(origin), res_(resolution), inflation_(inflation_m) {
-    for (int d = 0; d < 3; ++d) dims_[d] = std::max(1, static_cast<int>(std::ceil(extent[d] / res_)));
+    for (int d = 0; d < 3; ++d)
+      dims_[d] = std::max(1, static_cast<int>(std::ceil(extent[d] / res_)));
     occupied_.assign(static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2], 0);
     inflated_ = occupied_;
   }
 
   void addBox(const Box3& box) {
     boxes_.push_back(box);
-    rasterise(box.min() - Vec3::Constant(inflation_), box.max() + Vec3::Constant(inflation_),
-              [&](const Vec3& p) { return box.contains(p); },
-              [&](const Vec3& p) {
-                return ((p - box.center).cwiseAbs().array() <=
-                        (0.5 * box.size.array() + inflation_))
-                    .all();
-              });
+    rasterise(
+        box.min() - Vec3::Constant(inflation_), box.max() + Vec3::Constant(inflation_),
+        [&](const Vec3& p) { return box.contains(p); },
+        [&](const Vec3& p) {
+          return ((p - box.center).cwiseAbs().array() <= (0.5 * box.size.array() + inflation_))
+              .all();
+        });
   }
 
   // Vertical cylinder of radius r between z0 and z1.
   void addCylinder(const Vec2& c, double r, double z0, double z1) {
     const Vec3 lo(c.x() - r - inflation_, c.y() - r - inflation_, z0 - inflation_);
     const Vec3 hi(c.x() + r + inflation_, c.y() + r + inflation_, z1 + inflation_);
-    rasterise(lo, hi,
-              [&](const Vec3& p) {
-                return (p.head<2>() - c).norm() <= r && p.z() >= z0 && p.z() <= z1;
-              },
-              [&](const Vec3& p) {
-                return (p.head<2>() - c).norm() <= r + inflation_ && p.z() >= z0 - inflation_ &&
-                       p.z() <= z1 + inflation_;
-              });
+    rasterise(
+        lo, hi,
+        [&](const Vec3& p) { return (p.head<2>() - c).norm() <= r && p.z() >= z0 && p.z() <= z1; },
+        [&](const Vec3& p) {
+          return (p.head<2>() - c).norm() <= r + inflation_ && p.z() >= z0 - inflation_ &&
+                 p.z() <= z1 + inflation_;
+        });
   }
 
   double resolution() const override { return res_; }
@@ -73,8 +73,10 @@ class GridMap : public StaticMapView {
   void rasterise(const Vec3& lo, const Vec3& hi, Occ occ, Inf inf) {
     int a[3], b[3];
     for (int d = 0; d < 3; ++d) {
-      a[d] = std::clamp(static_cast<int>(std::floor((lo[d] - origin_[d]) / res_)) - 1, 0, dims_[d] - 1);
-      b[d] = std::clamp(static_cast<int>(std::floor((hi[d] - origin_[d]) / res_)) + 1, 0, dims_[d] - 1);
+      a[d] = std::clamp(static_cast<int>(std::floor((lo[d] - origin_[d]) / res_)) - 1, 0,
+                        dims_[d] - 1);
+      b[d] = std::clamp(static_cast<int>(std::floor((hi[d] - origin_[d]) / res_)) + 1, 0,
+                        dims_[d] - 1);
     }
     for (int z = a[2]; z <= b[2]; ++z)
       for (int y = a[1]; y <= b[1]; ++y)

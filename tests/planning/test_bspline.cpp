@@ -11,7 +11,8 @@ namespace {
 ControlPoints randomPoints(int n, std::uint64_t seed) {
   Rng rng(seed);
   ControlPoints p(3, n);
-  for (int i = 0; i < n; ++i) p.col(i) = Vec3(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-1, 1));
+  for (int i = 0; i < n; ++i)
+    p.col(i) = Vec3(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-1, 1));
   return p;
 }
 
@@ -46,7 +47,8 @@ TEST(Bspline, DerivativeControlPointsDescribeTheDerivativeSplines) {
     EXPECT_LT((traj.velocity(t) - 0.5 * (v.col(s) + v.col(s + 1))).norm(), 1e-9);
     EXPECT_LT((traj.acceleration(t) - a.col(s)).norm(), 1e-9);
     // Jerk is constant over a segment.
-    const Vec3 jerk = (traj.acceleration(t + 0.75 * dt) - traj.acceleration(t + 0.25 * dt)) / (0.5 * dt);
+    const Vec3 jerk =
+        (traj.acceleration(t + 0.75 * dt) - traj.acceleration(t + 0.25 * dt)) / (0.5 * dt);
     EXPECT_LT((jerk - j.col(s)).norm(), 1e-8 * (1 + jerk.norm()));
   }
 }

@@ -59,7 +59,9 @@ TEST(CostTerms, SmoothnessGradient) {
   const double dt = 0.1;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     const ControlPoints p = wigglyPath(15, dt, seed, 0.1);
-    const CostFn f = [&](const ControlPoints& q, ControlPoints* g) { return smoothnessCost(q, dt, g); };
+    const CostFn f = [&](const ControlPoints& q, ControlPoints* g) {
+      return smoothnessCost(q, dt, g);
+    };
     EXPECT_LT(gradientError(f, p), 1e-5) << "seed " << seed;
   }
 }
@@ -71,7 +73,8 @@ TEST(CostTerms, StaticGuideGradientInAllBranches) {
     ControlPoints p = wigglyPath(10, 0.1, 100 + k, 0.3);
     std::vector<GuidePair> pairs;
     for (int i = 3; i < 7; ++i) {
-      const Vec3 dir = Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)).normalized();
+      const Vec3 dir =
+          Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)).normalized();
       // Signed distance spread over all branches: far inside (quadratic part), cubic part,
       // satisfied.
       const double sd = rng.uniform(-1.5, 1.0);
@@ -88,7 +91,8 @@ TEST(CostTerms, StaticGuideGradientInAllBranches) {
   }
   // The penalty is C1 at e = d_safe and zero for satisfied constraints.
   double g1, g2;
-  EXPECT_NEAR(guidePenalty(d_safe - 1e-9, d_safe, &g1), guidePenalty(d_safe + 1e-9, d_safe, &g2), 1e-8);
+  EXPECT_NEAR(guidePenalty(d_safe - 1e-9, d_safe, &g1), guidePenalty(d_safe + 1e-9, d_safe, &g2),
+              1e-8);
   EXPECT_NEAR(g1, g2, 1e-7);
   EXPECT_EQ(guidePenalty(-0.1, d_safe, &g1), 0.0);
   // The paper's Eqn. 6 is the cubic everywhere; the continuation is gentler beyond d_safe.
@@ -153,8 +157,12 @@ TEST(RecedingHorizonField, PenetrationIsTheDepthIntoTheCone) {
   EXPECT_GT(case2, 5);
   // The apex is the tip: past it nothing, just before it a thin positive depth.
   const Vec2 dir = (apex - c).normalized();
-  EXPECT_LT(field.penetration(0, Vec3(apex.x() + 0.1 * dir.x(), apex.y() + 0.1 * dir.y(), 1.0), nullptr), 0.0);
-  EXPECT_GT(field.penetration(0, Vec3(apex.x() - 0.1 * dir.x(), apex.y() - 0.1 * dir.y(), 1.0), nullptr), 0.0);
+  EXPECT_LT(
+      field.penetration(0, Vec3(apex.x() + 0.1 * dir.x(), apex.y() + 0.1 * dir.y(), 1.0), nullptr),
+      0.0);
+  EXPECT_GT(
+      field.penetration(0, Vec3(apex.x() - 0.1 * dir.x(), apex.y() - 0.1 * dir.y(), 1.0), nullptr),
+      0.0);
   // Far above the obstacle: unaffected with the vertical band (ours), affected without it
   // (the paper's planar field).
   EXPECT_LT(field.penetration(0, Vec3(1, 2, 3.5), nullptr), 0.0);

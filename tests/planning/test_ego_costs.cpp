@@ -72,7 +72,8 @@ TEST(EgoCosts, CollisionGradientMatchesFiniteDifferencesInEveryRegime) {
   // d = (Q - p).v: beyond the clearance (no cost), within it (cubic), and buried (quadratic),
   // plus two pairs on one point.
   const double ds[] = {0.8, 0.3, 0.1, -0.4, -1.2};
-  const Vec3 dirs[] = {Vec3(0, 1, 0), Vec3(0.6, 0.8, 0), Vec3(0, 0, 1), Vec3(-1, 0, 0), Vec3(0, -1, 0)};
+  const Vec3 dirs[] = {Vec3(0, 1, 0), Vec3(0.6, 0.8, 0), Vec3(0, 0, 1), Vec3(-1, 0, 0),
+                       Vec3(0, -1, 0)};
   for (int k = 0; k < 5; ++k) {
     GuidePair p;
     p.index = 3 + k;
@@ -84,7 +85,9 @@ TEST(EgoCosts, CollisionGradientMatchesFiniteDifferencesInEveryRegime) {
   extra.direction = Vec3(0, -1, 0);
   extra.point = q.col(extra.index) + 0.2 * Vec3(0, 1, 0);
   pairs.push_back(extra);
-  const CostFn f = [&](const ControlPoints& p, ControlPoints* g) { return egoCollisionCost(p, pairs, s, g); };
+  const CostFn f = [&](const ControlPoints& p, ControlPoints* g) {
+    return egoCollisionCost(p, pairs, s, g);
+  };
   EXPECT_LT(gradientError(f, q), 1e-5);
   // The hinge: c = s - d.
   std::vector<GuidePair> one{pairs[1]};
@@ -93,7 +96,8 @@ TEST(EgoCosts, CollisionGradientMatchesFiniteDifferencesInEveryRegime) {
   EXPECT_EQ(egoCollisionCost(q, far, s, nullptr), 0.0);
   std::vector<GuidePair> deep{pairs[4]};
   const double c = s + 1.2;
-  EXPECT_NEAR(egoCollisionCost(q, deep, s, nullptr), 3 * s * c * c - 3 * s * s * c + s * s * s, 1e-9);
+  EXPECT_NEAR(egoCollisionCost(q, deep, s, nullptr), 3 * s * c * c - 3 * s * s * c + s * s * s,
+              1e-9);
 }
 
 TEST(EgoCosts, FittingGradientMatchesFiniteDifferencesAndIsAnisotropic) {

@@ -36,8 +36,9 @@ struct Step {
 };
 
 // Ideal tracking: the state at t + 0.01 is the setpoint for that time; no setpoint = hold.
-std::vector<Step> fly(Planner* planner, const StaticMapView& map, const Vec3& start, const Vec3& goal,
-                      double t_max, const std::function<void(double, const VehicleState&)>& hook = {}) {
+std::vector<Step> fly(Planner* planner, const StaticMapView& map, const Vec3& start,
+                      const Vec3& goal, double t_max,
+                      const std::function<void(double, const VehicleState&)>& hook = {}) {
   VehicleState s;
   s.position = start;
   planner->reset(s, goal);
@@ -70,7 +71,7 @@ std::vector<Step> fly(Planner* planner, const StaticMapView& map, const Vec3& st
 }
 
 void addPillarField(GridMap* map) {
-  const Vec2 pillars[] = {{3.0, 0.2}, {4.5, -1.2}, {5.0, 1.3}, {6.5, -0.1}, {8.0, 1.0},
+  const Vec2 pillars[] = {{3.0, 0.2},  {4.5, -1.2}, {5.0, 1.3},   {6.5, -0.1}, {8.0, 1.0},
                           {8.5, -1.4}, {10.0, 0.3}, {11.5, -0.9}, {12.0, 1.5}};
   for (const Vec2& c : pillars) map->addCylinder(c, 0.3, 0.0, 3.0);
 }
@@ -110,20 +111,21 @@ TEST(EgoPlanner, StopsInFrontOfAWallThatAppearsAndResumesWhenItIsGone) {
   EgoPlanner planner{EgoPlannerConfig{}};
   const Vec3 goal(20.0, 0.0, 1.0);
   double wall_x = 0.0, appear_t = -1.0, remove_t = -1.0;
-  const auto steps = fly(&planner, map, Vec3(0, 0, 1), goal, 40.0, [&](double t, const VehicleState& s) {
-    if (appear_t < 0.0 && s.position.x() > 6.0) {
-      appear_t = t;
-      wall_x = s.position.x() + 1.3;
-      walled = std::make_unique<GridMap>(origin, extent, 0.1, 0.25);
-      corridor(walled.get());
-      walled->addBox(Box3{Vec3(wall_x, 0, 1.5), Vec3(0.2, 3.4, 3.0)});
-      map.set(walled.get());
-    }
-    if (appear_t >= 0.0 && remove_t < 0.0 && t > appear_t + 1.5) {
-      remove_t = t;
-      map.set(&open_map);
-    }
-  });
+  const auto steps =
+      fly(&planner, map, Vec3(0, 0, 1), goal, 40.0, [&](double t, const VehicleState& s) {
+        if (appear_t < 0.0 && s.position.x() > 6.0) {
+          appear_t = t;
+          wall_x = s.position.x() + 1.3;
+          walled = std::make_unique<GridMap>(origin, extent, 0.1, 0.25);
+          corridor(walled.get());
+          walled->addBox(Box3{Vec3(wall_x, 0, 1.5), Vec3(0.2, 3.4, 3.0)});
+          map.set(walled.get());
+        }
+        if (appear_t >= 0.0 && remove_t < 0.0 && t > appear_t + 1.5) {
+          remove_t = t;
+          map.set(&open_map);
+        }
+      });
   ASSERT_GT(appear_t, 0.0);
   ASSERT_GT(remove_t, 0.0);
   EXPECT_GE(planner.emergencyStops(), 1);
@@ -159,11 +161,13 @@ TEST(EgoPlanner, StopsInFrontOfAWallThatAppearsAndResumesWhenItIsGone) {
 }
 
 TEST(EgoPlanner, UnknownConfigKeyIsAConfigError) {
-  const ConfigNode bad = parseConfigText("type: ego\nmanager: {planning_horizon: 7.5, bogus: 1}\n", "bad.yaml");
+  const ConfigNode bad =
+      parseConfigText("type: ego\nmanager: {planning_horizon: 7.5, bogus: 1}\n", "bad.yaml");
   EXPECT_THROW(makeEgoPlanner(bad), ConfigError);
   const ConfigNode bad_top = parseConfigText("type: ego\nlambda_smooth: 1.0\n", "bad_top.yaml");
   EXPECT_THROW(makeEgoPlanner(bad_top), ConfigError);
-  const ConfigNode ok = parseConfigText("type: ego\noptimization: {lambda_collision: 0.5}\n", "ok.yaml");
+  const ConfigNode ok =
+      parseConfigText("type: ego\noptimization: {lambda_collision: 0.5}\n", "ok.yaml");
   EXPECT_NE(makeEgoPlanner(ok), nullptr);
 }
 

@@ -57,7 +57,8 @@ TEST(GuidePoints, AstarFindsAFreePathAndShortcutKeepsItFree) {
   for (const Vec3& q : r.path) EXPECT_FALSE(map.isInflatedOccupied(q));
   const auto sc = shortcutPath(r.path, map);
   EXPECT_LT(sc.size(), r.path.size());
-  for (std::size_t i = 0; i + 1 < sc.size(); ++i) EXPECT_FALSE(map.isInflatedOccupiedLine(sc[i], sc[i + 1]));
+  for (std::size_t i = 0; i + 1 < sc.size(); ++i)
+    EXPECT_FALSE(map.isInflatedOccupiedLine(sc[i], sc[i + 1]));
   // Bounded search: a goal walled in fails with a reason, not a hang.
   GridMap closed(Vec3(-2, -5, 0), Vec3(14, 10, 3), 0.1, 0.0);
   closed.addBox(Box3{Vec3(3, 0, 1.5), Vec3(0.2, 20, 3)});
@@ -72,8 +73,10 @@ TEST(GuidePoints, GuidePointsLieOnTheDetourInOrderAndFree) {
   const GridMap map = pillarMap();
   const ControlPoints pts = straightPoints(Vec3(0, 0, 1), Vec3(6, 0, 1), 51);
   std::vector<bool> flagged(static_cast<std::size_t>(pts.cols()), false);
-  for (int i = 0; i < pts.cols(); ++i) flagged[static_cast<std::size_t>(i)] = map.isInflatedOccupied(pts.col(i));
-  const auto runs = GuidePointAssigner::findCollisionRuns(flagged, 3, static_cast<int>(pts.cols()) - 4);
+  for (int i = 0; i < pts.cols(); ++i)
+    flagged[static_cast<std::size_t>(i)] = map.isInflatedOccupied(pts.col(i));
+  const auto runs =
+      GuidePointAssigner::findCollisionRuns(flagged, 3, static_cast<int>(pts.cols()) - 4);
   ASSERT_EQ(runs.size(), 1u);
   ASSERT_GE(runs[0].colliding.size(), 5u);
 

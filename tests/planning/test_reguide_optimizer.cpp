@@ -74,7 +74,8 @@ TEST(ReguideOptimizer, ThroughAWallOfPillarsCollisionFreeWithClearance) {
 double maxConePenetration(const BsplineTrajectory& traj, const RecedingHorizonField& field) {
   double worst = -1e9;
   for (int k = 0; k <= 1000; ++k)
-    worst = std::max(worst, field.penetration(0, traj.position(traj.duration() * k / 1000), nullptr));
+    worst =
+        std::max(worst, field.penetration(0, traj.position(traj.duration() * k / 1000), nullptr));
   return worst;
 }
 
@@ -101,7 +102,8 @@ ConeResult personWalkingAcross(VigoPlannerConfig rh) {
   circle.optimizer.dynamic_check = DynamicCheckMode::kCurrent;
   const ControlPoints init = initial(Vec3(0, 0, 1), Vec3(8, 0, 1), rh);
 
-  const ReguideResult with_rh = ReguideOptimizer(rh.optimizer).optimize(init, rh.knot_interval_s, map, {person});
+  const ReguideResult with_rh =
+      ReguideOptimizer(rh.optimizer).optimize(init, rh.knot_interval_s, map, {person});
   const ReguideResult only_circle =
       ReguideOptimizer(circle.optimizer).optimize(init, circle.knot_interval_s, map, {person});
   EXPECT_TRUE(with_rh.success) << with_rh.failure;
@@ -169,7 +171,8 @@ TEST(ReguideOptimizer, BlockedProblemFailsWithAReason) {
   map.addBox(Box3{Vec3(4, 0, 1.5), Vec3(0.4, 12.0, 3.0)});  // wall across the whole map
   VigoPlannerConfig cfg = defaultConfig();
   const ControlPoints init = initial(Vec3(0, 0, 1), Vec3(7, 0, 1), cfg);
-  const ReguideResult r = ReguideOptimizer(cfg.optimizer).optimize(init, cfg.knot_interval_s, map, {});
+  const ReguideResult r =
+      ReguideOptimizer(cfg.optimizer).optimize(init, cfg.knot_interval_s, map, {});
   EXPECT_FALSE(r.success);
   EXPECT_FALSE(r.failure.empty());
 }

@@ -73,7 +73,8 @@ Outcome fly(Planner& planner, const GridMap& map, const Vec3& start, const Vec3&
     for (DynamicObstacle o : people) {
       o.position += o.velocity * t;
       if (t < visible_until_s) in.obstacles.push_back(o);
-      out.min_person_distance = std::min(out.min_person_distance, (state.position - o.position).head<2>().norm());
+      out.min_person_distance =
+          std::min(out.min_person_distance, (state.position - o.position).head<2>().norm());
     }
     planner.tick(in);
     const auto sp = planner.setpoint(t + 0.01);
@@ -82,7 +83,9 @@ Outcome fly(Planner& planner, const GridMap& map, const Vec3& start, const Vec3&
       state.velocity = sp->velocity;
       state.acceleration = sp->acceleration;
       state.attitude = Quat(Eigen::AngleAxisd(sp->yaw, Vec3::UnitZ()));
-      if (have_yaw) out.max_yaw_step = std::max(out.max_yaw_step, std::abs(std::remainder(sp->yaw - last_yaw, 2 * M_PI)));
+      if (have_yaw)
+        out.max_yaw_step =
+            std::max(out.max_yaw_step, std::abs(std::remainder(sp->yaw - last_yaw, 2 * M_PI)));
       last_yaw = sp->yaw;
       have_yaw = true;
     } else {
@@ -123,8 +126,8 @@ TEST(VigoPlanner, ReachesAGoal15mAwayThroughPillars) {
     const GridMap map = forestMap(pillarField(seed, 18));
     const Outcome o = fly(*planner, map, Vec3(0, 0, 1), Vec3(15, 0, 1), {}, 40.0);
     EXPECT_TRUE(o.reached) << "seed " << seed << ": " << planner->lastFailure() << " at "
-                           << o.flown.back().transpose() << " replans " << o.replans
-                           << " failures " << o.failures;
+                           << o.flown.back().transpose() << " replans " << o.replans << " failures "
+                           << o.failures;
     EXPECT_FALSE(o.entered_inflation) << "seed " << seed;
     EXPECT_GT(o.replans, 50);
     // Yaw is rate-limited (1.5 rad/s -> 0.015 rad per 10 ms tick, plus interpolation slack).
@@ -160,22 +163,25 @@ TEST(VigoPlanner, FliesNearCruiseSpeedInFreeSpaceWithinTheLimits) {
   const VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoYaml());
   const GridMap map = forestMap({});
   const double d = 10.0 / std::sqrt(2.0);
-  for (const auto& [start, goal] : {std::pair{Vec3(0, 0, 1), Vec3(10, 0, 1)},
-                                    std::pair{Vec3(0, -5, 1), Vec3(d, d - 5, 1)}}) {
+  for (const auto& [start, goal] :
+       {std::pair{Vec3(0, 0, 1), Vec3(10, 0, 1)}, std::pair{Vec3(0, -5, 1), Vec3(d, d - 5, 1)}}) {
     const Outcome o = fly(*planner, map, start, goal, {}, 30.0);
     ASSERT_TRUE(o.reached) << planner->lastFailure();
     const double flight_s = 0.01 * static_cast<double>(o.flown.size());
     double v_peak = 0.0, a_peak = 0.0, t_1mps = -1.0;
     std::vector<Vec3> v;
-    for (std::size_t i = 1; i < o.flown.size(); ++i) v.push_back((o.flown[i] - o.flown[i - 1]) / 0.01);
+    for (std::size_t i = 1; i < o.flown.size(); ++i)
+      v.push_back((o.flown[i] - o.flown[i - 1]) / 0.01);
     for (std::size_t i = 0; i < v.size(); ++i) {
       v_peak = std::max(v_peak, v[i].norm());
       if (t_1mps < 0.0 && v[i].norm() >= 1.0) t_1mps = 0.01 * static_cast<double>(i + 1);
       // Acceleration over 0.1 s windows (finite differences of positions are noisy at 10 ms).
       if (i >= 10) a_peak = std::max(a_peak, (v[i] - v[i - 10]).norm() / 0.1);
     }
-    std::printf("to %.2f %.2f: flight %.2f s, 1 m/s after %.2f s, peak speed %.3f m/s, peak acc %.3f m/s^2\n",
-                goal.x(), goal.y(), flight_s, t_1mps, v_peak, a_peak);
+    std::printf(
+        "to %.2f %.2f: flight %.2f s, 1 m/s after %.2f s, peak speed %.3f m/s, peak acc %.3f "
+        "m/s^2\n",
+        goal.x(), goal.y(), flight_s, t_1mps, v_peak, a_peak);
     // 10 m at 1.5 m/s is 6.7 s; speeding up and slowing down at a_max adds ~0.75 s.
     EXPECT_LT(flight_s, 9.0);
     EXPECT_GT(t_1mps, 0.0);
@@ -357,28 +363,34 @@ TEST(VigoPlannerConfig, AblationSwitches) {
   const VigoPlannerConfig a = VigoPlannerConfig::fromConfig(no_rh);
   EXPECT_FALSE(a.optimizer.field.use_prediction);
   EXPECT_EQ(a.optimizer.dynamic_check, DynamicCheckMode::kCurrent);
-  const ConfigNode no_vision = parseConfigText("type: vigo\ndynamic_cost:\n  enabled: false\n", "nv.yaml");
+  const ConfigNode no_vision =
+      parseConfigText("type: vigo\ndynamic_cost:\n  enabled: false\n", "nv.yaml");
   EXPECT_FALSE(VigoPlannerConfig::fromConfig(no_vision).optimizer.dynamic_enabled);
 }
 
 TEST(VigoPlannerConfig, UnknownKeysAndBadValuesThrow) {
   EXPECT_THROW(VigoPlannerConfig::fromConfig(parseConfigText("type: vigo\nbogus: 1\n", "a.yaml")),
                ConfigError);
+  EXPECT_THROW(
+      VigoPlannerConfig::fromConfig(parseConfigText("optimizer:\n  weight_smoth: 1.0\n", "b.yaml")),
+      ConfigError);
+  EXPECT_THROW(
+      VigoPlannerConfig::fromConfig(parseConfigText("guide_points:\n  max_nodez: 5\n", "c.yaml")),
+      ConfigError);
   EXPECT_THROW(VigoPlannerConfig::fromConfig(
-                   parseConfigText("optimizer:\n  weight_smoth: 1.0\n", "b.yaml")),
-               ConfigError);
-  EXPECT_THROW(VigoPlannerConfig::fromConfig(parseConfigText("guide_points:\n  max_nodez: 5\n", "c.yaml")),
-               ConfigError);
-  EXPECT_THROW(VigoPlannerConfig::fromConfig(parseConfigText("dynamic_cost:\n  check: sometimes\n", "d.yaml")),
+                   parseConfigText("dynamic_cost:\n  check: sometimes\n", "d.yaml")),
                ConfigError);
   EXPECT_THROW(VigoPlannerConfig::fromConfig(parseConfigText("limits:\n  v_max: -1\n", "e.yaml")),
                ConfigError);
-  EXPECT_THROW(VigoPlannerConfig::fromConfig(parseConfigText("navigation:\n  fallback_path: rrt\n", "g.yaml")),
+  EXPECT_THROW(VigoPlannerConfig::fromConfig(
+                   parseConfigText("navigation:\n  fallback_path: rrt\n", "g.yaml")),
                ConfigError);
-  EXPECT_FALSE(VigoPlannerConfig::fromConfig(parseConfigText("navigation:\n  fallback_path: none\n", "h.yaml"))
+  EXPECT_FALSE(VigoPlannerConfig::fromConfig(
+                   parseConfigText("navigation:\n  fallback_path: none\n", "h.yaml"))
                    .fallback_astar);
   try {
-    VigoPlannerConfig::fromConfig(parseConfigText("navigation:\n  replan_period_s: 0.1\n  typo: 2\n", "f.yaml"));
+    VigoPlannerConfig::fromConfig(
+        parseConfigText("navigation:\n  replan_period_s: 0.1\n  typo: 2\n", "f.yaml"));
     FAIL() << "expected ConfigError";
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.key(), "navigation.typo");

@@ -68,13 +68,14 @@ std::vector<EpisodeResult> scripted() {
   lost.first_dynamic_s = 2.5, lost.last_dynamic_s = 4.5;
   out.push_back(collisionWith(3, lost));  // lost
   MoverFacts tracked = lost;
-  tracked.last_dynamic_s = 5.9, tracked.dynamic_last_frame = true, tracked.in_view_last_frame = true;
+  tracked.last_dynamic_s = 5.9, tracked.dynamic_last_frame = true,
+  tracked.in_view_last_frame = true;
   out.push_back(collisionWith(4, tracked));  // tracked
   EpisodeResult wall = collisionWith(5, person("person_1"));
   wall.reason = "contact with wall_2";
   wall.facts.end = EndEvent::StaticContact;
   wall.facts.contact_mover = -1;
-  out.push_back(wall);  // static
+  out.push_back(wall);                                             // static
   out.push_back(freezeEpisode(1, EndEvent::NoPathTimeout, 1.25));  // blocked by a person
   out.push_back(freezeEpisode(2, EndEvent::NoPathTimeout, 4.0));   // static freeze
   out.push_back(freezeEpisode(3, EndEvent::TimeLimit, 0.0));       // time limit
@@ -106,7 +107,9 @@ class FailureBreakdownTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
   // The episodes as `vigo failures` reads them: through the store.
-  std::vector<EpisodeResult> stored() const { return ResultStore::openReadOnly(db_).episodes(false); }
+  std::vector<EpisodeResult> stored() const {
+    return ResultStore::openReadOnly(db_).episodes(false);
+  }
   const EpisodeResult& find(const std::vector<EpisodeResult>& eps, int run, int goal) const {
     for (const auto& r : eps)
       if (r.key.run == run && r.key.goal == goal) return r;
@@ -130,7 +133,8 @@ TEST_F(failure_breakdown, EachStoredEpisodeLandsInTheClassOfItsFacts) {
   EXPECT_EQ(cls(1, 3), FailureClass::FreezeTimeLimit);
   EXPECT_EQ(cls(1, 4), std::nullopt);  // success
   // The person radius moves the line between the two no-path freezes.
-  EXPECT_EQ(classifyEpisode(find(eps, 1, 2), FailureOptions{5.0}), FailureClass::FreezeBlockedByPerson);
+  EXPECT_EQ(classifyEpisode(find(eps, 1, 2), FailureOptions{5.0}),
+            FailureClass::FreezeBlockedByPerson);
   EXPECT_EQ(classifyEpisode(find(eps, 1, 1), FailureOptions{1.0}), FailureClass::FreezeStatic);
   // Facts that contradict the outcome are not guessed at.
   EpisodeResult odd = find(eps, 0, 4);
@@ -146,28 +150,37 @@ TEST_F(failure_breakdown, CountsPerMethodAndOneListingPerClass) {
   EXPECT_EQ(b.methods[0].success, 1);
   for (int n : b.methods[0].counts) EXPECT_EQ(n, 1);
   ASSERT_EQ(b.failures.size(), 9u);  // the success is not listed
-  for (std::size_t i = 0; i < b.failures.size(); ++i) EXPECT_EQ(b.failures[i].cls, allFailureClasses()[i]);
+  for (std::size_t i = 0; i < b.failures.size(); ++i)
+    EXPECT_EQ(b.failures[i].cls, allFailureClasses()[i]);
 }
 
 TEST_F(failure_breakdown, MarkdownHasTheCountsTheFactsAndTheReplayCommands) {
   const ResultStore store = ResultStore::openReadOnly(db_);
-  const FailureSource src{db_.string(), "paper", suiteFileFromConfig(store.experiment().config_text)};
+  const FailureSource src{db_.string(), "paper",
+                          suiteFileFromConfig(store.experiment().config_text)};
   EXPECT_EQ(src.suite_file, "scenarios/paper.yaml");
-  const std::string md = formatFailuresMarkdown(computeFailureBreakdown(store.episodes(false)), src);
-  EXPECT_NE(md.find("| method | episodes | success | unseen | seen_unconfirmed | lost | tracked | static | "
-                    "freeze_blocked_by_person | freeze_static | freeze_time_limit | unknown |"),
-            std::string::npos)
+  const std::string md =
+      formatFailuresMarkdown(computeFailureBreakdown(store.episodes(false)), src);
+  EXPECT_NE(
+      md.find(
+          "| method | episodes | success | unseen | seen_unconfirmed | lost | tracked | static | "
+          "freeze_blocked_by_person | freeze_static | freeze_time_limit | unknown |"),
+      std::string::npos)
       << md;
   EXPECT_NE(md.find("| vigo | 10 | 10.00 % (1) | 10.00 % (1) |"), std::string::npos) << md;
   EXPECT_NE(md.find("## unseen (1)"), std::string::npos) << md;
   EXPECT_NE(md.find("person_1: never in view"), std::string::npos) << md;
-  EXPECT_NE(md.find("person_1: in view 2.00-5.00 s, never among the dynamic obstacles"), std::string::npos) << md;
+  EXPECT_NE(md.find("person_1: in view 2.00-5.00 s, never among the dynamic obstacles"),
+            std::string::npos)
+      << md;
   EXPECT_NE(md.find("lost 1.50 s before the contact; out of view then"), std::string::npos) << md;
   EXPECT_NE(md.find("## tracked (1)"), std::string::npos) << md;
   EXPECT_NE(md.find("contact with wall_2"), std::string::npos) << md;
-  EXPECT_NE(md.find("held from 7.00 s; nearest person person_0 at 1.25 m"), std::string::npos) << md;
-  EXPECT_NE(md.find("`vigo episode scenarios/paper.yaml --env hall --goal 4 --run 0 --method vigo`"),
-            std::string::npos)
+  EXPECT_NE(md.find("held from 7.00 s; nearest person person_0 at 1.25 m"), std::string::npos)
+      << md;
+  EXPECT_NE(
+      md.find("`vigo episode scenarios/paper.yaml --env hall --goal 4 --run 0 --method vigo`"),
+      std::string::npos)
       << md;
   EXPECT_EQ(md.find("goal reached"), std::string::npos) << "a success is not listed";
 }
@@ -186,7 +199,8 @@ TEST_F(failure_breakdown, JsonHasTheCountsSharesAndTheFailuresByClass) {
   EXPECT_EQ(tracked.at("goal"), 4);
   EXPECT_EQ(tracked.at("recorded").at("end_event"), "moving_contact");
   EXPECT_EQ(tracked.at("recorded").at("movers").at(1).at("dynamic_last_frame"), true);
-  EXPECT_EQ(tracked.at("replay"), "vigo episode scenarios/paper.yaml --env hall --goal 4 --run 0 --method vigo");
+  EXPECT_EQ(tracked.at("replay"),
+            "vigo episode scenarios/paper.yaml --env hall --goal 4 --run 0 --method vigo");
   EXPECT_TRUE(j.at("failures").at("unknown").at(0).at("recorded").is_null());
   EXPECT_EQ(j.at("failures").at("freeze_time_limit").size(), 1u);
   EXPECT_FALSE(j.at("failures").contains("success"));

@@ -73,7 +73,7 @@ EpisodeResult episode(const std::string& method, const std::string& env, int run
   // file); two people, one seen and confirmed, one never (NaN = never, stored as NULL).
   r.facts.recorded = run != 3;
   if (r.facts.recorded) {
-    r.facts.end = r.outcome == Outcome::Success   ? EndEvent::GoalReached
+    r.facts.end = r.outcome == Outcome::Success  ? EndEvent::GoalReached
                   : r.outcome == Outcome::Freeze ? EndEvent::NoPathTimeout
                   : goal % 2 == 0                ? EndEvent::MovingContact
                                                  : EndEvent::StaticContact;
@@ -321,7 +321,8 @@ TEST_F(result_store, WrongSchemaVersionIsRefused) {
   const std::string before = readBytes(p);
   std::string msg = storeErrorOf([&] { ResultStore::createOrOpen(p, experiment()); });
   EXPECT_NE(msg.find("schema version 3"), std::string::npos) << msg;
-  EXPECT_NE(storeErrorOf([&] { ResultStore::openReadOnly(p); }).find("schema version 3"), std::string::npos);
+  EXPECT_NE(storeErrorOf([&] { ResultStore::openReadOnly(p); }).find("schema version 3"),
+            std::string::npos);
   EXPECT_EQ(readBytes(p), before);
 }
 
@@ -665,14 +666,17 @@ TEST_F(result_store, MergeComparesTheFailureFacts) {
   fillStore(file("a.sqlite"), experiment(), {r});
   r.facts.movers[1].dynamic_last_frame = false;
   fillStore(file("b.sqlite"), experiment(), {r});
-  std::string msg = storeErrorOf([&] { mergeStores(file("out.sqlite"), {file("a.sqlite"), file("b.sqlite")}); });
+  std::string msg = storeErrorOf([&] {
+    mergeStores(file("out.sqlite"), {file("a.sqlite"), file("b.sqlite")});
+  });
   EXPECT_NE(msg.find("vigo/forest/run 0/goal 4"), std::string::npos) << msg;
   EXPECT_NE(msg.find("movers[1].dynamic_last_frame"), std::string::npos) << msg;
   r.facts.movers[1].dynamic_last_frame = true;
   r.facts.contact_mover = 0;
   fillStore(file("c.sqlite"), experiment(), {r});
-  EXPECT_NE(storeErrorOf([&] { mergeStores(file("out.sqlite"), {file("a.sqlite"), file("c.sqlite")}); })
-                .find("contact_mover (1 vs 0)"),
+  EXPECT_NE(storeErrorOf([&] {
+              mergeStores(file("out.sqlite"), {file("a.sqlite"), file("c.sqlite")});
+            }).find("contact_mover (1 vs 0)"),
             std::string::npos);
   EXPECT_FALSE(fs::exists(file("out.sqlite")));
   // Identical facts merge.

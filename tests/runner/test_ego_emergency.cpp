@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "runner/episode_runner.h"
 #include "perception/perception.h"
 #include "planning/ego_planner.h"
+#include "runner/episode_runner.h"
 
 namespace vigo {
 
@@ -37,13 +37,16 @@ constexpr double kMapInflation = 0.3;
 // voxels were among them the map kept the lane closed and EGO stayed frozen after its stop: 18
 // of 40 timings around the one used here, against none with the cycled grid.)
 
-bool inLane(const Vec3& center, const Vec3& size) { return std::abs(center.y()) - 0.5 * size.y() < kLaneHalfWidth; }
+bool inLane(const Vec3& center, const Vec3& size) {
+  return std::abs(center.y()) - 0.5 * size.y() < kLaneHalfWidth;
+}
 
 // The box walker as EpisodeRunner instantiates it for a run.
 MovingObstacle boxWalker(const SuiteSpec& suite, const std::string& env_name, int run) {
   const EnvironmentSpec& env = suite.environment(env_name);
-  const auto movers = instantiateMovingObstacles(env, runSeed(suite.seed, env_name, run), env.goals[0],
-                                                 suite.episode.start_clearance_m, suite.episode.time_limit_s);
+  const auto movers =
+      instantiateMovingObstacles(env, runSeed(suite.seed, env_name, run), env.goals[0],
+                                 suite.episode.start_clearance_m, suite.episode.time_limit_s);
   return movers.at(0);
 }
 
@@ -80,7 +83,9 @@ int pixelsOnBoxInLane(const DepthFrame& f, const DynamicObstacle& box) {
       const double z = f.at(u, v);
       if (z <= 0.0) continue;
       const Vec3 p = f.world_T_camera * Vec3((u - c.cx) / c.fx * z, (v - c.cy) / c.fy * z, z);
-      if (std::abs(p.y()) < kLaneHalfWidth && ((p - box.position).cwiseAbs() - half).maxCoeff() <= 0.0) ++n;
+      if (std::abs(p.y()) < kLaneHalfWidth &&
+          ((p - box.position).cwiseAbs() - half).maxCoeff() <= 0.0)
+        ++n;
     }
   }
   return n;
@@ -114,7 +119,8 @@ EstopFlight fly(const SuiteSpec& suite, const std::string& env_name, int run) {
   out.box = boxWalker(suite, env_name, run);
   EpisodeOptions opt;
   opt.trace = &out.trace;
-  opt.on_view = [&](const DepthFrame& f, World& world, const Perception& perception, const Planner& planner) {
+  opt.on_view = [&](const DepthFrame& f, World& world, const Perception& perception,
+                    const Planner& planner) {
     const auto* ego = dynamic_cast<const EgoPlanner*>(&planner);
     ASSERT_NE(ego, nullptr);
     const double t = f.time_s;
@@ -127,7 +133,8 @@ EstopFlight fly(const SuiteSpec& suite, const std::string& env_name, int run) {
       out.drone_at_seen = drone;
     }
     if (out.first_in_map_s < 0.0 &&
-        centreLineBlockedAhead(perception.staticMap(), drone, world.environment().bounds_max.x() - 0.5))
+        centreLineBlockedAhead(perception.staticMap(), drone,
+                               world.environment().bounds_max.x() - 0.5))
       out.first_in_map_s = t;
     if (ego->emergencyStops() > out.emergency_stops) {
       if (out.first_stop_s < 0.0) {
@@ -137,7 +144,8 @@ EstopFlight fly(const SuiteSpec& suite, const std::string& env_name, int run) {
       out.resumed_s = -1.0;
     }
     out.emergency_stops = ego->emergencyStops();
-    if (out.emergency_stops > 0 && out.resumed_s < 0.0 && ego->state() == EgoFsmState::kExecTraj) out.resumed_s = t;
+    if (out.emergency_stops > 0 && out.resumed_s < 0.0 && ego->state() == EgoFsmState::kExecTraj)
+      out.resumed_s = t;
   };
   EpisodeRunner runner(suite, kConfigs);
   out.result = runner.run(env_name, "ego", run, 1, opt);
@@ -187,19 +195,22 @@ TEST(EgoEmergencyStop, StopsForABoxSteppingIntoTheLaneAndResumesWhenItHasGone) {
       leave_s = s.t;
       continue;
     }
-    EXPECT_GT(gapAhead(s.position, box, s.t), 0.3) << "level with the box in the lane at t = " << s.t;
+    EXPECT_GT(gapAhead(s.position, box, s.t), 0.3)
+        << "level with the box in the lane at t = " << s.t;
     if (s.velocity.norm() < min_speed) {
       min_speed = s.velocity.norm();
       min_speed_s = s.t;
     }
   }
-  std::cout << "[ estop ] run " << run << ": box in the lane " << entry_s << " to " << leave_s << " s, seen at "
-            << f.first_seen_s << " s (gap " << gapAhead(f.drone_at_seen, box, f.first_seen_s)
-            << " m), centre line blocked in the map at " << f.first_in_map_s << " s, stop at " << f.first_stop_s
-            << " s (gap " << gapAhead(f.drone_at_stop, box, f.first_stop_s) << " m), slowest " << min_speed
-            << " m/s at " << min_speed_s << " s, resumed at " << f.resumed_s << " s, " << f.emergency_stops
-            << " stop(s), min clearance " << f.result.min_clearance_dynamic_m << " m, "
-            << outcomeName(f.result.outcome) << " at " << f.result.flight_time_s << " s\n";
+  std::cout << "[ estop ] run " << run << ": box in the lane " << entry_s << " to " << leave_s
+            << " s, seen at " << f.first_seen_s << " s (gap "
+            << gapAhead(f.drone_at_seen, box, f.first_seen_s)
+            << " m), centre line blocked in the map at " << f.first_in_map_s << " s, stop at "
+            << f.first_stop_s << " s (gap " << gapAhead(f.drone_at_stop, box, f.first_stop_s)
+            << " m), slowest " << min_speed << " m/s at " << min_speed_s << " s, resumed at "
+            << f.resumed_s << " s, " << f.emergency_stops << " stop(s), min clearance "
+            << f.result.min_clearance_dynamic_m << " m, " << outcomeName(f.result.outcome) << " at "
+            << f.result.flight_time_s << " s\n";
 
   // EGO called an emergency stop, after the box came into view, which was sudden: the drone was
   // already within what it flies in its emergency time (plus the map inflation) of the box.

@@ -5,9 +5,9 @@
 
 #include <cmath>
 
+#include "results/failure_breakdown.h"
 #include "runner/episode_facts.h"
 #include "runner/episode_runner.h"
-#include "results/failure_breakdown.h"
 
 namespace vigo {
 

@@ -1,7 +1,6 @@
 // The experiment digest stored with every results database covers what defines the episodes:
 // a suite's `moving:` override changes it.
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <filesystem>
@@ -23,8 +22,10 @@ TEST(ExperimentDigest, ChangesWithTheSuiteMovingOverride) {
   const std::vector<std::string> settings = {"method settings"};
   const std::string original = experimentDigest(loadSuite((src / "paper.yaml").string()), settings);
   EXPECT_EQ(experimentDigest(loadSuite((dir / "paper.yaml").string()), settings), original);
-  std::ofstream(dir / "paper.yaml", std::ios::app) << "moving:\n  speed: 0.5\n  turn_rate_rad_s: 0.8\n";
-  const std::string overridden = experimentDigest(loadSuite((dir / "paper.yaml").string()), settings);
+  std::ofstream(dir / "paper.yaml", std::ios::app)
+      << "moving:\n  speed: 0.5\n  turn_rate_rad_s: 0.8\n";
+  const std::string overridden =
+      experimentDigest(loadSuite((dir / "paper.yaml").string()), settings);
   EXPECT_NE(overridden, original);
   std::ofstream(dir / "paper.yaml", std::ios::app) << "  leg_timing: whole_seconds\n";
   EXPECT_NE(experimentDigest(loadSuite((dir / "paper.yaml").string()), settings), overridden);

@@ -31,13 +31,17 @@ TEST(Methods, RecedingHorizonMattersOnlyWithMovingObstacles) {
   const SuiteSpec s = loadSuite(kData + "methods_suite.yaml");
   const EpisodeRunner runner(s, kConfigs);
   // No moving obstacles: the dynamic cost is zero, both variants fly the same trajectory.
-  EXPECT_EQ(runner.run("pillars", "vigo", 0, 1).digest, runner.run("pillars", "vigo_no_rh", 0, 1).digest);
+  EXPECT_EQ(runner.run("pillars", "vigo", 0, 1).digest,
+            runner.run("pillars", "vigo_no_rh", 0, 1).digest);
   // A person crossing in view: the prediction cone changes the trajectory, as seen by the
   // vision pipeline and with the true obstacle states.
-  EXPECT_NE(runner.run("crossing", "vigo", 0, 1).digest, runner.run("crossing", "vigo_no_rh", 0, 1).digest);
+  EXPECT_NE(runner.run("crossing", "vigo", 0, 1).digest,
+            runner.run("crossing", "vigo_no_rh", 0, 1).digest);
   const std::string dir = ::testing::TempDir() + "/vigo_methods_gt";
   std::filesystem::create_directories(dir);
-  std::filesystem::copy(kConfigs, dir, std::filesystem::copy_options::overwrite_existing | std::filesystem::copy_options::recursive);
+  std::filesystem::copy(
+      kConfigs, dir,
+      std::filesystem::copy_options::overwrite_existing | std::filesystem::copy_options::recursive);
   std::ofstream(dir + "/vigo_no_rh_fake.yaml")
       << "base: vigo_no_rh\nperception:\n  mode: ground_truth\n"
          "  ground_truth:\n    view_fov_rad: 3.141592653589793\n";
@@ -108,7 +112,8 @@ TEST(Methods, UnknownMethodOrKeyIsAClearError) {
     loadMethod("vigo_turbo", kConfigs);
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("unknown method 'vigo_turbo'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("unknown method 'vigo_turbo'"), std::string::npos)
+        << e.what();
     // The known methods in name order, without the shared perception file.
     EXPECT_NE(std::string(e.what()).find("(known methods: ego, straight, "), std::string::npos)
         << e.what();
@@ -117,8 +122,11 @@ TEST(Methods, UnknownMethodOrKeyIsAClearError) {
   // An unknown key in a method variant is named with its file and line.
   const std::string dir = ::testing::TempDir() + "/vigo_methods_cfg";
   std::filesystem::create_directories(dir);
-  std::filesystem::copy(kConfigs, dir, std::filesystem::copy_options::overwrite_existing | std::filesystem::copy_options::recursive);
-  std::ofstream(dir + "/vigo_typo.yaml") << "base: vigo\nplanner:\n  dynamic_cost:\n    horizon_typo: 3\n";
+  std::filesystem::copy(
+      kConfigs, dir,
+      std::filesystem::copy_options::overwrite_existing | std::filesystem::copy_options::recursive);
+  std::ofstream(dir + "/vigo_typo.yaml")
+      << "base: vigo\nplanner:\n  dynamic_cost:\n    horizon_typo: 3\n";
   const EpisodeRunner runner(s, dir);
   try {
     runner.run("pillars", "vigo_typo", 0, 1);

@@ -126,7 +126,8 @@ TEST(ProblemRecorder, BadFilesAreClearErrors) {
   const std::vector<char> bytes = bytesOf(good);
 
   const std::string truncated = tempPath("truncated.problems");
-  std::ofstream(truncated, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));
+  std::ofstream(truncated, std::ios::binary)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));
   expectInvalid(truncated, "truncated");
 
   const std::string foreign = tempPath("foreign.problems");
@@ -162,7 +163,8 @@ TEST(ProblemRecorder, OnlyViGOMethodsOnAnOccupancyMapRecord) {
 
 TEST(ProblemRecorder, EgoPlansTheRecordedProblems) {
   const ProblemSet& set = crossingProblems();
-  const EgoPlannerConfig cfg = EgoPlannerConfig::fromConfig(loadConfigFile(kConfigs + "/ego.yaml").at("planner"));
+  const EgoPlannerConfig cfg =
+      EgoPlannerConfig::fromConfig(loadConfigFile(kConfigs + "/ego.yaml").at("planner"));
   int ok = 0;
   for (const RecordedProblem& p : set.problems) {
     const ReplayResult r = replayEgo(p, cfg);

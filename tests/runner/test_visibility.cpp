@@ -31,12 +31,14 @@ TEST(Visibility, ViewTestSeesAnEdgeOfAPersonWhoseCentreIsHidden) {
   EXPECT_EQ(obstaclesVisible(flatFrame(4.0f), {p}), std::vector<bool>{true});
   // Behind a wall at 2 m: not in view; out of the depth range or behind the camera: not in view.
   EXPECT_EQ(obstaclesVisible(flatFrame(2.0f), {p}), std::vector<bool>{false});
-  EXPECT_EQ(obstaclesVisible(flatFrame(4.0f), {at(-3.0, 0.0), at(12.0, 0.0)}), (std::vector<bool>{false, false}));
+  EXPECT_EQ(obstaclesVisible(flatFrame(4.0f), {at(-3.0, 0.0), at(12.0, 0.0)}),
+            (std::vector<bool>{false, false}));
   // A pole hides the centre column only: the centre test misses the person, the edges see it.
   DepthFrame f = flatFrame(4.0f);
   const CameraIntrinsics& k = f.intrinsics;
   for (int v = 0; v < k.height; ++v)
-    for (int u = static_cast<int>(k.cx) - 3; u <= static_cast<int>(k.cx) + 3; ++u) f.depth_m[v * k.width + u] = 1.0f;
+    for (int u = static_cast<int>(k.cx) - 3; u <= static_cast<int>(k.cx) + 3; ++u)
+      f.depth_m[v * k.width + u] = 1.0f;
   EXPECT_EQ(obstaclesInView(f, {p}, 10.0), std::vector<bool>{false});
   EXPECT_EQ(obstaclesVisible(f, {p}), std::vector<bool>{true});
 }

@@ -62,7 +62,9 @@ TEST(DepthCamera, BoxAppearsWhereThePinholeModelPutsIt) {
   auto u_of = [&](double y) { return k.cx + k.fx * (-(y - cam.y())) / zf; };
   auto v_of = [&](double z) { return k.cy + k.fy * (-(z - cam.z())) / zf; };
   const double u_centre = u_of(1.0), v_centre = v_of(4.595);
-  EXPECT_NEAR(f.at(static_cast<int>(std::lround(u_centre)), static_cast<int>(std::lround(v_centre))), zf, 1e-3);
+  EXPECT_NEAR(
+      f.at(static_cast<int>(std::lround(u_centre)), static_cast<int>(std::lround(v_centre))), zf,
+      1e-3);
   // Measured extent of the box in the image vs the prediction (within one pixel).
   int umin = 10000, umax = -1, vmin = 10000, vmax = -1;
   for (int v = 0; v < k.height; ++v)

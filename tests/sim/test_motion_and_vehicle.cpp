@@ -39,7 +39,7 @@ TEST(ObstacleMotion, ZeroTurnRateTurnsInstantly) {
   const struct {
     double t;
     Vec2 p, v;
-  } expected[] = {{0.5, {2, 0}, {2, 0}},  {1.5, {3, 1}, {0, 2}}, {2.5, {3, 3}, {0, 2}},
+  } expected[] = {{0.5, {2, 0}, {2, 0}},  {1.5, {3, 1}, {0, 2}},  {2.5, {3, 3}, {0, 2}},
                   {3.5, {3, 3}, {0, -2}}, {5.5, {2, 0}, {-2, 0}}, {7.5, {2, 0}, {2, 0}},
                   {-1.0, {1, 0}, {-2, 0}}};
   for (const auto& e : expected) {
@@ -117,14 +117,16 @@ TEST(ObstacleMotion, RepeatedWaypointsTurnOnceAndStayFinite) {
 // Whole-second legs as the authors' plugin timed them: max(1, floor(length / speed)) s each,
 // walked at length / duration; exact legs keep length / speed.
 TEST(ObstacleMotion, WholeSecondLegsLastWholeSeconds) {
-  const std::vector<Vec2> pts = {Vec2(0, 0), Vec2(2, 1), Vec2(2, 3), Vec2(2.3, 3)};  // 2.236, 2, 0.3 m
+  const std::vector<Vec2> pts = {Vec2(0, 0), Vec2(2, 1), Vec2(2, 3),
+                                 Vec2(2.3, 3)};  // 2.236, 2, 0.3 m
   const ObstacleTrajectory whole(pts, 0.5, false, 0.0, 1.8, 0.0, LegTiming::WholeSeconds);
   EXPECT_DOUBLE_EQ(whole.legDuration(0), 4.0);  // 4.47 s rounded down
   EXPECT_DOUBLE_EQ(whole.legDuration(1), 4.0);  // exactly 4 s
   EXPECT_DOUBLE_EQ(whole.legDuration(2), 1.0);  // 0.6 s, but at least 1 s
   EXPECT_NEAR(whole.period(), 9.0, 1e-12);
   EXPECT_NEAR(whole.velocity(2.0).head<2>().norm(), std::sqrt(5.0) / 4.0, 1e-12);  // 0.559 m/s
-  EXPECT_NEAR((whole.position(2.0).head<2>() - Vec2(1, 0.5)).norm(), 0.0, 1e-12);  // half way at half time
+  EXPECT_NEAR((whole.position(2.0).head<2>() - Vec2(1, 0.5)).norm(), 0.0,
+              1e-12);  // half way at half time
   EXPECT_NEAR((whole.position(4.0).head<2>() - Vec2(2, 1)).norm(), 0.0, 1e-12);
   EXPECT_NEAR(whole.velocity(5.0).y(), 0.5, 1e-12);
   EXPECT_NEAR(whole.velocity(8.5).x(), 0.3, 1e-12);
@@ -167,8 +169,10 @@ TEST(ObstacleMotion, LoopClosesAndTurnsAtEveryWaypoint) {
 
 namespace {
 EnvironmentSpec openEnvironment() {
-  return parseEnvironment(parseConfigText(
-      "name: open\nbounds: {min: [-20, -20, 0], max: [20, 20, 5]}\nstart: [0, 0]\ngoals: [[5, 0]]\n", "open.yaml"));
+  return parseEnvironment(
+      parseConfigText("name: open\nbounds: {min: [-20, -20, 0], max: [20, 20, 5]}\nstart: [0, "
+                      "0]\ngoals: [[5, 0]]\n",
+                      "open.yaml"));
 }
 }  // namespace
 

@@ -1,6 +1,5 @@
 // Scenario parsing: the shipped suites load; every kind of bad input gets its error.
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <cmath>
@@ -18,11 +17,13 @@ const std::string kRoot = VIGO_SOURCE_DIR;
 std::string writeSuite(const std::string& test, const std::string& env_text,
                        const std::string& suite_extra = "") {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("vigo_scn_" + test + "_" + std::to_string(getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("vigo_scn_" + test + "_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "env.yaml") << env_text;
-  std::ofstream(dir / "suite.yaml") << "name: t\nseed: 1\nruns: 1\nenvironments: [env.yaml]\n" << suite_extra;
+  std::ofstream(dir / "suite.yaml") << "name: t\nseed: 1\nruns: 1\nenvironments: [env.yaml]\n"
+                                    << suite_extra;
   return (dir / "suite.yaml").string();
 }
 
@@ -37,7 +38,8 @@ const char* kGoodEnv =
     "  - {pattern: crossing, from: [3, -3], to: [3, 3], speed: [0.5, 1.0]}\n";
 
 // Expects loadSuite to throw a ConfigError whose message contains all the fragments.
-void expectError(const std::string& suite, const std::vector<std::string>& fragments, int line = -1) {
+void expectError(const std::string& suite, const std::vector<std::string>& fragments,
+                 int line = -1) {
   try {
     loadSuite(suite);
     FAIL() << "no error for " << suite;
@@ -83,8 +85,9 @@ TEST(Scenario, ForestIsDeterministicAndKeepsItsSpacing) {
   const auto& spec = a.environment("forest").forest;
   for (std::size_t i = 0; i < fa.size(); ++i)
     for (std::size_t j = i + 1; j < fa.size(); ++j) {
-      const double gap = Vec2(fa[i].center.x() - fa[j].center.x(), fa[i].center.y() - fa[j].center.y()).norm() -
-                         fa[i].radius() - fa[j].radius();
+      const double gap =
+          Vec2(fa[i].center.x() - fa[j].center.x(), fa[i].center.y() - fa[j].center.y()).norm() -
+          fa[i].radius() - fa[j].radius();
       EXPECT_GE(gap, spec.min_spacing_m - 1e-9);
     }
 }
@@ -92,9 +95,12 @@ TEST(Scenario, ForestIsDeterministicAndKeepsItsSpacing) {
 TEST(Scenario, MovingObstaclesAreSeededPerRun) {
   const SuiteSpec s = loadSuite(kRoot + "/scenarios/paper.yaml");
   const auto& env = s.environment("corridor");
-  const auto a = instantiateMovingObstacles(env, runSeed(s.seed, env.name, 0), env.goals[0], 1.5, 40);
-  const auto b = instantiateMovingObstacles(env, runSeed(s.seed, env.name, 0), env.goals[0], 1.5, 40);
-  const auto c = instantiateMovingObstacles(env, runSeed(s.seed, env.name, 1), env.goals[0], 1.5, 40);
+  const auto a =
+      instantiateMovingObstacles(env, runSeed(s.seed, env.name, 0), env.goals[0], 1.5, 40);
+  const auto b =
+      instantiateMovingObstacles(env, runSeed(s.seed, env.name, 0), env.goals[0], 1.5, 40);
+  const auto c =
+      instantiateMovingObstacles(env, runSeed(s.seed, env.name, 1), env.goals[0], 1.5, 40);
   ASSERT_EQ(a.size(), 9u);
   bool differs = false;
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -145,7 +151,8 @@ TEST(Scenario, AuthorsWorldsLoad) {
       EXPECT_GE(sh.size.z(), 2.0) << sh.name;  // no floor slab
       EXPECT_NEAR(sh.center.z(), 0.5 * sh.size.z(), 1e-9) << sh.name;
       const double c = std::abs(std::cos(sh.yaw)), sn = std::abs(std::sin(sh.yaw));
-      const Vec2 half(0.5 * (c * sh.size.x() + sn * sh.size.y()), 0.5 * (sn * sh.size.x() + c * sh.size.y()));
+      const Vec2 half(0.5 * (c * sh.size.x() + sn * sh.size.y()),
+                      0.5 * (sn * sh.size.x() + c * sh.size.y()));
       lo = lo.cwiseMin(sh.center.head<2>() - half);
       hi = hi.cwiseMax(sh.center.head<2>() + half);
     }
@@ -169,9 +176,15 @@ TEST(Scenario, AuthorsWorldsLoad) {
     ADD_FAILURE() << "no shape " << name;
     return StaticShape{};
   };
-  EXPECT_NEAR((shape("corridor_dynamic_9", "box_1_1_2_3").center.head<2>() - Vec2(3.322, -1.210)).norm(), 0, 1e-3);
-  EXPECT_NEAR((shape("corridor_dynamic_9", "box_1_1_2_0").center.head<2>() - Vec2(22.582, 1.860)).norm(), 0, 1e-3);
-  EXPECT_NEAR((shape("corridor_dynamic_9", "box_1_8_1_2_1").center.head<2>() - Vec2(36.087, 0.922)).norm(), 0, 1e-3);
+  EXPECT_NEAR(
+      (shape("corridor_dynamic_9", "box_1_1_2_3").center.head<2>() - Vec2(3.322, -1.210)).norm(), 0,
+      1e-3);
+  EXPECT_NEAR(
+      (shape("corridor_dynamic_9", "box_1_1_2_0").center.head<2>() - Vec2(22.582, 1.860)).norm(), 0,
+      1e-3);
+  EXPECT_NEAR(
+      (shape("corridor_dynamic_9", "box_1_8_1_2_1").center.head<2>() - Vec2(36.087, 0.922)).norm(),
+      0, 1e-3);
   EXPECT_EQ(shape("corridor_dynamic_9", "box_1_8_1_2_1").size, Vec3(1.8, 1, 2));
   EXPECT_NEAR(shape("floorplan1_dynamic_6", "floorplan1_Wall_22").yaw, -0.51239, 1e-9);
   EXPECT_NEAR(shape("floorplan2_dynamic_5", "floorplan2_Wall_12").center.x(), 5.00504, 1e-9);
@@ -229,11 +242,13 @@ TEST(Scenario, AuthorsPeopleWalkAsTheirPlugin) {
     const auto b = instantiateMovingObstacles(e, runSeed(s.seed, e.name, 1), e.goals[0], 1.5, 40);
     bool differs = false;
     for (std::size_t i = 0; i < a.size(); ++i) {
-      EXPECT_NEAR(a[i].trajectory.period(), unphased(e.moving[i]).period(), 1e-9) << e.name << " " << i;
+      EXPECT_NEAR(a[i].trajectory.period(), unphased(e.moving[i]).period(), 1e-9)
+          << e.name << " " << i;
       differs = differs || a[i].trajectory.position(0.0) != b[i].trajectory.position(0.0);
       for (double tt = 0.05; tt < a[i].trajectory.period(); tt += 0.25) {
         const double v = a[i].trajectory.velocity(tt).norm();
-        EXPECT_TRUE(v == 0.0 || (v >= 0.5 - 1e-12 && v < 0.52)) << e.name << " " << i << " " << tt << " " << v;
+        EXPECT_TRUE(v == 0.0 || (v >= 0.5 - 1e-12 && v < 0.52))
+            << e.name << " " << i << " " << tt << " " << v;
       }
     }
     EXPECT_TRUE(differs) << e.name;
@@ -247,7 +262,8 @@ TEST(Scenario, GoodFileLoads) {
 }
 
 TEST(Scenario, MalformedYaml) {
-  expectError(writeSuite("malformed", "name: e\nbounds: {min: [0, 0, 0], max: [1, 1\n"), {"env.yaml", "malformed YAML"});
+  expectError(writeSuite("malformed", "name: e\nbounds: {min: [0, 0, 0], max: [1, 1\n"),
+              {"env.yaml", "malformed YAML"});
 }
 
 TEST(Scenario, UnknownKey) {
@@ -274,8 +290,9 @@ TEST(Scenario, TurnRate) {
   EXPECT_DOUBLE_EQ(defaults.environments[0].moving[0].turn_rate_rad_s, 0.0);
   std::string env = kGoodEnv;
   env.replace(env.find("speed: [0.5, 1.0]"), 17, "speed: 1.0, turn_rate_rad_s: 0.5");
-  env += "  - {pattern: patrol, waypoints: [[6, -3], [6, 3]], turn_rate_rad_s: 0}\n"
-         "  - {pattern: wander, region: {min: [7, -3], max: [9, 3]}, turn_rate_rad_s: 1.2}\n";
+  env +=
+      "  - {pattern: patrol, waypoints: [[6, -3], [6, 3]], turn_rate_rad_s: 0}\n"
+      "  - {pattern: wander, region: {min: [7, -3], max: [9, 3]}, turn_rate_rad_s: 1.2}\n";
   const SuiteSpec suite = loadSuite(writeSuite("turn_rate", env));
   const EnvironmentSpec& e = suite.environments[0];
   ASSERT_EQ(e.moving.size(), 3u);
@@ -315,7 +332,8 @@ TEST(Scenario, BadTurnRate) {
   expectError(writeSuite("negative_turn", env), {"env.yaml:8", "turn_rate_rad_s", ">= 0"}, 8);
   env = kGoodEnv;
   env.replace(env.find("speed: [0.5, 1.0]"), 17, "turn_rate_rad_s: fast");
-  expectError(writeSuite("text_turn", env), {"env.yaml:8", "turn_rate_rad_s", "expected a number"}, 8);
+  expectError(writeSuite("text_turn", env), {"env.yaml:8", "turn_rate_rad_s", "expected a number"},
+              8);
 }
 
 // `loop` (patrol only) and `leg_timing` (every pattern): absent, today's motion; given, passed on.
@@ -325,9 +343,11 @@ TEST(Scenario, LoopAndLegTiming) {
   EXPECT_EQ(defaults.environments[0].moving[0].leg_timing, LegTiming::Exact);
   std::string env = kGoodEnv;
   env.replace(env.find("speed: [0.5, 1.0]"), 17, "speed: 0.5, leg_timing: whole_seconds");
-  env += "  - {pattern: patrol, waypoints: [[5, -3], [7, -3], [7, -2]], loop: true, speed: 0.5}\n"
-         "  - {pattern: patrol, waypoints: [[5, 3], [7, 3], [7, 2]], loop: false, leg_timing: exact, speed: 0.5}\n"
-         "  - {pattern: wander, region: {min: [7, -3], max: [9, 3]}, leg_timing: whole_seconds}\n";
+  env +=
+      "  - {pattern: patrol, waypoints: [[5, -3], [7, -3], [7, -2]], loop: true, speed: 0.5}\n"
+      "  - {pattern: patrol, waypoints: [[5, 3], [7, 3], [7, 2]], loop: false, leg_timing: exact, "
+      "speed: 0.5}\n"
+      "  - {pattern: wander, region: {min: [7, -3], max: [9, 3]}, leg_timing: whole_seconds}\n";
   const SuiteSpec suite = loadSuite(writeSuite("loop_timing", env));
   const EnvironmentSpec& e = suite.environments[0];
   ASSERT_EQ(e.moving.size(), 4u);
@@ -354,7 +374,8 @@ TEST(Scenario, BadLoopAndLegTiming) {
   const std::string patrol = "  - {pattern: patrol, waypoints: [[5, -3], [7, -3]], ";
   std::string env = kGoodEnv;
   env += patrol + "loop: sometimes}\n";
-  expectError(writeSuite("bad_loop", env), {"env.yaml:9", "moving[1].loop", "true or false", "sometimes"}, 9);
+  expectError(writeSuite("bad_loop", env),
+              {"env.yaml:9", "moving[1].loop", "true or false", "sometimes"}, 9);
   env = kGoodEnv;
   env += patrol + "leg_timing: rounded}\n";
   expectError(writeSuite("bad_timing", env),
@@ -369,10 +390,12 @@ TEST(Scenario, BadBoxes) {
   env.insert(env.find("moving:"), "  - {type: box, center: [4, 2, 1], yaw: 0.5}\n");
   expectError(writeSuite("box_no_size", env), {"env.yaml:7", "static[1].size", "missing"}, 7);
   env = kGoodEnv;
-  env.insert(env.find("moving:"), "  - {type: box, center: [4, 2, 1], size: [1, 1, 2], yaw: 0.5, pitch: 0.1}\n");
+  env.insert(env.find("moving:"),
+             "  - {type: box, center: [4, 2, 1], size: [1, 1, 2], yaw: 0.5, pitch: 0.1}\n");
   expectError(writeSuite("box_pitch", env), {"env.yaml:7", "static[1].pitch", "unknown key"}, 7);
   env = kGoodEnv;
-  env.insert(env.find("moving:"), "  - {type: box, center: [4, 2, 1], size: [1, 1, 2], yaw: quarter}\n");
+  env.insert(env.find("moving:"),
+             "  - {type: box, center: [4, 2, 1], size: [1, 1, 2], yaw: quarter}\n");
   expectError(writeSuite("box_yaw", env), {"env.yaml:7", "static[1].yaw", "expected a number"}, 7);
 }
 
@@ -384,9 +407,11 @@ TEST(Scenario, SuiteMovingOverride) {
   const std::filesystem::path dir = std::filesystem::path(suite_file).parent_path();
   std::ofstream(dir / "env2.yaml")
       << "name: e2\nbounds: {min: [-1, -5, 0], max: [10, 5, 3]}\nstart: [0, 0]\ngoals: [[5, 0]]\n"
-         "moving:\n  - {pattern: patrol, waypoints: [[2, -3], [4, -3], [4, 3]], loop: true, speed: [1.0, 1.5]}\n";
+         "moving:\n  - {pattern: patrol, waypoints: [[2, -3], [4, -3], [4, 3]], loop: true, speed: "
+         "[1.0, 1.5]}\n";
   const std::string two_envs = "name: t\nseed: 1\nruns: 1\nenvironments: [env.yaml, env2.yaml]\n";
-  std::ofstream(suite_file) << two_envs << "moving:\n  speed: 0.5\n  turn_rate_rad_s: 0.8\n  leg_timing: whole_seconds\n";
+  std::ofstream(suite_file)
+      << two_envs << "moving:\n  speed: 0.5\n  turn_rate_rad_s: 0.8\n  leg_timing: whole_seconds\n";
   const SuiteSpec s = loadSuite(suite_file);
   ASSERT_EQ(s.environments.size(), 2u);
   ASSERT_TRUE(s.moving.speed_min && s.moving.turn_rate_rad_s && s.moving.leg_timing);
@@ -433,8 +458,10 @@ TEST(Scenario, BadSuiteMovingOverride) {
               {"suite.yaml:6", "moving.turn_rate_rad_s", "expected a number"}, 6);
   expectError(writeSuite("override_timing", kGoodEnv, "moving:\n  leg_timing: rounded\n"),
               {"suite.yaml:6", "moving.leg_timing", "whole_seconds"}, 6);
-  expectError(writeSuite("override_scalar", kGoodEnv, "moving: 0.5\n"), {"suite.yaml:5", "moving", "mapping"}, 5);
-  expectError(writeSuite("override_empty", kGoodEnv, "moving: {}\n"), {"suite.yaml:5", "moving", "at least one"}, 5);
+  expectError(writeSuite("override_scalar", kGoodEnv, "moving: 0.5\n"),
+              {"suite.yaml:5", "moving", "mapping"}, 5);
+  expectError(writeSuite("override_empty", kGoodEnv, "moving: {}\n"),
+              {"suite.yaml:5", "moving", "at least one"}, 5);
 }
 
 TEST(Scenario, GoalInsideObstacle) {
@@ -457,9 +484,12 @@ TEST(Scenario, MissingFile) {
 }
 
 TEST(Scenario, BadSuiteSettings) {
-  expectError(writeSuite("bad_noise", kGoodEnv, "camera: {noise: heavy}\n"), {"camera.noise", "d435i"});
-  expectError(writeSuite("bad_limit", kGoodEnv, "episode: {time_limit: -3}\n"), {"episode.time_limit", "positive"});
-  expectError(writeSuite("bad_suite_key", kGoodEnv, "speed: 3\n"), {"suite.yaml:5", "speed", "unknown key"}, 5);
+  expectError(writeSuite("bad_noise", kGoodEnv, "camera: {noise: heavy}\n"),
+              {"camera.noise", "d435i"});
+  expectError(writeSuite("bad_limit", kGoodEnv, "episode: {time_limit: -3}\n"),
+              {"episode.time_limit", "positive"});
+  expectError(writeSuite("bad_suite_key", kGoodEnv, "speed: 3\n"),
+              {"suite.yaml:5", "speed", "unknown key"}, 5);
 }
 
 TEST(Scenario, ShapeDistances) {

@@ -8,10 +8,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "viz/episode_map.h"
-#include "runner/episode_runner.h"
-#include "viz/episode_video.h"
 #include "planning/vigo_planner.h"
+#include "runner/episode_runner.h"
+#include "viz/episode_map.h"
+#include "viz/episode_video.h"
 
 namespace vigo {
 
