@@ -42,7 +42,8 @@ int runAndWait(const std::vector<std::string>& argv) {
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
     execv(args[0], args.data());
-    std::cerr << "vigo report: cannot run " << argv[0] << " (install python3; see tools/bootstrap.sh)\n";
+    std::cerr << "vigo report: cannot run " << argv[0]
+              << " (install python3; see tools/bootstrap.sh)\n";
     _exit(127);
   }
   int status = 0;
@@ -75,7 +76,8 @@ void addReportCommand(CLI::App& app, Runner* run) {
     int jobs{2};
   };
   auto o = std::make_shared<Opts>();
-  cmd->add_option("--db", o->dbs, "Results database (repeat for a comparison; the first is the base)")
+  cmd->add_option("--db", o->dbs,
+                  "Results database (repeat for a comparison; the first is the base)")
       ->required();
   cmd->add_option("--label", o->labels, "A name per database, in order (default: the file names)");
   cmd->add_option("--out", o->out, "Output directory: index.html, plots/, maps/")->required();
@@ -96,10 +98,18 @@ void addReportCommand(CLI::App& app, Runner* run) {
       throw std::invalid_argument("--label: " + std::to_string(o->labels.size()) + " labels for " +
                                   std::to_string(o->dbs.size()) + " databases");
     const fs::path exe = selfExecutable();
-    std::vector<std::string> argv{"/usr/bin/python3", reportScript(exe).string(), "--vigo",
-                                  exe.string(), "--out", o->out, "--maps-per-class",
-                                  std::to_string(o->maps_per_class), "--jobs",
-                                  std::to_string(o->jobs), "--suite-root", o->suite_root};
+    std::vector<std::string> argv{"/usr/bin/python3",
+                                  reportScript(exe).string(),
+                                  "--vigo",
+                                  exe.string(),
+                                  "--out",
+                                  o->out,
+                                  "--maps-per-class",
+                                  std::to_string(o->maps_per_class),
+                                  "--jobs",
+                                  std::to_string(o->jobs),
+                                  "--suite-root",
+                                  o->suite_root};
     for (const auto& db : o->dbs) argv.insert(argv.end(), {"--db", db});
     for (const auto& l : o->labels) argv.insert(argv.end(), {"--label", l});
     return runAndWait(argv);

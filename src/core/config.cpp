@@ -22,19 +22,24 @@ int lineOf(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 
 
 // Every key is text (a list or mapping as a key has no name to look up or report), and the
 // tree stays within kMaxNodes.
-void checkTree(const YAML::Node& n, const std::string& file, const std::string& path, long* budget, int depth) {
+void checkTree(const YAML::Node& n, const std::string& file, const std::string& path, long* budget,
+               int depth) {
   if (depth > kMaxDepth)
     throw ConfigError(file, lineOf(n), path,
-                      "nested more than " + std::to_string(kMaxDepth) + " deep (or an alias of an enclosing node)");
+                      "nested more than " + std::to_string(kMaxDepth) +
+                          " deep (or an alias of an enclosing node)");
   if (--*budget < 0)
-    throw ConfigError(file, lineOf(n), path,
-                      "more than " + std::to_string(kMaxNodes) + " YAML nodes (counting every use of an alias)");
+    throw ConfigError(
+        file, lineOf(n), path,
+        "more than " + std::to_string(kMaxNodes) + " YAML nodes (counting every use of an alias)");
   if (n.IsSequence()) {
-    for (std::size_t i = 0; i < n.size(); ++i) checkTree(n[i], file, path + "[" + std::to_string(i) + "]", budget, depth + 1);
+    for (std::size_t i = 0; i < n.size(); ++i)
+      checkTree(n[i], file, path + "[" + std::to_string(i) + "]", budget, depth + 1);
   } else if (n.IsMap()) {
     for (auto it = n.begin(); it != n.end(); ++it) {
       if (!it->first.IsScalar())
-        throw ConfigError(file, lineOf(it->first), path, "expected a key of text, got a list or a mapping");
+        throw ConfigError(file, lineOf(it->first), path,
+                          "expected a key of text, got a list or a mapping");
       const std::string key = it->first.Scalar();
       checkTree(it->second, file, path.empty() ? key : path + "." + key, budget, depth + 1);
     }
@@ -63,7 +68,9 @@ std::string ConfigNode::childPath(const std::string& key) const {
   return path_.empty() ? key : path_ + "." + key;
 }
 
-void ConfigNode::fail(const std::string& what) const { throw ConfigError(file_, line(), path_, what); }
+void ConfigNode::fail(const std::string& what) const {
+  throw ConfigError(file_, line(), path_, what);
+}
 
 bool ConfigNode::has(const std::string& key) const {
   return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();
@@ -78,7 +85,8 @@ ConfigNode ConfigNode::at(const std::string& key) const {
 }
 
 ConfigNode ConfigNode::child(const std::string& key) const {
-  if (!node_.IsMap()) return ConfigNode(YAML::Node(YAML::NodeType::Undefined), file_, childPath(key));
+  if (!node_.IsMap())
+    return ConfigNode(YAML::Node(YAML::NodeType::Undefined), file_, childPath(key));
   return ConfigNode(node_[key], file_, childPath(key));
 }
 

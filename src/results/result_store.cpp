@@ -187,15 +187,20 @@ bool isMethod(const char* column) { return std::string_view(column) == "method";
 std::string sqlType(const char* name, FieldKind kind, bool nullable) {
   switch (kind) {
     case FieldKind::Text:
-    case FieldKind::Seed: return "TEXT NOT NULL";
-    case FieldKind::Integer: return nullable ? "INTEGER" : "INTEGER NOT NULL";
-    case FieldKind::Real: return "REAL";
+    case FieldKind::Seed:
+      return "TEXT NOT NULL";
+    case FieldKind::Integer:
+      return nullable ? "INTEGER" : "INTEGER NOT NULL";
+    case FieldKind::Real:
+      return "REAL";
     case FieldKind::Outcome:
       return std::string("INTEGER NOT NULL CHECK (") + name + " IN (0, 1, 2))";
     case FieldKind::EndEvent:
       return std::string("INTEGER CHECK (") + name + " IS NULL OR " + name + " IN (0, 1, 2, 3, 4))";
-    case FieldKind::Index: return "INTEGER";
-    case FieldKind::Flag: return "INTEGER NOT NULL";
+    case FieldKind::Index:
+      return "INTEGER";
+    case FieldKind::Flag:
+      return "INTEGER NOT NULL";
   }
   return "";
 }
@@ -203,7 +208,8 @@ std::string sqlType(const char* name, FieldKind kind, bool nullable) {
 template <typename Rec>
 void addColumnsSql(std::string& sql, std::span<const Column<Rec>> columns, bool nullable) {
   for (const auto& c : columns)
-    if (!isMethod(c.name)) sql += std::string("  ") + c.name + " " + sqlType(c.name, c.kind, nullable) + ",\n";
+    if (!isMethod(c.name))
+      sql += std::string("  ") + c.name + " " + sqlType(c.name, c.kind, nullable) + ",\n";
 }
 
 std::string schemaSql() {
@@ -255,10 +261,10 @@ const char* const kRequiredTablesV2[] = {"episode_movers"};
 
 // Where each group of columns sits in a row of episodeSelect().
 struct SelectLayout {
-  int facts{0};         // first fact column
-  int has_timings{0};   // 1 when the episode has a timings row
-  int timings{0};       // first timing column
-  int id{0};            // episodes.id
+  int facts{0};        // first fact column
+  int has_timings{0};  // 1 when the episode has a timings row
+  int timings{0};      // first timing column
+  int id{0};           // episodes.id
 };
 SelectLayout selectLayout() {
   SelectLayout l;
@@ -311,18 +317,31 @@ template <typename Rec>
 void readColumn(const Statement& s, int i, const Column<Rec>& c, Rec& rec, const fs::path& file,
                 const std::string& where) {
   switch (c.kind) {
-    case FieldKind::Text: c.set(rec, s.text(i)); return;
-    case FieldKind::Integer: c.set(rec, s.int64(i)); return;
-    case FieldKind::Real: c.set(rec, s.real(i)); return;
-    case FieldKind::Seed: c.set(rec, parseSeed(file, s.text(i), where)); return;
-    case FieldKind::Index: c.set(rec, s.isNull(i) ? std::int64_t{-1} : s.int64(i)); return;
-    case FieldKind::Flag: c.set(rec, std::int64_t{s.int64(i) != 0 ? 1 : 0}); return;
+    case FieldKind::Text:
+      c.set(rec, s.text(i));
+      return;
+    case FieldKind::Integer:
+      c.set(rec, s.int64(i));
+      return;
+    case FieldKind::Real:
+      c.set(rec, s.real(i));
+      return;
+    case FieldKind::Seed:
+      c.set(rec, parseSeed(file, s.text(i), where));
+      return;
+    case FieldKind::Index:
+      c.set(rec, s.isNull(i) ? std::int64_t{-1} : s.int64(i));
+      return;
+    case FieldKind::Flag:
+      c.set(rec, std::int64_t{s.int64(i) != 0 ? 1 : 0});
+      return;
     case FieldKind::Outcome:
     case FieldKind::EndEvent: {
       const std::int64_t v = s.int64(i);
       const std::int64_t max = c.kind == FieldKind::Outcome ? 2 : 4;
       if (v < 0 || v > max)
-        fail(file, std::string("damaged: ") + c.name + " value " + std::to_string(v) + " of " + where);
+        fail(file,
+             std::string("damaged: ") + c.name + " value " + std::to_string(v) + " of " + where);
       c.set(rec, v);
       return;
     }
@@ -365,16 +384,24 @@ template <typename Rec>
 void bindColumn(Statement& s, int i, const Column<Rec>& c, const Rec& rec) {
   const FieldValue v = c.get(rec);
   switch (c.kind) {
-    case FieldKind::Text: s.bind(i, std::get<std::string>(v)); return;
-    case FieldKind::Seed: s.bind(i, std::to_string(std::get<std::uint64_t>(v))); return;
-    case FieldKind::Real: s.bind(i, std::get<double>(v)); return;  // NaN is stored as NULL
+    case FieldKind::Text:
+      s.bind(i, std::get<std::string>(v));
+      return;
+    case FieldKind::Seed:
+      s.bind(i, std::to_string(std::get<std::uint64_t>(v)));
+      return;
+    case FieldKind::Real:
+      s.bind(i, std::get<double>(v));
+      return;  // NaN is stored as NULL
     case FieldKind::Index:
       if (std::get<std::int64_t>(v) >= 0) s.bind(i, std::get<std::int64_t>(v));
       return;
     case FieldKind::Integer:
     case FieldKind::Flag:
     case FieldKind::Outcome:
-    case FieldKind::EndEvent: s.bind(i, std::get<std::int64_t>(v)); return;
+    case FieldKind::EndEvent:
+      s.bind(i, std::get<std::int64_t>(v));
+      return;
   }
 }
 
@@ -437,7 +464,8 @@ FileKind inspect(sqlite3* db, const fs::path& file, std::int64_t* version = null
                      ", this program reads versions " + std::to_string(kOldestReadableVersion) +
                      " to " + std::to_string(kSchemaVersion));
     std::vector<const char*> required(std::begin(kRequiredTables), std::end(kRequiredTables));
-    if (user_version >= 2) required.insert(required.end(), std::begin(kRequiredTablesV2), std::end(kRequiredTablesV2));
+    if (user_version >= 2)
+      required.insert(required.end(), std::begin(kRequiredTablesV2), std::end(kRequiredTablesV2));
     for (const char* table : required) {
       bool found = false;
       for (const auto& o : objects) found = found || o == table;
@@ -561,7 +589,8 @@ struct ResultStore::Impl {
       }
     }
     {
-      Statement s(db, path, "INSERT INTO enums(name, value, description) VALUES ('end_event', ?, ?)");
+      Statement s(db, path,
+                  "INSERT INTO enums(name, value, description) VALUES ('end_event', ?, ?)");
       for (EndEvent e : {EndEvent::GoalReached, EndEvent::StaticContact, EndEvent::MovingContact,
                          EndEvent::NoPathTimeout, EndEvent::TimeLimit}) {
         s.bind(1, static_cast<int>(e)).bind(2, std::string(endEventName(e))).run();
@@ -612,7 +641,8 @@ struct ResultStore::Impl {
   }
 
   bool hasLostTable() {
-    Statement s(db, path, "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = 'lost_episodes'");
+    Statement s(db, path,
+                "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = 'lost_episodes'");
     return s.step();
   }
 
@@ -621,7 +651,12 @@ struct ResultStore::Impl {
     Statement s(db, path,
                 "DELETE FROM lost_episodes WHERE experiment_id = ? AND method = ? AND env = ? AND "
                 "run = ? AND goal = ?");
-    s.bind(1, experiment_id).bind(2, id.method).bind(3, id.env).bind(4, id.run).bind(5, id.goal).run();
+    s.bind(1, experiment_id)
+        .bind(2, id.method)
+        .bind(3, id.env)
+        .bind(4, id.run)
+        .bind(5, id.goal)
+        .run();
   }
 
   std::optional<std::int64_t> methodId(const std::string& name) {
@@ -847,8 +882,8 @@ std::size_t ResultStore::addEpisodesInOneTransaction(const std::vector<EpisodeRe
 
 std::vector<EpisodeResult> ResultStore::episodes(bool include_timings) const {
   // BINARY collation on names: the same order as std::string comparison of EpisodeId.
-  const std::string sql =
-      episodeSelect(impl_->schema_version) + "WHERE e.experiment_id = ? ORDER BY m.name, e.env, e.run, e.goal";
+  const std::string sql = episodeSelect(impl_->schema_version) +
+                          "WHERE e.experiment_id = ? ORDER BY m.name, e.env, e.run, e.goal";
   Statement s(impl_->db, impl_->path, sql.c_str());
   s.bind(1, impl_->experiment_id);
   std::vector<EpisodeResult> out;
@@ -867,7 +902,11 @@ void ResultStore::recordLost(const EpisodeId& id, const std::string& cause) {
   Statement s(impl_->db, impl_->path,
               "INSERT OR REPLACE INTO lost_episodes(experiment_id, method, env, run, goal, cause) "
               "VALUES (?, ?, ?, ?, ?, ?)");
-  s.bind(1, impl_->experiment_id).bind(2, id.method).bind(3, id.env).bind(4, id.run).bind(5, id.goal);
+  s.bind(1, impl_->experiment_id)
+      .bind(2, id.method)
+      .bind(3, id.env)
+      .bind(4, id.run)
+      .bind(5, id.goal);
   s.bind(6, cause).run();
   tx.commit();
 }
@@ -880,7 +919,8 @@ std::vector<LostEpisode> ResultStore::lostEpisodes() const {
               "ORDER BY method, env, run, goal");
   s.bind(1, impl_->experiment_id);
   while (s.step())
-    out.push_back(LostEpisode{EpisodeId{s.text(0), s.text(1), s.integer(2), s.integer(3)}, s.text(4)});
+    out.push_back(
+        LostEpisode{EpisodeId{s.text(0), s.text(1), s.integer(2), s.integer(3)}, s.text(4)});
   return out;
 }
 

@@ -21,8 +21,9 @@
 
 namespace vigo {
 
-std::vector<EpisodeTask> planEpisodes(const SuiteSpec& suite, const std::vector<std::string>& methods,
-                                      int runs, int shard_index, int shard_count) {
+std::vector<EpisodeTask> planEpisodes(const SuiteSpec& suite,
+                                      const std::vector<std::string>& methods, int runs,
+                                      int shard_index, int shard_count) {
   std::vector<EpisodeTask> all;
   for (const auto& env : suite.environments)
     for (int run = 0; run < runs; ++run)
@@ -30,7 +31,8 @@ std::vector<EpisodeTask> planEpisodes(const SuiteSpec& suite, const std::vector<
         for (const auto& m : methods) all.push_back(EpisodeTask{m, env.name, run, goal});
   std::vector<EpisodeTask> mine;
   for (std::size_t i = 0; i < all.size(); ++i)
-    if (static_cast<int>(i % static_cast<std::size_t>(shard_count)) == shard_index - 1) mine.push_back(all[i]);
+    if (static_cast<int>(i % static_cast<std::size_t>(shard_count)) == shard_index - 1)
+      mine.push_back(all[i]);
   return mine;
 }
 
@@ -73,7 +75,8 @@ EpisodeResult deserializeResult(const std::string& line) {
   return nlohmann::json::parse(line).get<EpisodeResult>();
 }
 
-std::string experimentDigest(const SuiteSpec& suite, const std::vector<std::string>& method_settings) {
+std::string experimentDigest(const SuiteSpec& suite,
+                             const std::vector<std::string>& method_settings) {
   TrajectoryDigest d;  // FNV-1a over bytes, reused for text
   auto addText = [&](const std::string& s) {
     for (char c : s) d.add(static_cast<double>(static_cast<unsigned char>(c)));
@@ -104,8 +107,8 @@ bool isHookedEpisode(const char* variable, const EpisodeTask& t) {
                                     std::to_string(t.goal);
 }
 
-[[noreturn]] void workerMain(const EpisodeRunner& runner, const std::vector<EpisodeTask>& tasks, int in,
-                             int out) {
+[[noreturn]] void workerMain(const EpisodeRunner& runner, const std::vector<EpisodeTask>& tasks,
+                             int in, int out) {
   FILE* fin = fdopen(in, "r");
   FILE* fout = fdopen(out, "w");
   char buf[64];
@@ -140,7 +143,7 @@ struct Worker {
   int to_child{-1};
   FILE* from_child{nullptr};
   int from_fd{-1};
-  long task{-1};  // -1 = idle
+  long task{-1};                                  // -1 = idle
   std::chrono::steady_clock::time_point started;  // of the task, for --episode-timeout only
 };
 
@@ -155,8 +158,8 @@ std::string deathCause(int status) {
 
 }  // namespace
 
-std::size_t runBatch(const EpisodeRunner& runner, const std::vector<EpisodeTask>& tasks, ResultStore& store,
-                     const BatchOptions& options) {
+std::size_t runBatch(const EpisodeRunner& runner, const std::vector<EpisodeTask>& tasks,
+                     ResultStore& store, const BatchOptions& options) {
   const std::set<EpisodeId> done = store.completedEpisodes();
   std::vector<long> todo;
   BatchProgress progress;
@@ -182,7 +185,8 @@ std::size_t runBatch(const EpisodeRunner& runner, const std::vector<EpisodeTask>
   // Start a worker. The parent never renders, so children inherit no GL state.
   auto spawn = [&](Worker& w) {
     int down[2], up[2];
-    if (pipe(down) != 0 || pipe(up) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+    if (pipe(down) != 0 || pipe(up) != 0)
+      throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
     const pid_t pid = fork();
     if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
     if (pid == 0) {
@@ -244,7 +248,8 @@ std::size_t runBatch(const EpisodeRunner& runner, const std::vector<EpisodeTask>
         if (w.task >= 0) fds.push_back(pollfd{w.from_fd, POLLIN, 0});
       if (fds.empty()) break;
       const int rc = poll(fds.data(), fds.size(), 200);
-      if (rc < 0 && errno != EINTR) throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
+      if (rc < 0 && errno != EINTR)
+        throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
       if (options.should_stop && options.should_stop()) {
         failure = "interrupted";
         break;
@@ -253,20 +258,23 @@ std::size_t runBatch(const EpisodeRunner& runner, const std::vector<EpisodeTask>
       if (options.episode_timeout_s > 0.0) {
         const auto now = std::chrono::steady_clock::now();
         for (auto& w : workers) {
-          if (w.task < 0 || std::chrono::duration<double>(now - w.started).count() <= options.episode_timeout_s)
+          if (w.task < 0 ||
+              std::chrono::duration<double>(now - w.started).count() <= options.episode_timeout_s)
             continue;
           std::ostringstream cause;
           cause << "timed out after " << options.episode_timeout_s << " s";
           lose(w, true, cause.str());
           respawned = true;
-          if (next < todo.size() && !(options.should_stop && options.should_stop())) send(w, todo[next++]);
+          if (next < todo.size() && !(options.should_stop && options.should_stop()))
+            send(w, todo[next++]);
         }
       }
       if (rc <= 0 || respawned) continue;  // a new worker's pipe may reuse a polled fd number
       for (auto& w : workers) {
         if (w.task < 0) continue;
         bool ready = false;
-        for (const auto& f : fds) ready = ready || (f.fd == w.from_fd && (f.revents & (POLLIN | POLLHUP)));
+        for (const auto& f : fds)
+          ready = ready || (f.fd == w.from_fd && (f.revents & (POLLIN | POLLHUP)));
         if (!ready) continue;
         char* line = nullptr;
         size_t cap = 0;
@@ -275,11 +283,13 @@ std::size_t runBatch(const EpisodeRunner& runner, const std::vector<EpisodeTask>
         std::free(line);
         if (n <= 0) {  // the worker died in the middle of its episode
           lose(w, false, "");
-          if (next < todo.size() && !(options.should_stop && options.should_stop())) send(w, todo[next++]);
+          if (next < todo.size() && !(options.should_stop && options.should_stop()))
+            send(w, todo[next++]);
           continue;
         }
         if (!text.empty() && text.back() == '\n') text.pop_back();
-        if (text.rfind("ERROR ", 0) == 0) throw std::runtime_error("episode failed: " + text.substr(6));
+        if (text.rfind("ERROR ", 0) == 0)
+          throw std::runtime_error("episode failed: " + text.substr(6));
         const EpisodeResult r = deserializeResult(text);
         store.addEpisode(r);
         ++ran;
@@ -289,7 +299,8 @@ std::size_t runBatch(const EpisodeRunner& runner, const std::vector<EpisodeTask>
         progress.freeze += r.outcome == Outcome::Freeze;
         if (options.on_result) options.on_result(progress, r);
         w.task = -1;
-        if (next < todo.size() && !(options.should_stop && options.should_stop())) send(w, todo[next++]);
+        if (next < todo.size() && !(options.should_stop && options.should_stop()))
+          send(w, todo[next++]);
       }
     }
   } catch (...) {

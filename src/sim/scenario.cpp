@@ -34,7 +34,8 @@ namespace {
 std::vector<ConfigNode> boundedElements(const ConfigNode& list, int max, const std::string& what) {
   list.expectSequence();
   if (list.yaml().size() > static_cast<std::size_t>(max))
-    list.fail("expected at most " + std::to_string(max) + " " + what + ", got " + std::to_string(list.yaml().size()));
+    list.fail("expected at most " + std::to_string(max) + " " + what + ", got " +
+              std::to_string(list.yaml().size()));
   return list.elements();
 }
 
@@ -44,8 +45,8 @@ std::string forestTreesError(double density_per_m2, const Vec2& ext) {
   const double trees = density_per_m2 * ext.x() * ext.y();
   if (trees < limits::kMaxForestTrees + 0.5) return "";
   std::ostringstream s;
-  s << "forest of " << trees << " pillars (density " << density_per_m2 << " per m^2 x region " << ext.x() << " x "
-    << ext.y() << " m); expected at most " << limits::kMaxForestTrees
+  s << "forest of " << trees << " pillars (density " << density_per_m2 << " per m^2 x region "
+    << ext.x() << " x " << ext.y() << " m); expected at most " << limits::kMaxForestTrees
     << " (lower forest.density or shrink forest.region)";
   return s.str();
 }
@@ -125,7 +126,8 @@ ForestSpec parseForest(const ConfigNode& n) {
   f.region_max = asVec2(r.at("max"));
   if ((f.region_max - f.region_min).minCoeff() <= 0) r.fail("expected min < max in x and y");
   f.density_per_m2 = n.getInRange("density", 0.0, 2.0, f.density_per_m2);
-  if (const std::string e = forestTreesError(f.density_per_m2, f.region_max - f.region_min); !e.empty())
+  if (const std::string e = forestTreesError(f.density_per_m2, f.region_max - f.region_min);
+      !e.empty())
     (n.has("density") ? n.at("density") : r).fail(e);
   readRange(n, "radius", &f.radius_min, &f.radius_max, 0.0, true);
   readRange(n, "height", &f.height_min, &f.height_max, 0.0, true);
@@ -154,8 +156,8 @@ MovingObstacleSpec parseMoving(const ConfigNode& n, int index) {
   m.size = n.getVec3("size", m.size);
   if ((m.size.array() <= 0).any()) n.at("size").fail("expected positive sizes");
   if (pattern == "patrol") {
-    n.expectKeys({"pattern", "name", "speed", "turn_rate_rad_s", "leg_timing", "size", "waypoints",
-                  "loop"});
+    n.expectKeys(
+        {"pattern", "name", "speed", "turn_rate_rad_s", "leg_timing", "size", "waypoints", "loop"});
     m.pattern = MovingObstacleSpec::Pattern::Patrol;
     for (const auto& w : boundedElements(n.at("waypoints"), limits::kMaxWaypoints, "waypoints"))
       m.waypoints.push_back(asVec2(w));
@@ -251,7 +253,8 @@ const char* legTimingName(LegTiming timing) {
 }
 
 void setObstacleCount(EnvironmentSpec& env, int count) {
-  if (count >= 0 && static_cast<std::size_t>(count) < env.moving.size()) env.moving.resize(static_cast<std::size_t>(count));
+  if (count >= 0 && static_cast<std::size_t>(count) < env.moving.size())
+    env.moving.resize(static_cast<std::size_t>(count));
 }
 
 EnvironmentSpec parseEnvironment(const ConfigNode& root) {
@@ -282,18 +285,21 @@ EnvironmentSpec parseEnvironment(const ConfigNode& root) {
   };
   env.goals.push_back(goalPoint(root.at("start")));
   const ConfigNode goals = root.at("goals");
-  for (const auto& g : boundedElements(goals, limits::kMaxGoals, "goals")) env.goals.push_back(goalPoint(g));
+  for (const auto& g : boundedElements(goals, limits::kMaxGoals, "goals"))
+    env.goals.push_back(goalPoint(g));
   if (env.goals.size() < 2) goals.fail("expected at least one goal");
 
   if (root.has("static")) {
     int i = 0;
-    for (const auto& s : boundedElements(root.at("static"), limits::kMaxStaticShapes, "static shapes"))
+    for (const auto& s :
+         boundedElements(root.at("static"), limits::kMaxStaticShapes, "static shapes"))
       env.shapes.push_back(parseShape(s, i++, wall_height));
   }
   if (root.has("forest")) env.forest = parseForest(root.at("forest"));
   if (root.has("moving")) {
     int i = 0;
-    for (const auto& m : boundedElements(root.at("moving"), limits::kMaxMovingObstacles, "moving obstacles"))
+    for (const auto& m :
+         boundedElements(root.at("moving"), limits::kMaxMovingObstacles, "moving obstacles"))
       env.moving.push_back(parseMoving(m, i++));
   }
   if (env.forest.enabled) generateForest(env);
@@ -315,14 +321,17 @@ EnvironmentSpec parseEnvironment(const ConfigNode& root) {
   return env;
 }
 
-EnvironmentSpec loadEnvironment(const std::string& path) { return parseEnvironment(loadConfigFile(path)); }
+EnvironmentSpec loadEnvironment(const std::string& path) {
+  return parseEnvironment(loadConfigFile(path));
+}
 
 const EnvironmentSpec& SuiteSpec::environment(const std::string& env_name) const {
   for (const auto& e : environments)
     if (e.name == env_name) return e;
   std::string names;
   for (const auto& e : environments) names += (names.empty() ? "" : ", ") + e.name;
-  throw ConfigError(file, 0, "environments", "no environment named '" + env_name + "' (have: " + names + ")");
+  throw ConfigError(file, 0, "environments",
+                    "no environment named '" + env_name + "' (have: " + names + ")");
 }
 
 SuiteSpec loadSuite(const std::string& path) {
@@ -348,10 +357,12 @@ SuiteSpec loadSuite(const std::string& path) {
     cam.rate_hz = c.getInRange("rate_hz", 1.0, 500.0, cam.rate_hz);
     cam.min_range_m = c.getPositive("min_range", cam.min_range_m);
     cam.max_range_m = c.getPositive("max_range", cam.max_range_m);
-    if (cam.max_range_m <= cam.min_range_m) c.at("max_range").fail("expected max_range > min_range");
+    if (cam.max_range_m <= cam.min_range_m)
+      c.at("max_range").fail("expected max_range > min_range");
     if (c.has("noise")) {
       const std::string n = c.getString("noise");
-      if (n != "none" && n != "d435i") c.at("noise").fail("expected 'none' or 'd435i', got '" + n + "'");
+      if (n != "none" && n != "d435i")
+        c.at("noise").fail("expected 'none' or 'd435i', got '" + n + "'");
       cam.noise = n == "d435i";
     }
     cam.baseline_m = c.getPositive("baseline", cam.baseline_m);
@@ -369,7 +380,8 @@ SuiteSpec loadSuite(const std::string& path) {
     ep.goal_tolerance_m = e.getPositive("goal_tolerance", ep.goal_tolerance_m);
     if (e.has("vehicle")) {
       const std::string v = e.getString("vehicle");
-      if (v != "dynamic" && v != "ideal") e.at("vehicle").fail("expected 'dynamic' or 'ideal', got '" + v + "'");
+      if (v != "dynamic" && v != "ideal")
+        e.at("vehicle").fail("expected 'dynamic' or 'ideal', got '" + v + "'");
       ep.ideal_vehicle = v == "ideal";
     }
     ep.physics_hz = e.getInRange("physics_hz", 50.0, 5000.0, ep.physics_hz);
@@ -421,8 +433,7 @@ std::uint64_t episodeSeed(std::uint64_t suite_seed, const std::string& env, int 
 std::vector<MovingObstacle> instantiateMovingObstacles(const EnvironmentSpec& env,
                                                        std::uint64_t run_seed,
                                                        const Vec3& drone_start,
-                                                       double start_clearance_m,
-                                                       double horizon_s) {
+                                                       double start_clearance_m, double horizon_s) {
   std::vector<MovingObstacle> out;
   for (std::size_t i = 0; i < env.moving.size(); ++i) {
     const MovingObstacleSpec& spec = env.moving[i];

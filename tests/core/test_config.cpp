@@ -76,14 +76,16 @@ TEST(Config, KeysMustBeText) {
 TEST(Config, AliasesAndNestingAreBounded) {
   std::string laughs = "a0: &a0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
   for (int i = 1; i <= 7; ++i)
-    laughs += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [" + std::string(9, ' ') + "*a" +
-              std::to_string(i - 1) + ", *a" + std::to_string(i - 1) + ", *a" + std::to_string(i - 1) + ", *a" +
-              std::to_string(i - 1) + ", *a" + std::to_string(i - 1) + ", *a" + std::to_string(i - 1) + ", *a" +
-              std::to_string(i - 1) + ", *a" + std::to_string(i - 1) + ", *a" + std::to_string(i - 1) + ", *a" +
-              std::to_string(i - 1) + "]\n";
+    laughs += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [" + std::string(9, ' ') +
+              "*a" + std::to_string(i - 1) + ", *a" + std::to_string(i - 1) + ", *a" +
+              std::to_string(i - 1) + ", *a" + std::to_string(i - 1) + ", *a" +
+              std::to_string(i - 1) + ", *a" + std::to_string(i - 1) + ", *a" +
+              std::to_string(i - 1) + ", *a" + std::to_string(i - 1) + ", *a" +
+              std::to_string(i - 1) + ", *a" + std::to_string(i - 1) + "]\n";
   EXPECT_THROW(parseConfigText(laughs, "laughs.yaml"), ConfigError);
   EXPECT_THROW(parseConfigText("a: &x [1, *x]\n", "cycle.yaml"), ConfigError);
-  EXPECT_THROW(parseConfigText(std::string(100, '[') + std::string(100, ']'), "deep.yaml"), ConfigError);
+  EXPECT_THROW(parseConfigText(std::string(100, '[') + std::string(100, ']'), "deep.yaml"),
+               ConfigError);
   EXPECT_NO_THROW(parseConfigText(std::string(60, '[') + std::string(60, ']'), "ok.yaml"));
 }
 

@@ -37,7 +37,8 @@ struct Workspace {
   fs::path root;
   Workspace() {
     std::string tmpl = (fs::temp_directory_path() / "vigo_fuzz_XXXXXX").string();
-    if (mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("fuzz: cannot make a temporary directory");
+    if (mkdtemp(tmpl.data()) == nullptr)
+      throw std::runtime_error("fuzz: cannot make a temporary directory");
     root = tmpl;
     const fs::path src = VIGO_SOURCE_DIR;
     fs::create_directories(root / "s" / "sweeps");

@@ -5,8 +5,8 @@
 // The input is up to four files separated by lines "#---": fz0.yaml (the method loaded),
 // fz1.yaml .. fz3.yaml, in a configs folder that also holds the shipped methods and the shared
 // perception.yaml, so that `base: fz1` or `base: vigo` resolve.
-#include "runner/method_registry.h"
 #include "fuzz_common.h"
+#include "runner/method_registry.h"
 
 namespace fs = std::filesystem;
 

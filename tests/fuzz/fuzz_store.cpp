@@ -1,8 +1,8 @@
 // A results database, opened as `vigo table` opens it (ResultStore::openReadOnly, every
 // episode, Table II) and as `vigo merge` reads a shard (mergeStores into a fresh output).
+#include "fuzz_common.h"
 #include "results/result_store.h"
 #include "results/results_table.h"
-#include "fuzz_common.h"
 
 namespace fs = std::filesystem;
 

@@ -1,10 +1,10 @@
 // A sweep file, read as `vigo sweep` reads it before running anything: loadSweep, the suite it
 // names, and per value the varied suite, the method override and every method's resolved
 // settings, and the value's text.
+#include "fuzz_common.h"
 #include "runner/episode_runner.h"
 #include "runner/method_registry.h"
 #include "runner/sweep.h"
-#include "fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto path = vigo::fuzz::workspace().scenarios() / "sweeps" / "fuzz_sweep.yaml";

@@ -19,7 +19,9 @@ TEST(OccupancyMapLimits, VoxelCount) {
     OccupancyMap(c, Box3{Vec3::Zero(), Vec3(51.3, 25.6, 25.6)});
     FAIL() << "accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("perception.occupancy_map.resolution_m"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("perception.occupancy_map.resolution_m"),
+              std::string::npos)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find("at most 2^25"), std::string::npos) << e.what();
   }
 }

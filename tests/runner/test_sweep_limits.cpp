@@ -1,7 +1,6 @@
 // What a sweep may ask for: at most kMaxSweepValues values and limits::kMaxRuns runs; past a
 // limit the error names the key.
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <filesystem>
@@ -16,7 +15,8 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string writeSweep(int values, int runs) {
-  const fs::path p = fs::temp_directory_path() / ("vigo_sweep_limits_" + std::to_string(getpid()) + ".yaml");
+  const fs::path p =
+      fs::temp_directory_path() / ("vigo_sweep_limits_" + std::to_string(getpid()) + ".yaml");
   std::ofstream out(p);
   out << "name: s\nsuite: " << VIGO_SOURCE_DIR << "/tests/data/tiny_suite.yaml\nruns: " << runs
       << "\nparameter: obstacle_speed\nvalues: [";

@@ -1,7 +1,6 @@
 // What one input may ask for: at each limit the file loads, one past it the error names the
 // key and the limit (sim/scenario.h, namespace limits).
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <filesystem>
@@ -17,13 +16,15 @@ namespace {
 
 // An environment with `goals` goals on a line, `shapes` thin walls far from them, `moving`
 // crossing people and one patrol with `waypoints` waypoints, in a world `extent` m long.
-std::string environment(int goals, int shapes = 1, int moving = 1, int waypoints = 2, double extent = 200,
-                        const std::string& forest = "") {
+std::string environment(int goals, int shapes = 1, int moving = 1, int waypoints = 2,
+                        double extent = 200, const std::string& forest = "") {
   std::ostringstream s;
-  s << "name: e\nbounds: {min: [0, -10, 0], max: [" << extent << ", 10, 3]}\nstart: [0.5, 0]\ngoals:\n";
+  s << "name: e\nbounds: {min: [0, -10, 0], max: [" << extent
+    << ", 10, 3]}\nstart: [0.5, 0]\ngoals:\n";
   for (int i = 1; i <= goals; ++i) s << "  - [" << 0.5 + 1.5 * i << ", 0]\n";
   s << "static:\n";
-  for (int i = 0; i < shapes; ++i) s << "  - {type: box, center: [" << 0.1 * i << ", 9, 1], size: [0.05, 0.05, 1]}\n";
+  for (int i = 0; i < shapes; ++i)
+    s << "  - {type: box, center: [" << 0.1 * i << ", 9, 1], size: [0.05, 0.05, 1]}\n";
   s << "moving:\n";
   for (int i = 0; i < moving; ++i) s << "  - {pattern: crossing, from: [1, -8], to: [1, -7]}\n";
   s << "  - {pattern: patrol, waypoints: [";
@@ -32,16 +33,20 @@ std::string environment(int goals, int shapes = 1, int moving = 1, int waypoints
   return s.str();
 }
 
-EnvironmentSpec load(const std::string& text) { return parseEnvironment(parseConfigText(text, "limits.yaml")); }
+EnvironmentSpec load(const std::string& text) {
+  return parseEnvironment(parseConfigText(text, "limits.yaml"));
+}
 
 // Loading must fail with a ConfigError under `key` whose message has every fragment.
-void expectRefused(const std::string& text, const std::string& key, const std::vector<std::string>& fragments) {
+void expectRefused(const std::string& text, const std::string& key,
+                   const std::vector<std::string>& fragments) {
   try {
     load(text);
     FAIL() << "accepted";
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.key(), key) << e.what();
-    for (const auto& f : fragments) EXPECT_NE(std::string(e.what()).find(f), std::string::npos) << e.what();
+    for (const auto& f : fragments)
+      EXPECT_NE(std::string(e.what()).find(f), std::string::npos) << e.what();
   }
 }
 
@@ -53,31 +58,37 @@ TEST(ScenarioLimits, Goals) {
 }
 
 TEST(ScenarioLimits, StaticShapes) {
-  EXPECT_EQ(load(environment(1, limits::kMaxStaticShapes)).shapes.size(), std::size_t(limits::kMaxStaticShapes));
-  expectRefused(environment(1, limits::kMaxStaticShapes + 1), "static", {"at most 1000 static shapes"});
+  EXPECT_EQ(load(environment(1, limits::kMaxStaticShapes)).shapes.size(),
+            std::size_t(limits::kMaxStaticShapes));
+  expectRefused(environment(1, limits::kMaxStaticShapes + 1), "static",
+                {"at most 1000 static shapes"});
 }
 
 TEST(ScenarioLimits, MovingObstacles) {
   // `moving` has the crossing people plus one patrol.
   EXPECT_EQ(load(environment(1, 1, limits::kMaxMovingObstacles - 1)).moving.size(),
             std::size_t(limits::kMaxMovingObstacles));
-  expectRefused(environment(1, 1, limits::kMaxMovingObstacles), "moving", {"at most 100 moving obstacles"});
+  expectRefused(environment(1, 1, limits::kMaxMovingObstacles), "moving",
+                {"at most 100 moving obstacles"});
 }
 
 TEST(ScenarioLimits, Waypoints) {
   EXPECT_EQ(load(environment(1, 1, 1, limits::kMaxWaypoints)).moving.back().waypoints.size(),
             std::size_t(limits::kMaxWaypoints));
-  expectRefused(environment(1, 1, 1, limits::kMaxWaypoints + 1), "moving[1].waypoints", {"at most 100 waypoints"});
+  expectRefused(environment(1, 1, 1, limits::kMaxWaypoints + 1), "moving[1].waypoints",
+                {"at most 100 waypoints"});
 }
 
 TEST(ScenarioLimits, WorldExtent) {
   EXPECT_NO_THROW(load(environment(1, 1, 1, 2, limits::kMaxWorldExtentM)));
-  expectRefused(environment(1, 1, 1, 2, limits::kMaxWorldExtentM + 1), "bounds", {"at most 1000 m"});
+  expectRefused(environment(1, 1, 1, 2, limits::kMaxWorldExtentM + 1), "bounds",
+                {"at most 1000 m"});
 }
 
 TEST(ScenarioLimits, ForestTrees) {
   // A 100 x 10 m region: density 0.5 asks for exactly 500 pillars, 0.501 for 501.
-  const std::string region = "forest: {region: {min: [100, -5], max: [200, 5]}, radius: 0.1, min_spacing: 0.05, ";
+  const std::string region =
+      "forest: {region: {min: [100, -5], max: [200, 5]}, radius: 0.1, min_spacing: 0.05, ";
   EXPECT_NO_THROW(load(environment(1, 1, 1, 2, 200, region + "density: 0.5}\n")));
   expectRefused(environment(1, 1, 1, 2, 200, region + "density: 0.501}\n"), "forest.density",
                 {"501 pillars", "at most 500"});
@@ -118,7 +129,8 @@ namespace vigo {
 // (exit 1) instead of the bad-input error naming the key.
 TEST(ScenarioLimits, EnvironmentNameTooLongIsMissing) {
   namespace fs = std::filesystem;
-  const fs::path p = fs::temp_directory_path() / ("vigo_long_name_" + std::to_string(::getpid()) + ".yaml");
+  const fs::path p =
+      fs::temp_directory_path() / ("vigo_long_name_" + std::to_string(::getpid()) + ".yaml");
   std::ofstream(p) << "name: t\nenvironments: [" << std::string(300, 'x') << ".yaml]\n";
   try {
     loadSuite(p.string());
