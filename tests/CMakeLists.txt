@@ -28,3 +28,20 @@ add_subdirectory(results)
 add_subdirectory(runner)
 add_subdirectory(viz)
 add_subdirectory(app)
+
+# Formatting is checked like everything else: every .h and .cpp under src/ and tests/ as the
+# root .clang-format says (`clang-format -i FILE` fixes one). Label unit, so CI runs it.
+file(GLOB_RECURSE VIGO_FORMATTED_SOURCES CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/src/*.h ${PROJECT_SOURCE_DIR}/src/*.cpp
+     ${PROJECT_SOURCE_DIR}/tests/*.h ${PROJECT_SOURCE_DIR}/tests/*.cpp)
+find_program(VIGO_CLANG_FORMAT clang-format)
+if(VIGO_CLANG_FORMAT)
+  add_test(NAME clang_format
+           COMMAND ${VIGO_CLANG_FORMAT} --dry-run --Werror ${VIGO_FORMATTED_SOURCES}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+else()
+  add_test(NAME clang_format
+           COMMAND ${CMAKE_COMMAND} -E echo "clang-format not found: tools/bootstrap.sh installs it")
+  set_tests_properties(clang_format PROPERTIES WILL_FAIL TRUE)
+endif()
+set_tests_properties(clang_format PROPERTIES LABELS unit)
