@@ -92,23 +92,13 @@ void addBenchCommand(CLI::App& app, Runner* run) {
       throw std::invalid_argument("--shard: expected K/N with 1 <= K <= N, got '" + o->shard + "'");
     const int runs = o->runs > 0 ? o->runs : suite.runs;
 
-    std::vector<MethodSpec> specs;
-    std::vector<std::string> settings;
-    for (const auto& m : methods) {
-      specs.push_back(loadMethod(m, configs));
-      settings.push_back(m + "\n" + specs.back().settings());
-    }
-    ExperimentInfo info;
-    info.suite_name = suite.name;
-    info.suite_digest = experimentDigest(suite, settings);
-    info.seed = suite.seed;
-    info.code_version = codeVersion();
-    info.host = hostName();
+    EpisodeRunner runner(suite, configs);
     std::ostringstream cfg;
     cfg << "suite: " << suite.file << "\nruns: " << runs << "\nshard: " << o->shard << "\nmethods:";
     for (const auto& m : methods) cfg << " " << m;
     cfg << "\n";
-    info.config_text = cfg.str();
+    const Experiment experiment =
+        assembleExperiment(runner, methods, suite.name, hostName(), cfg.str());
 
     const std::string db =
         o->db.empty() ? (fs::path("results") / (suite.name + ".sqlite")).string() : o->db;
@@ -119,12 +109,9 @@ void addBenchCommand(CLI::App& app, Runner* run) {
         !fs::is_directory(fs::path(db).parent_path()))
       throw std::invalid_argument(db + ": directory " + fs::path(db).parent_path().string() +
                                   " does not exist");
-    ResultStore store = ResultStore::createOrOpen(db, info);
-    for (std::size_t i = 0; i < methods.size(); ++i)
-      store.registerMethod(methods[i], specs[i].settings());
+    ResultStore store = openExperimentStore(db, experiment);
 
     const std::vector<EpisodeTask> tasks = planEpisodes(suite, methods, runs, shard_k, shard_n);
-    EpisodeRunner runner(suite, configs);
     BatchOptions opts;
     opts.jobs = o->jobs;
     const auto t0 = std::chrono::steady_clock::now();  // progress display only

@@ -55,23 +55,16 @@ void addSweepCommand(CLI::App& app, Runner* run) {
       EpisodeRunner runner(suite, configs);
       const YAML::Node over = sweepOverride(sweep, i);
       runner.setMethodOverride(over);
-      std::vector<std::string> settings;
-      for (const auto& m : methods) settings.push_back(m + "\n" + runner.method(m).settings());
       const std::string value = sweepValueText(sweep, i);
-      ExperimentInfo info;
-      info.suite_name = suite.name + "@" + sweep.name + "=" + value;
-      info.suite_digest = experimentDigest(suite, settings);
-      info.seed = suite.seed;
-      info.code_version = codeVersion();
-      info.config_text = "sweep: " + sweep.file +
-                         "\nparameter: " + summary["parameter"].get<std::string>() +
-                         "\nvalue: " + value + "\n";
+      const Experiment experiment = assembleExperiment(
+          runner, methods, suite.name + "@" + sweep.name + "=" + value, "",
+          "sweep: " + sweep.file + "\nparameter: " + summary["parameter"].get<std::string>() +
+              "\nvalue: " + value + "\n");
       const fs::path db = out / (sweep.name + "_" + std::to_string(i) + ".sqlite");
       if (fs::exists(db) && !o->resume)
         throw std::invalid_argument(
             db.string() + ": exists; pass --resume to finish the sweep, or choose another --out");
-      ResultStore store = ResultStore::createOrOpen(db, info);
-      for (const auto& m : methods) store.registerMethod(m, runner.method(m).settings());
+      ResultStore store = openExperimentStore(db.string(), experiment);
       BatchOptions opts;
       opts.jobs = o->jobs;
       runBatch(runner, planEpisodes(suite, methods, runs, 1, 1), store, opts);

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "results/code_version.h"
 #include "results/episode_fields.h"
 
 namespace vigo {
@@ -89,6 +90,32 @@ std::string experimentDigest(const SuiteSpec& suite,
   for (const auto& e : suite.environments) addFile(e.file);
   for (const auto& m : method_settings) addText(m);
   return d.hex();
+}
+
+Experiment assembleExperiment(const EpisodeRunner& runner, const std::vector<std::string>& methods,
+                              const std::string& name, const std::string& host,
+                              const std::string& config_text) {
+  Experiment e;
+  e.methods = methods;
+  std::vector<std::string> settings;
+  for (const auto& m : methods) {
+    e.specs.push_back(runner.method(m));
+    settings.push_back(m + "\n" + e.specs.back().settings());
+  }
+  e.info.suite_name = name;
+  e.info.suite_digest = experimentDigest(runner.suite(), settings);
+  e.info.seed = runner.suite().seed;
+  e.info.code_version = codeVersion();
+  e.info.host = host;
+  e.info.config_text = config_text;
+  return e;
+}
+
+ResultStore openExperimentStore(const std::string& db, const Experiment& experiment) {
+  ResultStore store = ResultStore::createOrOpen(db, experiment.info);
+  for (std::size_t i = 0; i < experiment.methods.size(); ++i)
+    store.registerMethod(experiment.methods[i], experiment.specs[i].settings());
+  return store;
 }
 
 namespace {

@@ -79,4 +79,18 @@ EpisodeResult deserializeResult(const std::string& line);
 std::string experimentDigest(const SuiteSpec& suite,
                              const std::vector<std::string>& method_settings);
 
+// One benchmark run of `methods` on the runner's suite: its identity (the suite and method
+// digest, the seed, the code version) and the methods as the runner resolves them (sweep
+// overrides included). `name`, `host` and `config_text` are the caller's.
+struct Experiment {
+  ExperimentInfo info;
+  std::vector<std::string> methods;
+  std::vector<MethodSpec> specs;  // parallel to methods
+};
+Experiment assembleExperiment(const EpisodeRunner& runner, const std::vector<std::string>& methods,
+                              const std::string& name, const std::string& host,
+                              const std::string& config_text);
+// Creates (or, for a resume, opens) the experiment's database and registers its methods.
+ResultStore openExperimentStore(const std::string& db, const Experiment& experiment);
+
 }  // namespace vigo
