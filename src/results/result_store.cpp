@@ -646,8 +646,8 @@ struct ResultStore::Impl {
     return s.step();
   }
 
+  // Only on a writable store, which always has the table (made when it was opened).
   void forgetLost(const EpisodeId& id) {
-    if (!hasLostTable()) return;
     Statement s(db, path,
                 "DELETE FROM lost_episodes WHERE experiment_id = ? AND method = ? AND env = ? AND "
                 "run = ? AND goal = ?");

@@ -27,8 +27,9 @@ struct CmdResult {
   std::string out;
 };
 
-CmdResult sh(const std::string& args) {
-  FILE* p = popen((kVigo + " " + args + " 2>&1 </dev/null").c_str(), "r");
+// `env`: variable assignments put before the command (the test hooks).
+CmdResult sh(const std::string& args, const std::string& env = "") {
+  FILE* p = popen((env + " " + kVigo + " " + args + " 2>&1 </dev/null").c_str(), "r");
   std::string out;
   std::array<char, 4096> buf{};
   while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
@@ -214,19 +215,6 @@ TEST(BenchCli, SweepWritesOneTablePerValue) {
   EXPECT_NE(r.out.find("parameter"), std::string::npos) << r.out;
 }
 
-namespace {
-
-CmdResult shWithEnv(const std::string& env, const std::string& args) {
-  FILE* p = popen((env + " " + kVigo + " " + args + " 2>&1 </dev/null").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = p ? pclose(p) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-}  // namespace
-
 // A worker killed by a signal and a worker that hangs past --episode-timeout cost only their
 // episodes: both are recorded as lost with their cause, the rest of the batch runs, vigo exits
 // 5 naming them, `vigo table` says they are missing, and --resume retries them into the same
@@ -236,8 +224,8 @@ TEST(BenchCli, CrashedAndHungEpisodesAreLostAloneAndResumeRetriesThem) {
   ASSERT_EQ(sh("bench " + kTiny + " " + kMethods + " --jobs 2 -q --db " + clean).code, 0);
   const std::string hooks =
       "VIGO_TEST_CRASH_EPISODE=straight/box/0/1 VIGO_TEST_HANG_EPISODE=straight_silent/course/0/2";
-  const CmdResult r = shWithEnv(
-      hooks, "bench " + kTiny + " " + kMethods + " --jobs 2 -q --episode-timeout 2 --db " + hit);
+  const CmdResult r =
+      sh("bench " + kTiny + " " + kMethods + " --jobs 2 -q --episode-timeout 2 --db " + hit, hooks);
   EXPECT_EQ(r.code, 5) << r.out;
   EXPECT_NE(r.out.find("straight/box/run 0/goal 1: killed by signal 11"), std::string::npos)
       << r.out;
