@@ -8,13 +8,26 @@ namespace vigo {
 DynamicObstacleFilterConfig DynamicObstacleFilterConfig::fromConfig(const ConfigNode& node) {
   DynamicObstacleFilterConfig c;
   if (!node.valid()) return c;
-  node.expectKeys({"velocity_threshold_mps", "continuity_thresh", "continuity_filter_history_size",
-                   "continuity_filter_interval", "vote_history_size", "dynamic_thresh",
-                   "static_thresh", "min_votes_dynamic", "edge_consistency_thresh",
-                   "edge_consistency_frames", "edge_consistency_min_frames", "size_ratio_lower",
-                   "size_ratio_upper", "fused_box_width_limit_lower_m",
-                   "fused_box_width_limit_upper_m", "height_limit_lower_m", "height_limit_upper_m",
-                   "lowest_point_limit_m", "image_border_px"});
+  node.expectKeys({"velocity_threshold_mps",
+                   "continuity_thresh",
+                   "continuity_filter_history_size",
+                   "continuity_filter_interval",
+                   "vote_history_size",
+                   "dynamic_thresh",
+                   "static_thresh",
+                   "min_votes_dynamic",
+                   "provisional_votes",
+                   "edge_consistency_thresh",
+                   "edge_consistency_frames",
+                   "edge_consistency_min_frames",
+                   "size_ratio_lower",
+                   "size_ratio_upper",
+                   "fused_box_width_limit_lower_m",
+                   "fused_box_width_limit_upper_m",
+                   "height_limit_lower_m",
+                   "height_limit_upper_m",
+                   "lowest_point_limit_m",
+                   "image_border_px"});
   c.image_border_px = node.getIntInRange("image_border_px", 0, 10000, c.image_border_px);
   c.velocity_threshold_mps =
       node.getNonNegative("velocity_threshold_mps", c.velocity_threshold_mps);
@@ -30,6 +43,8 @@ DynamicObstacleFilterConfig DynamicObstacleFilterConfig::fromConfig(const Config
   c.static_thresh = node.getIntInRange("static_thresh", 0, c.vote_history_size, c.static_thresh);
   c.min_votes_dynamic =
       node.getIntInRange("min_votes_dynamic", 1, c.vote_history_size, c.min_votes_dynamic);
+  c.provisional_votes =
+      node.getIntInRange("provisional_votes", 0, c.vote_history_size, c.provisional_votes);
   c.edge_consistency_thresh =
       node.getInRange("edge_consistency_thresh", 0.0, 1.0, c.edge_consistency_thresh);
   c.edge_consistency_frames =
@@ -119,6 +134,9 @@ void DynamicObstacleFilter::classify(double mean_speed_mps, const std::deque<Vec
     s.dynamic = false;
   else
     s.dynamic = vote;
+  const int k = cfg_.provisional_votes;
+  s.provisional = !s.dynamic && k > 0 && static_cast<int>(s.votes.size()) >= k &&
+                  std::all_of(s.votes.end() - k, s.votes.end(), [](int v) { return v == 1; });
 }
 
 }  // namespace vigo

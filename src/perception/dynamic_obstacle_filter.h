@@ -25,6 +25,15 @@ struct DynamicObstacleFilterConfig {
   // after birth, while its velocity (a new track starts at rest, and the filter and the
   // 10-frame mean take ~0.5 s to converge) is still a fraction of the true one.
   int min_votes_dynamic{1};
+  // Ours: the early report to the planner. A track that is not (yet) confirmed but whose last
+  // provisional_votes votes are all "dynamic" is given to the planner as a moving obstacle
+  // (DynamicVoteState::provisional) while confirmation waits for min_votes_dynamic votes. The
+  // two decisions differ in what a mistake costs: a confirmed track's voxels are cleared from
+  // the map, so a static object called dynamic vanishes from it; a provisional one stays in
+  // the map and is only avoided as moving too, so a mistake costs a detour. A person running
+  // across the view is avoided at its predicted motion from the first consistent frames. 0:
+  // off (the planner gets confirmed tracks only).
+  int provisional_votes{0};
   // Ours: the edge-consistency gate. A box that grows or shrinks at one side (a static object
   // coming into view, the visible part of a long shelf or wall sliding with the camera, the
   // square footprint growing away from the camera) has a moving centre but one fixed edge; a
@@ -58,6 +67,7 @@ struct DynamicVoteState {
   std::deque<int> votes;
   bool force_dynamic{false};
   bool dynamic{false};
+  bool provisional{false};  // not confirmed, but reported to the planner (provisional_votes)
 };
 
 class DynamicObstacleFilter {

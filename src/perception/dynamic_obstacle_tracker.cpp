@@ -372,12 +372,16 @@ void DynamicObstacleTracker::update(const std::vector<Box3>& measured_boxes, dou
 std::vector<DynamicObstacle> DynamicObstacleTracker::dynamicObstacles() const {
   std::vector<DynamicObstacle> out;
   for (const Track& t : tracks_) {
-    if (!t.vote.dynamic) continue;
+    if (!t.vote.dynamic && !t.vote.provisional) continue;
     DynamicObstacle o;
     o.id = t.id;
-    const Vec2 c = t.box.center.head<2>() + cfg_.latency_compensation_s * t.reported_velocity;
+    // A provisional track is young: its filter velocity is still converging from rest, so
+    // it moves at the least-squares slope of its measured centres (at most history_size).
+    const Vec2 v =
+        t.vote.dynamic ? t.reported_velocity : recentSlope(t, static_cast<int>(t.centers.size()));
+    const Vec2 c = t.box.center.head<2>() + cfg_.latency_compensation_s * v;
     o.position = Vec3(c.x(), c.y(), 0.5 * t.box.size.z() + cfg_.ground_thickness_m);
-    o.velocity = Vec3(t.reported_velocity.x(), t.reported_velocity.y(), 0.0);
+    o.velocity = Vec3(v.x(), v.y(), 0.0);
     o.size = t.box.size;
     out.push_back(o);
   }

@@ -134,7 +134,8 @@ class DynamicObstacleTracker {
               const std::vector<bool>* at_image_border = nullptr);
 
   const std::vector<Track>& tracks() const { return tracks_; }
-  // Confirmed moving obstacles (position = box centre on the ground plane convention).
+  // Confirmed moving obstacles, and the provisional ones (DynamicObstacleFilterConfig::
+  // provisional_votes) (position = box centre on the ground plane convention).
   std::vector<DynamicObstacle> dynamicObstacles() const;
 
   const DynamicObstacleTrackerConfig& config() const { return cfg_; }

@@ -38,7 +38,10 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
                     "escape_attempts",
                     "escape_max_bearing_deg",
                     "obstacle_memory_s",
+                    "obstacle_memory_growth_mps",
                     "yaw_to_goal",
+                    "look_offset_deg",
+                    "look_range_m",
                     "fallback_path",
                     "fallback_clearance_m"});
     c.replan_period_s = nav.getPositive("replan_period_s", c.replan_period_s);
@@ -62,7 +65,11 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
     c.escape_max_bearing_deg =
         nav.getInRange("escape_max_bearing_deg", 0.0, 180.0, c.escape_max_bearing_deg);
     c.obstacle_memory_s = nav.getNonNegative("obstacle_memory_s", c.obstacle_memory_s);
+    c.obstacle_memory_growth_mps =
+        nav.getInRange("obstacle_memory_growth_mps", 0.0, 10.0, c.obstacle_memory_growth_mps);
     c.yaw_to_goal = nav.getBool("yaw_to_goal", c.yaw_to_goal);
+    c.look_offset_deg = nav.getInRange("look_offset_deg", 0.0, 180.0, c.look_offset_deg);
+    c.look_range_m = nav.getPositive("look_range_m", c.look_range_m);
     const std::string fallback =
         nav.getString("fallback_path", c.fallback_astar ? "astar" : "none");
     if (fallback != "astar" && fallback != "none")
@@ -172,6 +179,7 @@ void VigoPlanner::reset(const VehicleState& start, const Vec3& goal) {
   trajectory_.reset();
   yaw_profile_.clear();
   memory_.clear();
+  unseen_.clear();
 }
 
 bool VigoPlanner::currentTrajectoryCollides(const PlannerInput& input) const {
@@ -190,6 +198,8 @@ void VigoPlanner::tick(const PlannerInput& raw_input) {
   }
   // Obstacle memory: refresh what is seen, coast what was seen recently and is not seen now.
   PlannerInput input = raw_input;
+  unseen_.clear();
+  unseen_s_ = raw_input.time_s;
   if (config_.obstacle_memory_s > 0.0) {
     for (const DynamicObstacle& o : raw_input.obstacles) {
       auto it = std::find_if(memory_.begin(), memory_.end(),
@@ -206,8 +216,11 @@ void VigoPlanner::tick(const PlannerInput& raw_input) {
     for (const Remembered& r : memory_) {
       if (r.seen_s >= raw_input.time_s) continue;  // seen now
       DynamicObstacle o = r.obstacle;
-      o.position.head<2>() += (raw_input.time_s - r.seen_s) * o.velocity.head<2>();
+      const double unseen_s = raw_input.time_s - r.seen_s;
+      o.position.head<2>() += unseen_s * o.velocity.head<2>();
+      o.size.head<2>().array() += 2.0 * config_.obstacle_memory_growth_mps * unseen_s;
       input.obstacles.push_back(o);
+      unseen_.push_back(o);
     }
   }
   bool replan = input.time_s >= next_replan_s_;
@@ -432,11 +445,31 @@ void VigoPlanner::setTrajectory(const BsplineTrajectory& traj, double start_s, d
     const bool far = to_goal.head<2>().norm() > 1.0;  // near the goal: face the travel direction
     const Vec3 dir = config_.yaw_to_goal && far ? to_goal : v;
     if (v.head<2>().norm() > config_.yaw_min_speed_mps) {
-      const double diff = wrapAngle(std::atan2(dir.y(), dir.x()) - yaw);
+      double target = std::atan2(dir.y(), dir.x());
+      if (config_.look_offset_deg > 0.0) target = lookTowardUnseen(traj, k * step, start_s, target);
+      const double diff = wrapAngle(target - yaw);
       yaw = wrapAngle(yaw + std::clamp(diff, -max_delta, max_delta));
     }
     yaw_profile_[static_cast<std::size_t>(k)] = yaw;
   }
+}
+
+double VigoPlanner::lookTowardUnseen(const BsplineTrajectory& traj, double tau, double start_s,
+                                     double heading) const {
+  const Vec3 p = traj.position(tau);
+  const double t = start_s + tau - unseen_s_;  // time since the coasted estimates
+  double nearest = config_.look_range_m;
+  std::optional<double> bearing;
+  for (const DynamicObstacle& o : unseen_) {
+    const Vec2 d = (o.position + t * o.velocity - p).head<2>();
+    if (d.norm() < nearest) {
+      nearest = d.norm();
+      bearing = std::atan2(d.y(), d.x());
+    }
+  }
+  if (!bearing) return heading;
+  const double max_offset = config_.look_offset_deg * M_PI / 180.0;
+  return heading + std::clamp(wrapAngle(*bearing - heading), -max_offset, max_offset);
 }
 
 double VigoPlanner::yawAt(double time_s) const {

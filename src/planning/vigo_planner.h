@@ -56,10 +56,21 @@ struct VigoPlannerConfig {
   // stays in the planner's obstacle list for this long, at its last estimate moved by its
   // last velocity (a constant-velocity track coasting without measurements). 0: off.
   double obstacle_memory_s{0.0};
+  // Growing uncertainty of a remembered obstacle (ours): its footprint grows by this much per
+  // second unseen on every side, because where a person went after leaving the view is
+  // known less and less well (it may turn or stop). 0: the last size, as coasted.
+  double obstacle_memory_growth_mps{0.0};
   // Heading: toward the episode goal (true, as the authors' navigation does: "yaw fixed to
   // the goal direction", reference notes 6.1), so that the camera keeps looking at the region
   // the drone must cross while it detours; or toward the direction of travel (false, ours).
   bool yaw_to_goal{true};
+  // Looking for a person who left the view (ours): while the obstacle memory holds a person
+  // not seen now whose coasted position is within look_range_m of the drone, the heading
+  // turns from the travel direction toward it by at most look_offset_deg (the camera sees
+  // +-40 deg, so the way ahead stays in view), so that the camera finds it again instead of
+  // the drone flying on with a guess. 0: off (the heading follows the travel direction).
+  double look_offset_deg{0.0};
+  double look_range_m{4.0};
   // Fallback path: when the optimizer cannot bend the straight initial path around the
   // static obstacles (the re-guide loop ends in static collision), plan once more from an
   // A* path (shortcut) to the local goal. The released ICRA-era code falls back to an RRT
@@ -112,6 +123,10 @@ class VigoPlanner : public Planner {
                                           const std::vector<DynamicObstacle>& obstacles) const;
   void setTrajectory(const BsplineTrajectory& traj, double start_s, double start_yaw);
   double yawAt(double time_s) const;
+  // The heading toward the nearest remembered obstacle not seen now (look_offset_deg), or
+  // `heading` when none is within look_range_m of the trajectory at tau.
+  double lookTowardUnseen(const BsplineTrajectory& traj, double tau, double start_s,
+                          double heading) const;
 
   VigoPlannerConfig config_;
   ReguideOptimizer optimizer_;
@@ -129,7 +144,9 @@ class VigoPlanner : public Planner {
     DynamicObstacle obstacle;
     double seen_s{0.0};
   };
-  std::vector<Remembered> memory_;  // last estimate of every obstacle id seen
+  std::vector<Remembered> memory_;       // last estimate of every obstacle id seen
+  std::vector<DynamicObstacle> unseen_;  // the remembered ones not seen now, coasted to unseen_s_
+  double unseen_s_{0.0};
 };
 
 // The initial trajectory of one planning call: a straight path from the start state to the

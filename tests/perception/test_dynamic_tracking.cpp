@@ -170,3 +170,41 @@ TEST(DynamicTracking, MinVotesDelaysConfirmation) {
               std::max(min_votes, fc.static_thresh + 1));  // sum <= static_thresh: static
   }
 }
+
+// provisional_votes (ours): a track that votes "moving" from its first frame is reported to
+// the planner after that many votes, long before min_votes_dynamic confirms it (and its
+// voxels are cleared); a track whose last votes are not all "moving" is not reported; once
+// confirmed it is no longer provisional.
+TEST(DynamicTracking, ProvisionalReportComesBeforeConfirmation) {
+  vigo::DynamicObstacleFilterConfig fc;
+  fc.min_votes_dynamic = 20;
+  fc.provisional_votes = 5;
+  const vigo::DynamicObstacleFilter filter(fc);
+  vigo::Box3 box;
+  box.center = vigo::Vec3(0.0, 0.0, 0.9);
+  box.size = vigo::Vec3(0.5, 0.5, 1.8);
+  std::deque<vigo::Vec2> centers;
+  vigo::DynamicVoteState moving, paused;
+  int first_provisional = -1, first_dynamic = -1, paused_reports = 0;
+  for (int k = 0; k < 30; ++k) {
+    centers.push_back(vigo::Vec2(0.04 * k, 0.0));
+    filter.classify(1.2, centers, box, moving);
+    if (moving.provisional && first_provisional < 0) first_provisional = k + 1;
+    if (moving.dynamic && first_dynamic < 0) first_dynamic = k + 1;
+    EXPECT_FALSE(moving.dynamic && moving.provisional);
+    // The same track, but every fourth frame it votes "static" (below the speed threshold).
+    filter.classify(k % 4 == 3 ? 0.0 : 1.2, centers, box, paused);
+    if (k < 19 && paused.provisional) ++paused_reports;
+  }
+  EXPECT_EQ(first_provisional, 5);
+  EXPECT_EQ(first_dynamic, 20);
+  EXPECT_EQ(paused_reports, 0);  // every window of 5 votes holds a "static" one
+  // Off (0): never provisional.
+  fc.provisional_votes = 0;
+  const vigo::DynamicObstacleFilter off(fc);
+  vigo::DynamicVoteState s;
+  for (int k = 0; k < 10; ++k) {
+    off.classify(1.2, centers, box, s);
+    EXPECT_FALSE(s.provisional);
+  }
+}

@@ -319,6 +319,75 @@ TEST(VigoPlanner, RemembersAPersonThatLeftTheView) {
   EXPECT_LT(f.min_person_distance, 0.6);
 }
 
+// Ticks `planner` every 0.01 s from (0, 0, 1) toward (10, 0, 1) along its own setpoints, with
+// `walker` (moving at constant velocity) in the obstacle list until visible_until_s; returns
+// the planner after until_s.
+void flyWithWalker(VigoPlanner& planner, const GridMap& map, const DynamicObstacle& walker,
+                   double visible_until_s, double until_s) {
+  VehicleState state;
+  state.position = Vec3(0, 0, 1);
+  planner.reset(state, Vec3(10, 0, 1));
+  for (int k = 0; k * 0.01 <= until_s; ++k) {
+    const double t = 0.01 * k;
+    PlannerInput in;
+    in.time_s = t;
+    in.state = state;
+    in.map = &map;
+    in.goal = Vec3(10, 0, 1);
+    if (t < visible_until_s) {
+      DynamicObstacle o = walker;
+      o.position += o.velocity * t;
+      in.obstacles.push_back(o);
+    }
+    planner.tick(in);
+    if (const auto sp = planner.setpoint(t + 0.01)) {
+      state.position = sp->position;
+      state.velocity = sp->velocity;
+      state.attitude = Quat(Eigen::AngleAxisd(sp->yaw, Vec3::UnitZ()));
+    }
+  }
+}
+
+// obstacle_memory_growth_mps (ours): a remembered person's footprint grows on every side by
+// the rate times the time it has been unseen.
+TEST(VigoPlanner, RememberedObstacleGrowsWhileUnseen) {
+  const GridMap map = forestMap({});
+  const DynamicObstacle walker = person(1, Vec3(4.0, 1.0, 0.9), Vec3(0.0, 0.8, 0.0));
+  for (const double growth : {0.0, 0.5}) {
+    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+    cfg.obstacle_memory_growth_mps = growth;
+    VigoPlanner planner(cfg);
+    flyWithWalker(planner, map, walker, 0.5, 1.5);
+    const auto& obstacles = planner.lastPlan().obstacles;
+    ASSERT_EQ(obstacles.size(), 1u);
+    // Coasted at its last velocity: its position gives the time of the last plan.
+    const double plan_s = (obstacles[0].position.y() - 1.0) / 0.8;
+    EXPECT_GT(plan_s, 1.2);
+    const double unseen_s = plan_s - 0.49;  // last seen at 0.49 s
+    EXPECT_NEAR(obstacles[0].size.x(), walker.size.x() + 2.0 * growth * unseen_s, 1e-6);
+    EXPECT_NEAR(obstacles[0].size.y(), walker.size.y() + 2.0 * growth * unseen_s, 1e-6);
+  }
+}
+
+// look_offset_deg (ours): a person seen walking away to the left of the way leaves the view;
+// while the memory holds it within look_range_m, the heading turns toward it (at most the
+// offset from the travel direction). Without it the heading stays along the way.
+TEST(VigoPlanner, LooksTowardARememberedPersonThatLeftTheView) {
+  const GridMap map = forestMap({});
+  const DynamicObstacle walker = person(1, Vec3(2.5, 1.2, 0.9), Vec3(0.0, 0.8, 0.0));
+  auto yawAfter = [&](double offset_deg) {
+    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+    cfg.look_offset_deg = offset_deg;
+    VigoPlanner planner(cfg);
+    flyWithWalker(planner, map, walker, 0.5, 1.5);
+    return planner.setpoint(1.5)->yaw * 180.0 / M_PI;
+  };
+  const double looking = yawAfter(60.0), not_looking = yawAfter(0.0);
+  EXPECT_GT(looking, 25.0);
+  EXPECT_LE(looking, 60.0 + 1e-6);
+  EXPECT_LT(std::abs(not_looking), 10.0);
+}
+
 TEST(VigoPlannerConfig, ShippedConfigParses) {
   const VigoPlannerConfig c = VigoPlannerConfig::fromConfig(vigoYaml());
   EXPECT_DOUBLE_EQ(c.v_max_mps, 1.5);
