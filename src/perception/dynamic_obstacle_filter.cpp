@@ -17,6 +17,7 @@ DynamicObstacleFilterConfig DynamicObstacleFilterConfig::fromConfig(const Config
                    "static_thresh",
                    "min_votes_dynamic",
                    "provisional_votes",
+                   "provisional_ignores_border",
                    "edge_consistency_thresh",
                    "edge_consistency_frames",
                    "edge_consistency_min_frames",
@@ -45,6 +46,8 @@ DynamicObstacleFilterConfig DynamicObstacleFilterConfig::fromConfig(const Config
       node.getIntInRange("min_votes_dynamic", 1, c.vote_history_size, c.min_votes_dynamic);
   c.provisional_votes =
       node.getIntInRange("provisional_votes", 0, c.vote_history_size, c.provisional_votes);
+  c.provisional_ignores_border =
+      node.getBool("provisional_ignores_border", c.provisional_ignores_border);
   c.edge_consistency_thresh =
       node.getInRange("edge_consistency_thresh", 0.0, 1.0, c.edge_consistency_thresh);
   c.edge_consistency_frames =
@@ -117,10 +120,10 @@ void DynamicObstacleFilter::classify(double mean_speed_mps, const std::deque<Vec
                                      bool at_image_border) const {
   const bool edges_ok = cfg_.edge_consistency_thresh <= 0.0 || measured_boxes == nullptr ||
                         edgeConsistency(*measured_boxes) >= cfg_.edge_consistency_thresh;
-  const bool vote =
-      s.force_dynamic ||
-      (!at_image_border && mean_speed_mps > cfg_.velocity_threshold_mps &&
-       continuity(centers) >= cfg_.continuity_thresh && isPersonShaped(box) && edges_ok);
+  const bool moving = mean_speed_mps > cfg_.velocity_threshold_mps &&
+                      continuity(centers) >= cfg_.continuity_thresh && isPersonShaped(box) &&
+                      edges_ok;
+  const bool vote = s.force_dynamic || (!at_image_border && moving);
   s.votes.push_back(vote ? 1 : 0);
   while (static_cast<int>(s.votes.size()) > cfg_.vote_history_size) s.votes.pop_front();
   const int sum = std::accumulate(s.votes.begin(), s.votes.end(), 0);
@@ -135,8 +138,12 @@ void DynamicObstacleFilter::classify(double mean_speed_mps, const std::deque<Vec
   else
     s.dynamic = vote;
   const int k = cfg_.provisional_votes;
-  s.provisional = !s.dynamic && k > 0 && static_cast<int>(s.votes.size()) >= k &&
-                  std::all_of(s.votes.end() - k, s.votes.end(), [](int v) { return v == 1; });
+  if (k == 0) return;
+  s.loose_votes.push_back(vote || moving ? 1 : 0);
+  while (static_cast<int>(s.loose_votes.size()) > k) s.loose_votes.pop_front();
+  const std::deque<int>& recent = cfg_.provisional_ignores_border ? s.loose_votes : s.votes;
+  s.provisional = !s.dynamic && static_cast<int>(recent.size()) >= k &&
+                  std::all_of(recent.end() - k, recent.end(), [](int v) { return v == 1; });
 }
 
 }  // namespace vigo

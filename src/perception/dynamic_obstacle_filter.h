@@ -34,6 +34,11 @@ struct DynamicObstacleFilterConfig {
   // across the view is avoided at its predicted motion from the first consistent frames. 0:
   // off (the planner gets confirmed tracks only).
   int provisional_votes{0};
+  // Ours: the provisional report does not apply the image_border_px gate. A person walking
+  // into the view is cut by the image's side for its first frames, exactly when an early
+  // report matters; the gate exists to keep the sliding visible part of a long static object
+  // out of the map cleaning, which a provisional report does not touch.
+  bool provisional_ignores_border{false};
   // Ours: the edge-consistency gate. A box that grows or shrinks at one side (a static object
   // coming into view, the visible part of a long shelf or wall sliding with the camera, the
   // square footprint growing away from the camera) has a moving centre but one fixed edge; a
@@ -67,7 +72,8 @@ struct DynamicVoteState {
   std::deque<int> votes;
   bool force_dynamic{false};
   bool dynamic{false};
-  bool provisional{false};  // not confirmed, but reported to the planner (provisional_votes)
+  bool provisional{false};      // not confirmed, but reported to the planner (provisional_votes)
+  std::deque<int> loose_votes;  // the votes without the image-border gate (provisional only)
 };
 
 class DynamicObstacleFilter {

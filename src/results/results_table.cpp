@@ -261,6 +261,14 @@ BaselineCheck BaselineCheck::parse(const std::string& json_text, const std::stri
     } else if (key == "require_vigo_beats_ego") {
       if (!value.is_boolean()) throw BaselineError(source_name, key, "expected true or false");
       check.require_vigo_beats_ego = value.get<bool>();
+    } else if (key == "at_least") {
+      if (!value.is_object())
+        throw BaselineError(source_name, key, "expected an object of method: other method");
+      for (const auto& [method, other] : value.items()) {
+        if (!other.is_string())
+          throw BaselineError(source_name, key + "." + method, "expected a method name");
+        check.at_least[method] = other.get<std::string>();
+      }
     } else if (key == "methods") {
       if (!value.is_object())
         throw BaselineError(source_name, key, "expected an object of methods");
@@ -276,8 +284,9 @@ BaselineCheck BaselineCheck::parse(const std::string& json_text, const std::stri
           throw BaselineError(source_name, where, "missing key success_rate");
       }
     } else {
-      throw BaselineError(source_name, key,
-                          "unknown key (expected tolerance, methods, require_vigo_beats_ego)");
+      throw BaselineError(
+          source_name, key,
+          "unknown key (expected tolerance, methods, require_vigo_beats_ego, at_least)");
     }
   }
   return check;
@@ -326,6 +335,13 @@ std::vector<std::string> BaselineCheck::violations(const ResultsTable& table) co
         !(vigo->successRate() > ego->successRate()))
       out.push_back("vigo does not beat ego: success rate " + percent(vigo->successRate()) +
                     " vs ego " + percent(ego->successRate()));
+  }
+  for (const auto& [name, other] : at_least) {
+    const OutcomeCounts* a = table.find(name);
+    const OutcomeCounts* b = table.find(other);
+    if (a && b && a->episodes > 0 && b->episodes > 0 && a->successRate() < b->successRate())
+      out.push_back(name + " falls below " + other + ": success rate " + percent(a->successRate()) +
+                    " vs " + other + " " + percent(b->successRate()));
   }
   return out;
 }

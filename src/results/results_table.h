@@ -95,19 +95,23 @@ class BaselineError : public std::runtime_error {
 //       "ego":  {"success_rate": 0.66},
 //       "vigo": {"success_rate": 0.92}
 //     },
-//     "require_vigo_beats_ego": true        // optional, default false
+//     "require_vigo_beats_ego": true,       // optional, default false
+//     "at_least": {"vigo_plus": "vigo"}     // optional: each method's success rate must be at
+//                                           // least the other's (when both have episodes)
 //   }
 struct BaselineCheck {
   double tolerance{0.10};
   std::map<std::string, double> success_rate;  // method -> baseline success rate
   bool require_vigo_beats_ego{false};
+  std::map<std::string, std::string> at_least;  // method -> the method it must not fall below
 
   static BaselineCheck parse(const std::string& json_text, const std::string& source_name);
   static BaselineCheck load(const std::filesystem::path& path);
 
   // Human-readable violations, empty when the results pass: a baseline method that has no
   // episodes or whose success rate is more than `tolerance` below its baseline (in table
-  // order), then "vigo does not beat ego" when required and both are present.
+  // order), then "vigo does not beat ego" when required and both are present, then each
+  // `at_least` pair whose first method's success rate is below the second's.
   std::vector<std::string> violations(const ResultsTable& table) const;
 };
 

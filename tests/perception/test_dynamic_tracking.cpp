@@ -208,3 +208,30 @@ TEST(DynamicTracking, ProvisionalReportComesBeforeConfirmation) {
     EXPECT_FALSE(s.provisional);
   }
 }
+
+// provisional_ignores_border (ours): a person walking into the view, its proposal cut by the
+// image's side, votes "static" (image_border_px) and so is neither confirmed nor provisional;
+// with the key the provisional report comes after provisional_votes frames all the same.
+TEST(DynamicTracking, ProvisionalReportOfAPersonCutByTheView) {
+  vigo::DynamicObstacleFilterConfig fc;
+  fc.min_votes_dynamic = 20;
+  fc.provisional_votes = 5;
+  fc.image_border_px = 8;
+  vigo::Box3 box;
+  box.center = vigo::Vec3(0.0, 0.0, 0.9);
+  box.size = vigo::Vec3(0.5, 0.5, 1.8);
+  for (const bool ignore : {false, true}) {
+    fc.provisional_ignores_border = ignore;
+    const vigo::DynamicObstacleFilter filter(fc);
+    std::deque<vigo::Vec2> centers;
+    vigo::DynamicVoteState s;
+    int first_provisional = -1;
+    for (int k = 0; k < 15; ++k) {
+      centers.push_back(vigo::Vec2(0.04 * k, 0.0));
+      filter.classify(1.2, centers, box, s, nullptr, /*at_image_border=*/true);
+      EXPECT_FALSE(s.dynamic);
+      if (s.provisional && first_provisional < 0) first_provisional = k + 1;
+    }
+    EXPECT_EQ(first_provisional, ignore ? 5 : -1);
+  }
+}

@@ -231,6 +231,19 @@ TEST(results_table_baseline, FlagsADropAndVigoNotBeatingEgo) {
   for (auto& r : withSuccesses("ego", 7, 10)) results.push_back(r);
   EXPECT_TRUE(b.violations(computeResultsTable(results, false)).empty());
 
+  // at_least: vigo_plus 60 % below vigo 70 % is a violation; at or above it is not.
+  BaselineCheck floor = BaselineCheck::parse(R"({"at_least": {"vigo_plus": "vigo"}})", "f.json");
+  std::vector<EpisodeResult> both = withSuccesses("vigo", 7, 10);
+  for (auto& r : withSuccesses("vigo_plus", 6, 10)) both.push_back(r);
+  v = floor.violations(computeResultsTable(both, false));
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_EQ(v[0], "vigo_plus falls below vigo: success rate 60.00 % vs vigo 70.00 %");
+  both = withSuccesses("vigo", 7, 10);
+  for (auto& r : withSuccesses("vigo_plus", 7, 10)) both.push_back(r);
+  EXPECT_TRUE(floor.violations(computeResultsTable(both, false)).empty());
+  EXPECT_THROW(BaselineCheck::parse(R"({"at_least": {"vigo_plus": 1}})", "x.json"), BaselineError);
+  EXPECT_THROW(BaselineCheck::parse(R"({"at_least": ["vigo"]})", "x.json"), BaselineError);
+
   // Only one of the two present: no comparison.
   BaselineCheck only = BaselineCheck::parse(R"({"require_vigo_beats_ego": true})", "o.json");
   EXPECT_TRUE(only.violations(computeResultsTable(withSuccesses("vigo", 0, 3), false)).empty());
