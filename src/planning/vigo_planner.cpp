@@ -42,6 +42,8 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
                     "yaw_to_goal",
                     "look_offset_deg",
                     "look_range_m",
+                    "scan_amplitude_deg",
+                    "scan_period_s",
                     "fallback_path",
                     "fallback_clearance_m"});
     c.replan_period_s = nav.getPositive("replan_period_s", c.replan_period_s);
@@ -70,6 +72,8 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
     c.yaw_to_goal = nav.getBool("yaw_to_goal", c.yaw_to_goal);
     c.look_offset_deg = nav.getInRange("look_offset_deg", 0.0, 180.0, c.look_offset_deg);
     c.look_range_m = nav.getPositive("look_range_m", c.look_range_m);
+    c.scan_amplitude_deg = nav.getInRange("scan_amplitude_deg", 0.0, 90.0, c.scan_amplitude_deg);
+    c.scan_period_s = nav.getInRange("scan_period_s", 0.1, 100.0, c.scan_period_s);
     const std::string fallback =
         nav.getString("fallback_path", c.fallback_astar ? "astar" : "none");
     if (fallback != "astar" && fallback != "none")
@@ -447,6 +451,9 @@ void VigoPlanner::setTrajectory(const BsplineTrajectory& traj, double start_s, d
     if (v.head<2>().norm() > config_.yaw_min_speed_mps) {
       double target = std::atan2(dir.y(), dir.x());
       if (config_.look_offset_deg > 0.0) target = lookTowardUnseen(traj, k * step, start_s, target);
+      if (config_.scan_amplitude_deg > 0.0)
+        target += config_.scan_amplitude_deg * M_PI / 180.0 *
+                  std::sin(2.0 * M_PI * (start_s + k * step) / config_.scan_period_s);
       const double diff = wrapAngle(target - yaw);
       yaw = wrapAngle(yaw + std::clamp(diff, -max_delta, max_delta));
     }

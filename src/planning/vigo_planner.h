@@ -71,6 +71,14 @@ struct VigoPlannerConfig {
   // the drone flying on with a guess. 0: off (the heading follows the travel direction).
   double look_offset_deg{0.0};
   double look_range_m{4.0};
+  // Scanning (ours): the heading sweeps scan_amplitude_deg to either side of the travel
+  // direction, a sine of period scan_period_s in the episode's time. A person on a collision
+  // course keeps a constant bearing atan(v_person / v_drone) (for a crossing at right angles),
+  // outside the camera's +-40 deg for any person faster than 0.84 times the drone; the sweep
+  // brings such a bearing into view for part of every period (the provisional report and the
+  // obstacle memory carry it between). 0: off.
+  double scan_amplitude_deg{0.0};
+  double scan_period_s{2.0};
   // Fallback path: when the optimizer cannot bend the straight initial path around the
   // static obstacles (the re-guide loop ends in static collision), plan once more from an
   // A* path (shortcut) to the local goal. The released ICRA-era code falls back to an RRT

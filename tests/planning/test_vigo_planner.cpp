@@ -388,6 +388,51 @@ TEST(VigoPlanner, LooksTowardARememberedPersonThatLeftTheView) {
   EXPECT_LT(std::abs(not_looking), 10.0);
 }
 
+// scan_amplitude_deg (ours): in free space the heading sweeps to both sides of the travel
+// direction (+x) by about the amplitude, within the yaw-rate limit; off, it stays on +x.
+TEST(VigoPlanner, ScanningSweepsTheHeadingToBothSides) {
+  const GridMap map = forestMap({});
+  auto yawRange = [&](double amplitude_deg) {
+    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+    cfg.scan_amplitude_deg = amplitude_deg;
+    cfg.scan_period_s = 2.0;
+    VigoPlanner planner(cfg);
+    VehicleState state;
+    state.position = Vec3(0, 0, 1);
+    planner.reset(state, Vec3(20, 0, 1));
+    double lo = 0.0, hi = 0.0, last = 0.0, max_step = 0.0;
+    for (int k = 0; k <= 600; ++k) {
+      const double t = 0.01 * k;
+      PlannerInput in;
+      in.time_s = t;
+      in.state = state;
+      in.map = &map;
+      in.goal = Vec3(20, 0, 1);
+      planner.tick(in);
+      const auto sp = planner.setpoint(t + 0.01);
+      if (!sp) continue;
+      state.position = sp->position;
+      state.velocity = sp->velocity;
+      if (t > 2.0) {  // at cruise speed
+        lo = std::min(lo, sp->yaw);
+        hi = std::max(hi, sp->yaw);
+      }
+      if (k > 0) max_step = std::max(max_step, std::abs(std::remainder(sp->yaw - last, 2 * M_PI)));
+      last = sp->yaw;
+    }
+    EXPECT_LE(max_step, cfg.yaw_rate_max_radps * 0.01 + 1e-9);
+    return std::make_pair(lo * 180.0 / M_PI, hi * 180.0 / M_PI);
+  };
+  const auto [lo, hi] = yawRange(25.0);
+  EXPECT_LT(lo, -20.0);
+  EXPECT_GT(hi, 20.0);
+  EXPECT_GT(lo, -25.0 - 1.0);
+  EXPECT_LT(hi, 25.0 + 1.0);
+  const auto [off_lo, off_hi] = yawRange(0.0);
+  EXPECT_GT(off_lo, -2.0);
+  EXPECT_LT(off_hi, 2.0);
+}
+
 TEST(VigoPlannerConfig, ShippedConfigParses) {
   const VigoPlannerConfig c = VigoPlannerConfig::fromConfig(vigoYaml());
   EXPECT_DOUBLE_EQ(c.v_max_mps, 1.5);
