@@ -139,10 +139,6 @@ EgoReplanResult EgoPlannerManager::reboundReplan(const BsplineState& start,
   return done(true, "");
 }
 
-namespace {
-double wrapAngle(double a) { return std::remainder(a, 2.0 * M_PI); }
-}  // namespace
-
 EgoPlanner::EgoPlanner(const EgoPlannerConfig& config) : config_(config), manager_(config) {}
 
 void EgoPlanner::reset(const VehicleState& start, const Vec3& goal) {
@@ -392,32 +388,15 @@ void EgoPlanner::setTrajectory(const BsplineTrajectory& traj, double start_s, do
   trajectory_start_s_ = start_s;
   // Trajectory server: yaw toward the point time_forward_s ahead, rate-limited; integrated
   // once per trajectory so that setpoint() is a pure function of time.
-  const double step = config_.yaw_step_s;
-  const double duration = traj.duration();
-  const int n = std::clamp(static_cast<int>(std::ceil(duration / step)) + 1, 1, 200000);
-  yaw_profile_.assign(static_cast<std::size_t>(n), start_yaw);
-  double yaw = start_yaw;
-  const double max_delta = config_.yaw_rate_max_radps * step;
-  for (int k = 1; k < n; ++k) {
-    const double t = std::min(k * step, duration);
-    const Vec3 ahead =
-        traj.position(std::min(t + config_.time_forward_s, duration)) - traj.position(t);
-    if (ahead.head<2>().norm() > config_.yaw_min_distance_m) {
-      const double diff = wrapAngle(std::atan2(ahead.y(), ahead.x()) - yaw);
-      yaw = wrapAngle(yaw + std::clamp(diff, -max_delta, max_delta));
-    }
-    yaw_profile_[static_cast<std::size_t>(k)] = yaw;
-  }
-  hold_yaw_ = yaw_profile_.back();
+  yaw_profile_ =
+      YawProfile(traj.duration(), config_.yaw_step_s, config_.yaw_rate_max_radps, start_yaw,
+                 lookAheadHeading(traj, config_.time_forward_s, config_.yaw_min_distance_m));
+  hold_yaw_ = yaw_profile_.last();
 }
 
 double EgoPlanner::yawAt(double time_s) const {
   if (stopping_ || !trajectory_ || yaw_profile_.empty()) return hold_yaw_;
-  const double s = std::max(0.0, time_s - trajectory_start_s_) / config_.yaw_step_s;
-  const std::size_t i = static_cast<std::size_t>(std::floor(s));
-  if (i + 1 >= yaw_profile_.size()) return yaw_profile_.back();
-  const double f = s - static_cast<double>(i);
-  return wrapAngle(yaw_profile_[i] + f * wrapAngle(yaw_profile_[i + 1] - yaw_profile_[i]));
+  return yaw_profile_.at(time_s - trajectory_start_s_);
 }
 
 std::optional<Setpoint> EgoPlanner::setpoint(double time_s) const {

@@ -17,6 +17,7 @@
 #include "planning/ego_initial_path.h"
 #include "planning/ego_optimizer.h"
 #include "planning/planner.h"
+#include "planning/yaw_profile.h"
 
 namespace vigo {
 
@@ -143,7 +144,7 @@ class EgoPlanner : public Planner {
   // The trajectory being executed (nullopt: none) and its start time.
   std::optional<BsplineTrajectory> trajectory_;
   double trajectory_start_s_{0.0};
-  std::vector<double> yaw_profile_;
+  YawProfile yaw_profile_;
   double hold_yaw_{0.0};
   // EMERGENCY_STOP: the stop command.
   bool stopping_{false};

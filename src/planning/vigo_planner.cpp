@@ -79,8 +79,6 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
 
 namespace {
 
-double wrapAngle(double a) { return std::remainder(a, 2.0 * M_PI); }
-
 // Samples dt apart along the polyline `path` with a speed profile that starts at v0, speeds
 // up to the cruise speed and comes to rest at its end (bounded number of samples).
 std::vector<Vec3> pathSamples(const std::vector<Vec3>& path, double v0, double cruise, double acc,
@@ -419,33 +417,23 @@ void VigoPlanner::setTrajectory(const BsplineTrajectory& traj, double start_s, d
   trajectory_ = traj;
   trajectory_start_s_ = start_s;
   start_yaw_ = start_yaw;
-  // Yaw toward the direction of travel, rate-limited, integrated once per trajectory so that
-  // setpoint() stays a pure function of time.
-  const double step = config_.yaw_step_s;
-  const int n = std::clamp(static_cast<int>(std::ceil(traj.duration() / step)) + 1, 1, 100000);
-  yaw_profile_.assign(static_cast<std::size_t>(n), start_yaw);
-  double yaw = start_yaw;
-  const double max_delta = config_.yaw_rate_max_radps * step;
-  for (int k = 1; k < n; ++k) {
-    const Vec3 v = traj.velocity(k * step);
-    const Vec3 to_goal = goal_ - traj.position(k * step);
+  // Yaw toward the goal or the direction of travel, rate-limited, integrated once per
+  // trajectory so that setpoint() stays a pure function of time.
+  auto heading = [&](double t) -> std::optional<double> {
+    const Vec3 v = traj.velocity(t);
+    const Vec3 to_goal = goal_ - traj.position(t);
     const bool far = to_goal.head<2>().norm() > 1.0;  // near the goal: face the travel direction
     const Vec3 dir = config_.yaw_to_goal && far ? to_goal : v;
-    if (v.head<2>().norm() > config_.yaw_min_speed_mps) {
-      const double diff = wrapAngle(std::atan2(dir.y(), dir.x()) - yaw);
-      yaw = wrapAngle(yaw + std::clamp(diff, -max_delta, max_delta));
-    }
-    yaw_profile_[static_cast<std::size_t>(k)] = yaw;
-  }
+    if (v.head<2>().norm() > config_.yaw_min_speed_mps) return std::atan2(dir.y(), dir.x());
+    return std::nullopt;
+  };
+  yaw_profile_ = YawProfile(traj.duration(), config_.yaw_step_s, config_.yaw_rate_max_radps,
+                            start_yaw, heading);
 }
 
 double VigoPlanner::yawAt(double time_s) const {
   if (yaw_profile_.empty()) return start_yaw_;
-  const double s = std::max(0.0, time_s - trajectory_start_s_) / config_.yaw_step_s;
-  const std::size_t i = static_cast<std::size_t>(std::floor(s));
-  if (i + 1 >= yaw_profile_.size()) return yaw_profile_.back();
-  const double f = s - static_cast<double>(i);
-  return wrapAngle(yaw_profile_[i] + f * wrapAngle(yaw_profile_[i + 1] - yaw_profile_[i]));
+  return yaw_profile_.at(time_s - trajectory_start_s_);
 }
 
 std::optional<Setpoint> VigoPlanner::setpoint(double time_s) const {

@@ -18,6 +18,7 @@
 #include "planning/bspline.h"
 #include "planning/planner.h"
 #include "planning/reguide_optimizer.h"
+#include "planning/yaw_profile.h"
 
 namespace vigo {
 
@@ -124,7 +125,7 @@ class VigoPlanner : public Planner {
   bool first_plan_{true};
   std::optional<BsplineTrajectory> trajectory_;
   double trajectory_start_s_{0.0};
-  std::vector<double> yaw_profile_;  // yaw every yaw_step_s from trajectory_start_s_
+  YawProfile yaw_profile_;  // yaw every yaw_step_s from trajectory_start_s_
   struct Remembered {
     DynamicObstacle obstacle;
     double seen_s{0.0};
