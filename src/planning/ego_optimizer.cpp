@@ -1,12 +1,12 @@
 #include "planning/ego_optimizer.h"
 
-#include <lbfgs.h>
-
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <vector>
 
 #include "planning/ego_costs.h"
+#include "planning/lbfgs_adapter.h"
 
 namespace vigo {
 
@@ -70,13 +70,6 @@ int checkEndIndex(int n) {
 
 // Segments closer than this (in control points) are merged (the code's ENOUGH_INTERVAL).
 constexpr int kMergeInterval = 2;
-
-bool usableStatus(int status) {
-  return status >= 0 || status == LBFGSERR_ROUNDING_ERROR || status == LBFGSERR_MINIMUMSTEP ||
-         status == LBFGSERR_MAXIMUMSTEP || status == LBFGSERR_MAXIMUMLINESEARCH ||
-         status == LBFGSERR_MAXIMUMITERATION || status == LBFGSERR_WIDTHTOOSMALL ||
-         status == LBFGSERR_INCREASEGRADIENT;
-}
 
 // Where the plane through q with normal r meets the polyline: start at the middle node and
 // walk along the path until (node - q).r changes sign, then interpolate.
@@ -278,13 +271,13 @@ struct EgoObjective {
 
   int numVars() const { return 3 * (static_cast<int>(points.cols()) - 6); }
 
-  void unpack(const lbfgsfloatval_t* x) {
+  void unpack(const double* x) {
     const int n = static_cast<int>(points.cols());
     for (int i = 3; i <= n - 4; ++i)
       for (int d = 0; d < 3; ++d) points(d, i) = x[(i - 3) * 3 + d];
   }
 
-  double evaluate(const lbfgsfloatval_t* x, lbfgsfloatval_t* g) {
+  double evaluate(const double* x, double* g) {
     unpack(x);
     const EgoOptimizerConfig& c = opt->config();
     const int n = static_cast<int>(points.cols());
@@ -366,39 +359,25 @@ struct EgoObjective {
 
 namespace {
 
-lbfgsfloatval_t evaluateCallback(void* instance, const lbfgsfloatval_t* x, lbfgsfloatval_t* g,
-                                 const int, const lbfgsfloatval_t) {
-  return static_cast<EgoObjective*>(instance)->evaluate(x, g);
-}
-
-// Cancels the solve once the rebound check has new pairs (or found the end occupied).
-int progressCallback(void* instance, const lbfgsfloatval_t*, const lbfgsfloatval_t*,
-                     const lbfgsfloatval_t, const lbfgsfloatval_t, const lbfgsfloatval_t,
-                     const lbfgsfloatval_t, int, int, int) {
-  const auto* obj = static_cast<const EgoObjective*>(instance);
-  return (!obj->pending.empty() || obj->abort) ? 1 : 0;
-}
-
-// One L-BFGS run from obj->points; the points are updated in place.
-int runLbfgs(EgoObjective* obj, double g_epsilon, const EgoOptimizerConfig& c) {
-  const int n_vars = obj->numVars();
-  lbfgsfloatval_t* x = lbfgs_malloc(n_vars);
+// One L-BFGS run from obj->points; the points are updated in place. Cancelled once the
+// rebound check has new pairs (or found the end occupied).
+LbfgsResult runLbfgs(EgoObjective* obj, double g_epsilon, const EgoOptimizerConfig& c) {
   const int n = static_cast<int>(obj->points.cols());
+  std::vector<double> x(static_cast<std::size_t>(obj->numVars()));
   for (int i = 3; i <= n - 4; ++i)
-    for (int d = 0; d < 3; ++d) x[(i - 3) * 3 + d] = obj->points(d, i);
-  lbfgs_parameter_t param;
-  lbfgs_parameter_init(&param);  // More-Thuente, ftol 1e-4, gtol 0.9, xtol 1e-16
-  param.m = c.lbfgs_memory;
+    for (int d = 0; d < 3; ++d) x[static_cast<std::size_t>((i - 3) * 3 + d)] = obj->points(d, i);
+  LbfgsParams param;
+  param.memory = c.lbfgs_memory;
   param.epsilon = g_epsilon;
   param.past = 0;
   param.delta = 1e-5;
   param.max_iterations = c.lbfgs_max_iterations;
   param.max_linesearch = c.lbfgs_max_linesearch;
-  lbfgsfloatval_t fx = 0.0;
-  const int status = lbfgs(n_vars, x, &fx, evaluateCallback, progressCallback, obj, &param);
-  obj->unpack(x);  // the last accepted iterate (liblbfgs reverts failed line searches)
-  lbfgs_free(x);
-  return status;
+  const LbfgsResult r = minimizeLbfgs(
+      &x, [obj](const double* v, double* g) { return obj->evaluate(v, g); }, param,
+      [obj](int) { return !obj->pending.empty() || obj->abort; });
+  obj->unpack(x.data());  // the last accepted iterate (liblbfgs reverts failed line searches)
+  return r;
 }
 
 }  // namespace
@@ -433,18 +412,19 @@ EgoOptimizeResult EgoOptimizer::optimize(const ControlPoints& initial, double dt
     obj.check_disabled = false;
     // The evaluation counter runs on across restarts (released code: one counter per
     // rebound optimization), so a short restart run is checked too.
-    const int status = runLbfgs(&obj, config_.rebound_g_epsilon, config_);
+    const LbfgsResult run_result = runLbfgs(&obj, config_.rebound_g_epsilon, config_);
     result.lbfgs_runs += 1;
     result.evaluations = obj.evaluations;
     if (obj.abort) return fail(result, obj.abort_why);
     // New pairs from the rebound check: restart with them (also when the run ended before
     // the progress callback could cancel it, e.g. in a failed last line search).
-    if (status == LBFGSERR_CANCELED || !obj.pending.empty()) {
+    if (run_result.canceled() || !obj.pending.empty()) {
       pairs.insert(pairs.end(), obj.pending.begin(), obj.pending.end());
       result.rebounds += 1;
       continue;
     }
-    if (!usableStatus(status)) return fail(result, "L-BFGS error " + std::to_string(status));
+    if (!run_result.usable())
+      return fail(result, "L-BFGS error " + std::to_string(run_result.status));
     double hit = 0.0;
     if (!curveCollides(BsplineTrajectory(obj.points, dt), map, &hit)) {
       ok = true;
@@ -531,10 +511,10 @@ bool EgoOptimizer::refine(const BsplineTrajectory& traj, double ratio, const Sta
   obj.refine = true;
   obj.ref = &ref;
   obj.points = *fitted;
-  const int status = runLbfgs(&obj, config_.refine_g_epsilon, config_);
+  const LbfgsResult run_result = runLbfgs(&obj, config_.refine_g_epsilon, config_);
   *evaluations = obj.evaluations;
-  if (!usableStatus(status)) {
-    *why = "refine: L-BFGS error " + std::to_string(status);
+  if (!run_result.usable()) {
+    *why = "refine: L-BFGS error " + std::to_string(run_result.status);
     return false;
   }
   BsplineTrajectory refined(obj.points, new_dt);

@@ -1,9 +1,11 @@
 #include "planning/reguide_optimizer.h"
 
-#include <lbfgs.h>
-
 #include <algorithm>
 #include <cmath>
+#include <new>
+#include <vector>
+
+#include "planning/lbfgs_adapter.h"
 
 namespace vigo {
 
@@ -223,15 +225,14 @@ struct Objective {
   ControlPoints grad;
   const std::vector<GuidePair>* guides{nullptr};
   const RecedingHorizonField* field{nullptr};
-  int iterations{0};
 
-  void unpack(const lbfgsfloatval_t* x) {
+  void unpack(const double* x) {
     points = base;
     for (int i = first; i <= last; ++i)
       for (int d = 0; d < dims; ++d) points(d, i) += x[(i - first) * dims + d];
   }
 
-  double evaluate(const lbfgsfloatval_t* x, lbfgsfloatval_t* g) {
+  double evaluate(const double* x, double* g) {
     unpack(x);
     grad.setZero(3, points.cols());
     ControlPoints tmp = ControlPoints::Zero(3, points.cols());
@@ -262,27 +263,6 @@ struct Objective {
     return cost;
   }
 };
-
-lbfgsfloatval_t evaluateCallback(void* instance, const lbfgsfloatval_t* x, lbfgsfloatval_t* g,
-                                 const int /*n*/, const lbfgsfloatval_t /*step*/) {
-  return static_cast<Objective*>(instance)->evaluate(x, g);
-}
-
-int progressCallback(void* instance, const lbfgsfloatval_t*, const lbfgsfloatval_t*,
-                     const lbfgsfloatval_t, const lbfgsfloatval_t, const lbfgsfloatval_t,
-                     const lbfgsfloatval_t, int, int k, int) {
-  static_cast<Objective*>(instance)->iterations = k;
-  return 0;
-}
-
-// Statuses after which x is still the best point found (liblbfgs reverts failed line
-// searches); everything else is a usage error.
-bool usableStatus(int status) {
-  return status >= 0 || status == LBFGSERR_ROUNDING_ERROR || status == LBFGSERR_MINIMUMSTEP ||
-         status == LBFGSERR_MAXIMUMSTEP || status == LBFGSERR_MAXIMUMLINESEARCH ||
-         status == LBFGSERR_MAXIMUMITERATION || status == LBFGSERR_WIDTHTOOSMALL ||
-         status == LBFGSERR_INCREASEGRADIENT || status == LBFGSERR_CANCELED;
-}
 
 // A guide pair is satisfied when its control point is at least d_safe past the guide point.
 bool allGuidesSatisfied(const ControlPoints& p, const std::vector<GuidePair>& guides, int index,
@@ -363,33 +343,30 @@ ReguideResult ReguideOptimizer::optimize(const ControlPoints& initial, double dt
   auto solve = [&](std::string* why) {
     if (n_vars <= 0) return true;
     obj.base = points;
-    lbfgsfloatval_t* x = lbfgs_malloc(n_vars);
-    if (x == nullptr) {
-      *why = "optimizer: out of memory";
-      return false;
-    }
-    std::fill(x, x + n_vars, 0.0);
-    lbfgs_parameter_t param;
-    lbfgs_parameter_init(&param);
-    param.m = config_.lbfgs_memory;
+    std::vector<double> x(static_cast<std::size_t>(n_vars), 0.0);
+    LbfgsParams param;
+    param.memory = config_.lbfgs_memory;
     param.epsilon = config_.lbfgs_epsilon;
     param.past = config_.lbfgs_past;
     param.delta = config_.lbfgs_delta;
     param.max_iterations = config_.lbfgs_max_iterations;
     param.max_linesearch = config_.lbfgs_max_linesearch;
-    param.linesearch = LBFGS_LINESEARCH_MORETHUENTE;
-    lbfgsfloatval_t fx = 0.0;
-    obj.iterations = 0;
-    const int status = lbfgs(n_vars, x, &fx, evaluateCallback, progressCallback, &obj, &param);
-    result.last_lbfgs_status = status;
-    result.solver_iterations += obj.iterations;
-    const bool usable = usableStatus(status);
+    LbfgsResult run;
+    try {
+      run = minimizeLbfgs(
+          &x, [&](const double* v, double* g) { return obj.evaluate(v, g); }, param);
+    } catch (const std::bad_alloc&) {
+      *why = "optimizer: out of memory";
+      return false;
+    }
+    result.last_lbfgs_status = run.status;
+    result.solver_iterations += run.iterations;
+    const bool usable = run.usable() || run.canceled();
     if (usable) {
-      obj.unpack(x);
+      obj.unpack(x.data());
       if (obj.points.allFinite()) points = obj.points;
     }
-    lbfgs_free(x);
-    if (!usable) *why = "optimizer: L-BFGS error " + std::to_string(status);
+    if (!usable) *why = "optimizer: L-BFGS error " + std::to_string(run.status);
     return usable;
   };
 
