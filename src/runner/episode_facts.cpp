@@ -4,6 +4,7 @@
 #include <cmath>
 #include <tuple>
 
+#include "core/box.h"
 #include "runner/visibility.h"
 
 namespace vigo {
@@ -26,11 +27,6 @@ std::vector<int> matchDynamicToTruth(const std::vector<DynamicObstacle>& perceiv
     used[k] = true;
   }
   return match;
-}
-
-double boxClearance(const Vec3& point, const DynamicObstacle& o) {
-  const Vec3 q = (point - o.position).cwiseAbs() - 0.5 * o.size;
-  return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
 }
 
 FactsRecorder::FactsRecorder(const std::vector<std::string>& mover_names) {
@@ -66,7 +62,7 @@ void FactsRecorder::holdBegan(double t, const Vec3& drone,
   facts_.hold_mover = -1;
   facts_.hold_mover_clearance_m = kNever;
   for (std::size_t i = 0; i < truth.size(); ++i) {
-    const double c = boxClearance(drone, truth[i]);
+    const double c = signedDistance(Box3{truth[i].position, truth[i].size}, drone);
     if (facts_.hold_mover < 0 || c < facts_.hold_mover_clearance_m) {
       facts_.hold_mover = static_cast<int>(i);
       facts_.hold_mover_clearance_m = c;

@@ -21,9 +21,6 @@ std::vector<int> matchDynamicToTruth(const std::vector<DynamicObstacle>& perceiv
                                      const std::vector<DynamicObstacle>& truth,
                                      double radius_m = 1.0);
 
-// Distance from a point to an obstacle's (axis-aligned) box; negative inside.
-double boxClearance(const Vec3& point, const DynamicObstacle& obstacle);
-
 class FactsRecorder {
  public:
   explicit FactsRecorder(const std::vector<std::string>& mover_names);

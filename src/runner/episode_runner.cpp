@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 
+#include "core/box.h"
 #include "runner/episode_facts.h"
 #include "sensors/depth_camera.h"
 #include "sim/world.h"
@@ -161,9 +162,8 @@ EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string&
       last_pos = state.position;
       min_static = std::min(min_static, staticClearance(env, state.position));
       for (const auto& o : world.movingObstaclesAt(t)) {
-        const Box3 b{o.position, o.size};
-        const Vec3 q = (state.position - b.center).cwiseAbs() - 0.5 * b.size;
-        min_dynamic = std::min(min_dynamic, q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0));
+        min_dynamic =
+            std::min(min_dynamic, signedDistance(Box3{o.position, o.size}, state.position));
       }
     }
 

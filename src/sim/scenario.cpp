@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "core/box.h"
 #include "core/rng.h"
 
 namespace vigo {
@@ -18,14 +19,7 @@ double StaticShape::distance(const Vec3& p) const {
     if (dr <= 0 && dz <= 0) return std::max(dr, dz);
     return Vec2(std::max(dr, 0.0), std::max(dz, 0.0)).norm();
   }
-  // Point into the box frame (rotation about z).
-  const double c = std::cos(yaw), s = std::sin(yaw);
-  const Vec3 d = p - center;
-  const Vec3 local(c * d.x() + s * d.y(), -s * d.x() + c * d.y(), d.z());
-  const Vec3 q = local.cwiseAbs() - 0.5 * size;
-  const double outside = q.cwiseMax(0.0).norm();
-  const double inside = std::min(q.maxCoeff(), 0.0);
-  return outside + inside;
+  return signedDistance(Box3{center, size}, yaw, p);
 }
 
 namespace {
