@@ -277,73 +277,182 @@ bool allGuidesSatisfied(const ControlPoints& p, const std::vector<GuidePair>& gu
   return all;
 }
 
-}  // namespace
-
-ReguideResult ReguideOptimizer::optimize(const ControlPoints& initial, double dt,
-                                         const StaticMapView& map,
-                                         const std::vector<DynamicObstacle>& obstacles) const {
-  ReguideResult result;
-  const int n = static_cast<int>(initial.cols());
-  if (n < BsplineTrajectory::kMinPoints || !(dt > 0.0)) {
-    result.failure = "optimizer: need at least 4 control points and a positive knot interval";
-    return result;
+// One optimize() call: the state of the re-guide loop and its steps.
+class ReguideRun {
+ public:
+  ReguideRun(const ReguideConfig& config, const ControlPoints& initial, double dt,
+             const StaticMapView& map, const std::vector<DynamicObstacle>& obstacles)
+      : config_(config),
+        dt_(dt),
+        map_(map),
+        obstacles_(obstacles),
+        check_step_(config.static_check_step_fraction * map.resolution()),
+        field_(config.dynamic_enabled ? RecedingHorizonField(obstacles, config.field)
+                                      : RecedingHorizonField()),
+        points_(initial),
+        start_state_(BsplineTrajectory(initial, dt).state(0.0)),
+        traj_(points_, dt),
+        assigner_(config.guide) {
+    const int n = static_cast<int>(initial.cols());
+    obj_.config = &config_;
+    obj_.dt = dt;
+    obj_.first = 3;
+    obj_.last = n - 4;
+    obj_.dims = config_.plan_in_z ? 3 : 2;
+    obj_.w_control = config_.weight_control;
+    obj_.w_static = config_.weight_static;
+    obj_.w_dynamic = config_.weight_dynamic;
+    obj_.guides = &result_.guides;
+    obj_.field = &field_;
+    n_vars_ = std::max(0, (obj_.last - obj_.first + 1) * obj_.dims);
+    sc_ = TrajectoryChecks::staticCollision(traj_, map_, check_step_, 0.0, &flagged_);
   }
-  const double check_step = config_.static_check_step_fraction * map.resolution();
-  const RecedingHorizonField field = config_.dynamic_enabled
-                                         ? RecedingHorizonField(obstacles, config_.field)
-                                         : RecedingHorizonField();
-  const std::vector<DynamicObstacle> no_obstacles;
-  const std::vector<DynamicObstacle>& checked = config_.dynamic_enabled ? obstacles : no_obstacles;
 
-  Objective obj;
-  obj.config = &config_;
-  obj.dt = dt;
-  obj.first = 3;
-  obj.last = n - 4;
-  obj.dims = config_.plan_in_z ? 3 : 2;
-  obj.w_control = config_.weight_control;
-  obj.w_static = config_.weight_static;
-  obj.w_dynamic = config_.weight_dynamic;
-  obj.guides = &result.guides;
-  obj.field = &field;
-  const int n_vars = std::max(0, (obj.last - obj.first + 1) * obj.dims);
+  ReguideResult optimize() {
+    for (int iter = 0; iter < config_.max_reguide_iterations; ++iter) {
+      result_.reguide_iterations = iter + 1;
+      if (iter == 0) {
+        if (!assignInitialGuides()) return std::move(result_);
+      } else if (sc_) {
+        reguideOrInflateStatic();
+      } else if (dc_) {
+        obj_.w_dynamic *= config_.inflate_factor;
+      }
+      if (!solvePass()) return std::move(result_);
+      if (collisionFree()) {
+        result_.success = true;
+        result_.trajectory = traj_;
+        return std::move(result_);
+      }
+    }
+    result_.failure = std::string("optimizer: re-guide iterations exhausted with ") +
+                      (sc_ && dc_ ? "static and dynamic collision"
+                                  : (sc_ ? "static collision" : "dynamic collision"));
+    return std::move(result_);
+  }
 
-  ControlPoints points = initial;
-  const BsplineState start_state = BsplineTrajectory(initial, dt).state(0.0);
-  std::vector<bool> flagged;
-  BsplineTrajectory traj(points, dt);
-  bool sc = TrajectoryChecks::staticCollision(traj, map, check_step, 0.0, &flagged);
-  bool dc = false;
-  GuidePointAssigner assigner(config_.guide);
+ private:
+  // Guide points for the collision runs of the initial curve; false (with the reason in the
+  // result) if one cannot be assigned.
+  bool assignInitialGuides() {
+    std::string why;
+    if (assignGuides(GuidePointAssigner::findCollisionRuns(flagged_, obj_.first, obj_.last), &why))
+      return true;
+    result_.failure = why;
+    result_.static_collision = sc_;
+    return false;
+  }
 
-  auto assignRuns = [&](const std::vector<CollisionRun>& runs, std::string* why) {
+  // isReguideRequired: a colliding point without guides, or whose guides are all satisfied
+  // (so they no longer describe the obstacle), needs new guide points; without any, the
+  // static weight grows instead.
+  void reguideOrInflateStatic() {
+    std::vector<bool> required(flagged_.size(), false);
+    bool any_required = false;
+    for (int i = obj_.first; i <= obj_.last; ++i) {
+      if (!flagged_[static_cast<std::size_t>(i)]) continue;
+      bool has_any = false;
+      const bool satisfied =
+          allGuidesSatisfied(points_, result_.guides, i, config_.static_safe_distance_m, &has_any);
+      if (!has_any || satisfied) required[static_cast<std::size_t>(i)] = any_required = true;
+    }
+    bool reguided = false;
+    if (any_required) {
+      std::vector<CollisionRun> runs;
+      for (CollisionRun& run :
+           GuidePointAssigner::findCollisionRuns(flagged_, obj_.first, obj_.last)) {
+        bool needs = false;
+        for (int i : run.colliding) needs = needs || required[static_cast<std::size_t>(i)];
+        if (needs) runs.push_back(std::move(run));
+      }
+      reguided = assignGuides(runs, nullptr);
+    }
+    if (!reguided) obj_.w_static *= config_.inflate_factor;
+  }
+
+  bool assignGuides(const std::vector<CollisionRun>& runs, std::string* why) {
     bool all_ok = true;
     for (const CollisionRun& run : runs) {
       std::string f;
-      const auto a = assigner.assign(points, run, map, &f);
+      const auto a = assigner_.assign(points_, run, map_, &f);
       if (!a) {
         all_ok = false;
         if (why != nullptr) *why = f;
         continue;
       }
-      result.guides.insert(result.guides.end(), a->pairs.begin(), a->pairs.end());
-      result.detours.push_back(a->detour);
-      ++result.guide_assignments;
+      result_.guides.insert(result_.guides.end(), a->pairs.begin(), a->pairs.end());
+      result_.detours.push_back(a->detour);
+      ++result_.guide_assignments;
     }
     return all_ok;
-  };
+  }
 
-  auto anchorStart = [&](ControlPoints* pts, double knot) {
+  // One pass: a solve from the initial knot interval (so that scalings do not compound),
+  // then the time re-parameterisation; traj_ is its curve. False (with the reason in the
+  // result) on a solver error.
+  bool solvePass() {
+    obj_.dt = dt_;
+    anchorStart(&points_, obj_.dt);
+    std::string why;
+    if (!solve(&why)) {
+      result_.failure = why;
+      return false;
+    }
+    return timeScale();
+  }
+
+  // Time re-parameterisation: uniform scaling to the limits. Scaling alone would also slow
+  // down the start state (and replanning at 10 Hz would then decay the speed), so the start
+  // control points are re-anchored to the start state at the new knot interval and the
+  // problem is solved once more at that interval to smooth the junction.
+  bool timeScale() {
+    double scale = config_.time_scaling ? feasibilityScale() : 1.0;
+    for (int refine = 0;
+         refine < config_.time_refine_iterations && scale > 1.0 + config_.time_refine_tolerance;
+         ++refine) {
+      obj_.dt *= scale;
+      anchorStart(&points_, obj_.dt);
+      std::string why;
+      if (!solve(&why)) {
+        result_.failure = why;
+        return false;
+      }
+      scale = feasibilityScale();
+    }
+    ControlPoints final_points = points_;
+    if (scale > 1.0 && config_.anchor_scaled_start) anchorStart(&final_points, obj_.dt * scale);
+    result_.time_scale = obj_.dt * scale / dt_;
+    traj_ = BsplineTrajectory(final_points, obj_.dt * scale);
+    return true;
+  }
+
+  // The static and dynamic checks of traj_ (flagging its colliding control points).
+  bool collisionFree() {
+    static const std::vector<DynamicObstacle> kNone;
+    sc_ = TrajectoryChecks::staticCollision(traj_, map_, check_step_, 0.0, &flagged_);
+    dc_ = TrajectoryChecks::dynamicCollision(traj_, config_.dynamic_enabled ? obstacles_ : kNone,
+                                             config_, 0.0);
+    result_.static_collision = sc_;
+    result_.dynamic_collision = dc_;
+    return !sc_ && !dc_;
+  }
+
+  double feasibilityScale() const {
+    return BsplineTrajectory(points_, obj_.dt)
+        .feasibilityScale(config_.v_max_mps, config_.a_max_mps2, config_.feasibility_check_step_s);
+  }
+
+  void anchorStart(ControlPoints* pts, double knot) const {
     const auto head = BsplineTrajectory::boundaryControlPoints(
-        start_state.position, start_state.velocity, start_state.acceleration, knot);
+        start_state_.position, start_state_.velocity, start_state_.acceleration, knot);
     for (int k = 0; k < 3; ++k) pts->col(k) = head[static_cast<std::size_t>(k)];
-  };
+  }
 
   // One L-BFGS solve from the current points; false (with a reason) on a usage error.
-  auto solve = [&](std::string* why) {
-    if (n_vars <= 0) return true;
-    obj.base = points;
-    std::vector<double> x(static_cast<std::size_t>(n_vars), 0.0);
+  bool solve(std::string* why) {
+    if (n_vars_ <= 0) return true;
+    obj_.base = points_;
+    std::vector<double> x(static_cast<std::size_t>(n_vars_), 0.0);
     LbfgsParams param;
     param.memory = config_.lbfgs_memory;
     param.epsilon = config_.lbfgs_epsilon;
@@ -351,110 +460,53 @@ ReguideResult ReguideOptimizer::optimize(const ControlPoints& initial, double dt
     param.delta = config_.lbfgs_delta;
     param.max_iterations = config_.lbfgs_max_iterations;
     param.max_linesearch = config_.lbfgs_max_linesearch;
-    LbfgsResult run;
+    LbfgsResult solved;
     try {
-      run = minimizeLbfgs(
-          &x, [&](const double* v, double* g) { return obj.evaluate(v, g); }, param);
+      solved = minimizeLbfgs(
+          &x, [&](const double* v, double* g) { return obj_.evaluate(v, g); }, param);
     } catch (const std::bad_alloc&) {
       *why = "optimizer: out of memory";
       return false;
     }
-    result.last_lbfgs_status = run.status;
-    result.solver_iterations += run.iterations;
-    const bool usable = run.usable() || run.canceled();
+    result_.last_lbfgs_status = solved.status;
+    result_.solver_iterations += solved.iterations;
+    const bool usable = solved.usable() || solved.canceled();
     if (usable) {
-      obj.unpack(x.data());
-      if (obj.points.allFinite()) points = obj.points;
+      obj_.unpack(x.data());
+      if (obj_.points.allFinite()) points_ = obj_.points;
     }
-    if (!usable) *why = "optimizer: L-BFGS error " + std::to_string(run.status);
+    if (!usable) *why = "optimizer: L-BFGS error " + std::to_string(solved.status);
     return usable;
-  };
-
-  for (int iter = 0; iter < config_.max_reguide_iterations; ++iter) {
-    result.reguide_iterations = iter + 1;
-    if (iter == 0) {
-      std::string why;
-      if (!assignRuns(GuidePointAssigner::findCollisionRuns(flagged, obj.first, obj.last), &why)) {
-        result.failure = why;
-        result.static_collision = sc;
-        return result;
-      }
-    } else if (sc) {
-      // isReguideRequired: a colliding point without guides, or whose guides are all
-      // satisfied (so they no longer describe the obstacle), needs new guide points.
-      std::vector<bool> required(flagged.size(), false);
-      bool any_required = false;
-      for (int i = obj.first; i <= obj.last; ++i) {
-        if (!flagged[static_cast<std::size_t>(i)]) continue;
-        bool has_any = false;
-        const bool satisfied =
-            allGuidesSatisfied(points, result.guides, i, config_.static_safe_distance_m, &has_any);
-        if (!has_any || satisfied) required[static_cast<std::size_t>(i)] = any_required = true;
-      }
-      bool reguided = false;
-      if (any_required) {
-        std::vector<CollisionRun> runs;
-        for (CollisionRun& run :
-             GuidePointAssigner::findCollisionRuns(flagged, obj.first, obj.last)) {
-          bool needs = false;
-          for (int i : run.colliding) needs = needs || required[static_cast<std::size_t>(i)];
-          if (needs) runs.push_back(std::move(run));
-        }
-        reguided = assignRuns(runs, nullptr);
-      }
-      if (!reguided) obj.w_static *= config_.inflate_factor;
-    } else if (dc) {
-      obj.w_dynamic *= config_.inflate_factor;
-    }
-
-    // Each pass starts from the initial knot interval so that scalings do not compound.
-    obj.dt = dt;
-    anchorStart(&points, obj.dt);
-    std::string solve_failure;
-    if (!solve(&solve_failure)) {
-      result.failure = solve_failure;
-      return result;
-    }
-    // Time re-parameterisation: uniform scaling to the limits. Scaling alone would also slow
-    // down the start state (and replanning at 10 Hz would then decay the speed), so the
-    // start control points are re-anchored to the start state at the new knot interval and
-    // the problem is solved once more at that interval to smooth the junction.
-    double scale = config_.time_scaling
-                       ? BsplineTrajectory(points, obj.dt)
-                             .feasibilityScale(config_.v_max_mps, config_.a_max_mps2,
-                                               config_.feasibility_check_step_s)
-                       : 1.0;
-    for (int refine = 0;
-         refine < config_.time_refine_iterations && scale > 1.0 + config_.time_refine_tolerance;
-         ++refine) {
-      obj.dt *= scale;
-      anchorStart(&points, obj.dt);
-      if (!solve(&solve_failure)) {
-        result.failure = solve_failure;
-        return result;
-      }
-      scale = BsplineTrajectory(points, obj.dt)
-                  .feasibilityScale(config_.v_max_mps, config_.a_max_mps2,
-                                    config_.feasibility_check_step_s);
-    }
-    ControlPoints final_points = points;
-    if (scale > 1.0 && config_.anchor_scaled_start) anchorStart(&final_points, obj.dt * scale);
-    result.time_scale = obj.dt * scale / dt;
-    traj = BsplineTrajectory(final_points, obj.dt * scale);
-    sc = TrajectoryChecks::staticCollision(traj, map, check_step, 0.0, &flagged);
-    dc = TrajectoryChecks::dynamicCollision(traj, checked, config_, 0.0);
-    result.static_collision = sc;
-    result.dynamic_collision = dc;
-    if (!sc && !dc) {
-      result.success = true;
-      result.trajectory = traj;
-      return result;
-    }
   }
-  result.failure =
-      std::string("optimizer: re-guide iterations exhausted with ") +
-      (sc && dc ? "static and dynamic collision" : (sc ? "static collision" : "dynamic collision"));
-  return result;
+
+  const ReguideConfig& config_;
+  const double dt_;  // the initial knot interval
+  const StaticMapView& map_;
+  const std::vector<DynamicObstacle>& obstacles_;
+  const double check_step_;
+  const RecedingHorizonField field_;
+  ReguideResult result_;
+  Objective obj_;
+  int n_vars_{0};
+  ControlPoints points_;
+  const BsplineState start_state_;
+  std::vector<bool> flagged_;
+  BsplineTrajectory traj_;
+  bool sc_{false}, dc_{false};
+  GuidePointAssigner assigner_;
+};
+
+}  // namespace
+
+ReguideResult ReguideOptimizer::optimize(const ControlPoints& initial, double dt,
+                                         const StaticMapView& map,
+                                         const std::vector<DynamicObstacle>& obstacles) const {
+  if (initial.cols() < BsplineTrajectory::kMinPoints || !(dt > 0.0)) {
+    ReguideResult result;
+    result.failure = "optimizer: need at least 4 control points and a positive knot interval";
+    return result;
+  }
+  return ReguideRun(config_, initial, dt, map, obstacles).optimize();
 }
 
 }  // namespace vigo

@@ -216,19 +216,58 @@ void VigoPlanner::tick(const PlannerInput& raw_input) {
 }
 
 void VigoPlanner::plan(const PlannerInput& input) {
-  const auto wall_start = std::chrono::steady_clock::now();
+  const auto wall_start = WallClock::now();
   const StaticMapView& map = *input.map;
   const double now = input.time_s;
-  const double dt = config_.knot_interval_s;
   stats_.replans += 1;
   last_plan_ = VigoPlanDiagnostics{};
 
-  // Start state: the trajectory being flown (continuity), or odometry on the first plan or
-  // when the vehicle has drifted away from it.
+  double start_yaw = 0.0;
+  const BsplineState start = planStart(input, &start_yaw);
+  last_plan_.start = start;
+  last_plan_.start_yaw = start_yaw;
+  last_plan_.obstacles = input.obstacles;
+  const Vec3 local_goal = freeLocalGoal(input.goal, start.position, map);
+  last_plan_.local_goal = local_goal;
+
+  const double dist = (local_goal - start.position).norm();
+  if (map.isInflatedOccupied(local_goal) && dist > config_.min_plan_distance_m) {
+    finishPlan(input, wall_start, false, "no free local goal on the way to the goal");
+    return;
+  }
+  if (dist < config_.min_plan_distance_m && start.velocity.norm() < config_.yaw_min_speed_mps) {
+    // At the goal and at rest: hover where we are.
+    setTrajectory(hoverTrajectory(start.position), now, start_yaw);
+    finishPlan(input, wall_start, true, "");
+    return;
+  }
+  const auto initial = initialControlPoints(start, local_goal, config_);
+  if (!initial) {
+    finishPlan(input, wall_start, false, "B-spline fit of the initial path failed");
+    return;
+  }
+  ReguideResult result =
+      optimizer_.optimize(*initial, config_.knot_interval_s, map, input.obstacles);
+  last_plan_.reguide_iterations = result.reguide_iterations;
+  last_plan_.solver_iterations = result.solver_iterations;
+  if (!result.success && result.static_collision && config_.fallback_astar)
+    retryFromAstarPath(start, local_goal, map, input.obstacles, &result);
+  last_plan_.guides = result.guides;
+  if (!result.success) {
+    escapeOrFail(input, start, start_yaw, wall_start, result.failure);
+    return;
+  }
+  setTrajectory(result.trajectory, now, start_yaw);
+  finishPlan(input, wall_start, true, "");
+}
+
+BsplineState VigoPlanner::planStart(const PlannerInput& input, double* start_yaw) const {
+  // The trajectory being flown (continuity), or odometry on the first plan or when the
+  // vehicle has drifted away from it.
   BsplineState start{input.state.position, input.state.velocity, input.state.acceleration};
-  double start_yaw = first_plan_ ? input.state.yaw() : start_yaw_;
+  *start_yaw = first_plan_ ? input.state.yaw() : start_yaw_;
   if (trajectory_) {
-    const double tau = now - trajectory_start_s_;
+    const double tau = input.time_s - trajectory_start_s_;
     const BsplineState s = trajectory_->state(tau);
     if (tau <= trajectory_->duration() &&
         (s.position - input.state.position).norm() <= config_.max_tracking_error_m) {
@@ -236,134 +275,115 @@ void VigoPlanner::plan(const PlannerInput& input) {
     } else if ((s.position - input.state.position).norm() <= config_.max_tracking_error_m) {
       start = BsplineState{s.position, Vec3::Zero(), Vec3::Zero()};
     }
-    start_yaw = yawAt(now);
+    *start_yaw = yawAt(input.time_s);
   }
   if (!config_.optimizer.plan_in_z) {
     start.velocity.z() = 0.0;
     start.acceleration.z() = 0.0;
   }
-  last_plan_.start = start;
-  last_plan_.start_yaw = start_yaw;
-  last_plan_.obstacles = input.obstacles;
+  return start;
+}
 
-  // Local goal: on the straight way to the episode goal, within the planning horizon, moved
-  // back toward the start while it is inside an inflated obstacle.
-  Vec3 goal = input.goal;
+Vec3 VigoPlanner::freeLocalGoal(const Vec3& episode_goal, const Vec3& from,
+                                const StaticMapView& map) const {
+  // On the straight way to the episode goal, within the planning horizon, moved back toward
+  // the start while it is inside an inflated obstacle.
+  Vec3 goal = episode_goal;
   if (!config_.optimizer.plan_in_z) goal.z() = config_.flight_height_m;
-  Vec3 to_goal = goal - start.position;
+  Vec3 to_goal = goal - from;
   const double goal_dist = to_goal.norm();
   Vec3 local_goal = goal;
   if (goal_dist > config_.max_path_length_m)
-    local_goal = start.position + to_goal * (config_.max_path_length_m / goal_dist);
-  {
-    const double len = (local_goal - start.position).norm();
-    const int steps = static_cast<int>(std::ceil(len / map.resolution()));
-    const Vec3 from = local_goal;
-    for (int s = 1; s <= steps && map.isInflatedOccupied(local_goal); ++s)
-      local_goal = from + (start.position - from) * (static_cast<double>(s) / steps);
-  }
-  last_plan_.local_goal = local_goal;
+    local_goal = from + to_goal * (config_.max_path_length_m / goal_dist);
+  const double len = (local_goal - from).norm();
+  const int steps = static_cast<int>(std::ceil(len / map.resolution()));
+  const Vec3 outer = local_goal;
+  for (int s = 1; s <= steps && map.isInflatedOccupied(local_goal); ++s)
+    local_goal = outer + (from - outer) * (static_cast<double>(s) / steps);
+  return local_goal;
+}
 
-  auto finish = [&](bool ok, const std::string& why) {
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start)
-            .count();
-    stats_.plan_wall_ms.push_back(ms);
-    last_plan_.wall_ms = ms;
-    last_plan_.success = ok;
-    if (ok) {
-      first_plan_ = false;
-      return;
-    }
+BsplineTrajectory VigoPlanner::hoverTrajectory(const Vec3& at) const {
+  ControlPoints hover(3, BsplineTrajectory::kMinPoints + 3);
+  for (Eigen::Index i = 0; i < hover.cols(); ++i) hover.col(i) = at;
+  return BsplineTrajectory(hover, config_.knot_interval_s);
+}
+
+void VigoPlanner::retryFromAstarPath(const BsplineState& start, const Vec3& local_goal,
+                                     const StaticMapView& map,
+                                     const std::vector<DynamicObstacle>& obstacles,
+                                     ReguideResult* result) {
+  // Fallback path (see fallback_astar in the header): the straight initial path could not
+  // be bent around the static obstacles; start once more from an A* path to the local goal.
+  // The path keeps fallback_clearance_m from the inflated obstacles where it can (a path
+  // along the inflation boundary is cut at the corners by the fitted B-spline).
+  const OccupancyAstar astar(config_.optimizer.guide.astar);
+  const ClearanceMapView roomy(map, config_.fallback_clearance_m);
+  AstarResult path = astar.search(start.position, local_goal, roomy);
+  std::vector<Vec3> way = path.ok ? shortcutPath(path.path, roomy) : std::vector<Vec3>{};
+  if (!path.ok) {
+    path = astar.search(start.position, local_goal, map);
+    if (path.ok) way = shortcutPath(path.path, map);
+  }
+  const auto alt = path.ok ? initialControlPoints(start, way, config_) : std::nullopt;
+  if (!alt) {
+    result->failure +=
+        path.ok ? "; fit of the A* path failed" : "; no A* path to the local goal: " + path.failure;
+    return;
+  }
+  ReguideResult second = optimizer_.optimize(*alt, config_.knot_interval_s, map, obstacles);
+  last_plan_.reguide_iterations += second.reguide_iterations;
+  last_plan_.solver_iterations += second.solver_iterations;
+  if (second.success) {
+    *result = std::move(second);
+  } else {
+    result->failure += "; from the A* path: " + second.failure;
+  }
+}
+
+void VigoPlanner::escapeOrFail(const PlannerInput& input, const BsplineState& start,
+                               double start_yaw, WallClock::time_point wall_start,
+                               const std::string& failure) {
+  // Deviation from the paper (documented in the header): holding position in front of an
+  // approaching person is a collision waiting to happen, so before giving up try to move
+  // out of the predicted cones. The escape trajectory is optimised and checked exactly like
+  // any other (same costs, same static and dynamic collision checks); the call still counts
+  // as a planner failure.
+  const bool keep_previous = trajectory_ && !currentTrajectoryCollides(input);
+  if (const auto esc = keep_previous
+                           ? std::nullopt
+                           : escape(start, input.state.yaw(), *input.map, input.obstacles)) {
+    setTrajectory(*esc, input.time_s, start_yaw);
     stats_.failures += 1;
-    last_failure_ = why;
-    // Keep flying the previous trajectory while it is still collision-free.
-    if (trajectory_ && !currentTrajectoryCollides(input)) return;
-    trajectory_.reset();
-    yaw_profile_.clear();
-  };
-
-  if (map.isInflatedOccupied(local_goal) &&
-      (local_goal - start.position).norm() > config_.min_plan_distance_m) {
-    finish(false, "no free local goal on the way to the goal");
+    last_failure_ = failure + " (escaping)";
+    recordPlanTime(wall_start);
+    first_plan_ = false;
     return;
   }
+  finishPlan(input, wall_start, false, failure);
+}
 
-  const double dist = (local_goal - start.position).norm();
-  if (dist < config_.min_plan_distance_m && start.velocity.norm() < config_.yaw_min_speed_mps) {
-    // At the goal and at rest: hover where we are.
-    ControlPoints hover(3, BsplineTrajectory::kMinPoints + 3);
-    for (Eigen::Index i = 0; i < hover.cols(); ++i) hover.col(i) = start.position;
-    setTrajectory(BsplineTrajectory(hover, dt), now, start_yaw);
-    finish(true, "");
+void VigoPlanner::recordPlanTime(WallClock::time_point wall_start) {
+  const double ms =
+      std::chrono::duration<double, std::milli>(WallClock::now() - wall_start).count();
+  stats_.plan_wall_ms.push_back(ms);
+  last_plan_.wall_ms = ms;
+}
+
+void VigoPlanner::finishPlan(const PlannerInput& input, WallClock::time_point wall_start, bool ok,
+                             const std::string& why) {
+  recordPlanTime(wall_start);
+  last_plan_.success = ok;
+  if (ok) {
+    first_plan_ = false;
     return;
   }
-
-  const auto initial = initialControlPoints(start, local_goal, config_);
-  if (!initial) {
-    finish(false, "B-spline fit of the initial path failed");
-    return;
-  }
-  const ControlPoints& ctrl = *initial;
-
-  ReguideResult result = optimizer_.optimize(ctrl, dt, map, input.obstacles);
-  int reguide_iterations = result.reguide_iterations, solver_iterations = result.solver_iterations;
-  if (!result.success && result.static_collision && config_.fallback_astar) {
-    // Fallback path (see fallback_astar in the header): the straight initial path could not
-    // be bent around the static obstacles; start once more from an A* path to the local goal.
-    // The path keeps fallback_clearance_m from the inflated obstacles where it can (a path
-    // along the inflation boundary is cut at the corners by the fitted B-spline).
-    const OccupancyAstar astar(config_.optimizer.guide.astar);
-    const ClearanceMapView roomy(map, config_.fallback_clearance_m);
-    AstarResult path = astar.search(start.position, local_goal, roomy);
-    std::vector<Vec3> way = path.ok ? shortcutPath(path.path, roomy) : std::vector<Vec3>{};
-    if (!path.ok) {
-      path = astar.search(start.position, local_goal, map);
-      if (path.ok) way = shortcutPath(path.path, map);
-    }
-    const auto alt = path.ok ? initialControlPoints(start, way, config_) : std::nullopt;
-    if (alt) {
-      ReguideResult second = optimizer_.optimize(*alt, dt, map, input.obstacles);
-      reguide_iterations += second.reguide_iterations;
-      solver_iterations += second.solver_iterations;
-      if (second.success) {
-        result = std::move(second);
-      } else {
-        result.failure += "; from the A* path: " + second.failure;
-      }
-    } else {
-      result.failure += path.ok ? "; fit of the A* path failed"
-                                : "; no A* path to the local goal: " + path.failure;
-    }
-  }
-  last_plan_.reguide_iterations = reguide_iterations;
-  last_plan_.solver_iterations = solver_iterations;
-  last_plan_.guides = result.guides;
-  if (!result.success) {
-    // Deviation from the paper (documented in the header): holding position in front of an
-    // approaching person is a collision waiting to happen, so before giving up try to move
-    // out of the predicted cones. The escape trajectory is optimised and checked exactly like
-    // any other (same costs, same static and dynamic collision checks); the call still counts
-    // as a planner failure.
-    const bool keep_previous = trajectory_ && !currentTrajectoryCollides(input);
-    if (const auto esc =
-            keep_previous ? std::nullopt : escape(start, input.state.yaw(), map, input.obstacles)) {
-      setTrajectory(*esc, now, start_yaw);
-      stats_.failures += 1;
-      last_failure_ = result.failure + " (escaping)";
-      const double ms =
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start)
-              .count();
-      stats_.plan_wall_ms.push_back(ms);
-      last_plan_.wall_ms = ms;
-      first_plan_ = false;
-      return;
-    }
-    finish(false, result.failure);
-    return;
-  }
-  setTrajectory(result.trajectory, now, start_yaw);
-  finish(true, "");
+  stats_.failures += 1;
+  last_failure_ = why;
+  // Keep flying the previous trajectory while it is still collision-free.
+  if (trajectory_ && !currentTrajectoryCollides(input)) return;
+  trajectory_.reset();
+  yaw_profile_.clear();
 }
 
 std::optional<BsplineTrajectory> VigoPlanner::escape(

@@ -9,6 +9,7 @@
 // reports no setpoint (the loop holds) and tries again every period.
 #pragma once
 
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <string>
@@ -106,7 +107,25 @@ class VigoPlanner : public Planner {
   double trajectoryStartTime() const { return trajectory_start_s_; }
 
  private:
+  using WallClock = std::chrono::steady_clock;
+  // One planning call, in the steps below.
   void plan(const PlannerInput& input);
+  // The state (and yaw) the call plans from: the trajectory being flown, or odometry.
+  BsplineState planStart(const PlannerInput& input, double* start_yaw) const;
+  // The local goal on the straight way to the episode goal, moved back out of obstacles.
+  Vec3 freeLocalGoal(const Vec3& episode_goal, const Vec3& from, const StaticMapView& map) const;
+  BsplineTrajectory hoverTrajectory(const Vec3& at) const;
+  // The fallback path: the optimizer once more from an A* path (replaces *result on success).
+  void retryFromAstarPath(const BsplineState& start, const Vec3& local_goal,
+                          const StaticMapView& map, const std::vector<DynamicObstacle>& obstacles,
+                          ReguideResult* result);
+  // A failed call: an escape trajectory if one is needed and found, else finishPlan(false).
+  void escapeOrFail(const PlannerInput& input, const BsplineState& start, double start_yaw,
+                    WallClock::time_point wall_start, const std::string& failure);
+  void recordPlanTime(WallClock::time_point wall_start);
+  // Statistics of the call; on failure keeps the previous trajectory while it is free.
+  void finishPlan(const PlannerInput& input, WallClock::time_point wall_start, bool ok,
+                  const std::string& why);
   bool currentTrajectoryCollides(const PlannerInput& input) const;
   std::optional<BsplineTrajectory> escape(const BsplineState& start, double heading,
                                           const StaticMapView& map,
