@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "app/commands.h"
+#include "runner/problem_file.h"
 #include "runner/problem_recorder.h"
 
 namespace vigo::app {

@@ -1,7 +1,7 @@
 // Recorded planning problems: what one planning call of an episode saw (the start state it
 // planned from, the episode goal, the moving obstacles and a voxel-exact copy of the static
 // map), kept so that planners can be timed and compared on the same problems outside the
-// simulator. `vigo record-problems` writes them; bench_planning and bench_ego read them.
+// simulator. In memory only: runner/problem_file.h reads and writes them.
 #pragma once
 
 #include <cstdint>
@@ -74,11 +74,5 @@ struct ProblemSet {
   std::string description;  // suite, method and code version of the recording
   std::vector<RecordedProblem> problems;
 };
-
-// Binary file (little-endian, magic "VIGOPROB", version 1; maps run-length encoded).
-// Written to a temporary file and renamed, so a failed write never leaves a partial file.
-// Errors (std::invalid_argument: bad input, exit code 2) name the file and what was wrong.
-void writeProblemSet(const std::string& path, const ProblemSet& set);
-ProblemSet readProblemSet(const std::string& path);
 
 }  // namespace vigo

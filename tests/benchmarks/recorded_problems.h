@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "planning/planning_problem.h"
+#include "runner/problem_file.h"
 
 namespace vigo::benchtools {
 

@@ -9,7 +9,6 @@ if(VIGO_FUZZ)
   # Each target links the lowest library holding its reader.
   set(VIGO_FUZZ_LIB_suite vigo_sim)
   set(VIGO_FUZZ_LIB_environment vigo_sim)
-  set(VIGO_FUZZ_LIB_problems vigo_planning)
   set(VIGO_FUZZ_LIB_store vigo_results)
   foreach(t ${VIGO_FUZZ_TARGETS})
     if(NOT VIGO_FUZZ_LIB_${t})

@@ -1,7 +1,7 @@
 // A recorded problem file, read as bench_planning and bench_ego read it (readProblemSet),
 // then the map queries every replay starts with, at the recorded start and goal.
 #include "fuzz_common.h"
-#include "planning/planning_problem.h"
+#include "runner/problem_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto path = vigo::fuzz::workspace().root / "fuzz.problems";

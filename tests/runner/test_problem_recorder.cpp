@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "runner/problem_file.h"
 #include "runner/problem_recorder.h"
 
 namespace vigo {
