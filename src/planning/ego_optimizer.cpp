@@ -366,13 +366,12 @@ LbfgsResult runLbfgs(EgoObjective* obj, double g_epsilon, const EgoOptimizerConf
   std::vector<double> x(static_cast<std::size_t>(obj->numVars()));
   for (int i = 3; i <= n - 4; ++i)
     for (int d = 0; d < 3; ++d) x[static_cast<std::size_t>((i - 3) * 3 + d)] = obj->points(d, i);
-  LbfgsParams param;
-  param.memory = c.lbfgs_memory;
-  param.epsilon = g_epsilon;
-  param.past = 0;
-  param.delta = 1e-5;
-  param.max_iterations = c.lbfgs_max_iterations;
-  param.max_linesearch = c.lbfgs_max_linesearch;
+  const LbfgsParams param{.memory = c.lbfgs_memory,
+                          .epsilon = g_epsilon,
+                          .past = 0,
+                          .delta = 1e-5,
+                          .max_iterations = c.lbfgs_max_iterations,
+                          .max_linesearch = c.lbfgs_max_linesearch};
   const LbfgsResult r = minimizeLbfgs(
       &x, [obj](const double* v, double* g) { return obj->evaluate(v, g); }, param,
       [obj](int) { return !obj->pending.empty() || obj->abort; });

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <new>
+#include <tuple>
 
 namespace vigo {
 
@@ -54,12 +55,10 @@ LbfgsResult minimizeLbfgs(std::vector<double>* x, const LbfgsCost& cost, const L
   std::copy(x->begin(), x->end(), v);
   lbfgs_parameter_t param;
   lbfgs_parameter_init(&param);
-  param.m = params.memory;
-  param.epsilon = params.epsilon;
-  param.past = params.past;
-  param.delta = params.delta;
-  param.max_iterations = params.max_iterations;
-  param.max_linesearch = params.max_linesearch;
+  std::tie(param.m, param.epsilon, param.past, param.delta, param.max_iterations,
+           param.max_linesearch) =
+      std::tie(params.memory, params.epsilon, params.past, params.delta, params.max_iterations,
+               params.max_linesearch);
   Callbacks callbacks{&cost, &stop, 0, false};
   lbfgsfloatval_t fx = 0.0;
   r.status = lbfgs(n, v, &fx, evaluateCallback, progressCallback, &callbacks, &param);

@@ -453,13 +453,12 @@ class ReguideRun {
     if (n_vars_ <= 0) return true;
     obj_.base = points_;
     std::vector<double> x(static_cast<std::size_t>(n_vars_), 0.0);
-    LbfgsParams param;
-    param.memory = config_.lbfgs_memory;
-    param.epsilon = config_.lbfgs_epsilon;
-    param.past = config_.lbfgs_past;
-    param.delta = config_.lbfgs_delta;
-    param.max_iterations = config_.lbfgs_max_iterations;
-    param.max_linesearch = config_.lbfgs_max_linesearch;
+    const LbfgsParams param{.memory = config_.lbfgs_memory,
+                            .epsilon = config_.lbfgs_epsilon,
+                            .past = config_.lbfgs_past,
+                            .delta = config_.lbfgs_delta,
+                            .max_iterations = config_.lbfgs_max_iterations,
+                            .max_linesearch = config_.lbfgs_max_linesearch};
     LbfgsResult solved;
     try {
       solved = minimizeLbfgs(
