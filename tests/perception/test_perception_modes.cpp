@@ -24,6 +24,116 @@ TEST(PerceptionConfig, ShippedFileLoadsWithTheAuthorsDefaults) {
   EXPECT_EQ(c.region_cleaning.history_size, 50);
 }
 
+// Every value of the struct's defaults is the one configs/perception.yaml states (the YAML
+// file is the statement of the perception; the defaults only repeat it, so they must agree).
+TEST(PerceptionConfig, StructDefaultsArePerceptionYaml) {
+  const PerceptionConfig y = test::shippedPerceptionStruct();
+  const PerceptionConfig d;
+#define PERCEPTION_EXPECT_DEFAULT(field) EXPECT_TRUE(d.field == y.field) << #field
+  PERCEPTION_EXPECT_DEFAULT(mode);
+  PERCEPTION_EXPECT_DEFAULT(occupancy_map.resolution_m);
+  PERCEPTION_EXPECT_DEFAULT(occupancy_map.p_hit);
+  PERCEPTION_EXPECT_DEFAULT(occupancy_map.p_miss);
+  PERCEPTION_EXPECT_DEFAULT(occupancy_map.p_min);
+  PERCEPTION_EXPECT_DEFAULT(occupancy_map.p_max);
+  PERCEPTION_EXPECT_DEFAULT(occupancy_map.p_occ);
+  PERCEPTION_EXPECT_DEFAULT(occupancy_map.depth_min_m);
+  PERCEPTION_EXPECT_DEFAULT(occupancy_map.depth_max_m);
+  PERCEPTION_EXPECT_DEFAULT(occupancy_map.raycast_max_length_m);
+  PERCEPTION_EXPECT_DEFAULT(occupancy_map.depth_filter_margin_px);
+  PERCEPTION_EXPECT_DEFAULT(occupancy_map.depth_skip_pixel);
+  PERCEPTION_EXPECT_DEFAULT(occupancy_map.raycast_stop_traversals);
+  PERCEPTION_EXPECT_DEFAULT(occupancy_map.cycle_skip_offset);
+  PERCEPTION_EXPECT_DEFAULT(occupancy_map.local_update_range_m);
+  PERCEPTION_EXPECT_DEFAULT(occupancy_map.robot_size_m);
+  PERCEPTION_EXPECT_DEFAULT(udepth_detector.row_downsample);
+  PERCEPTION_EXPECT_DEFAULT(udepth_detector.column_downsample);
+  PERCEPTION_EXPECT_DEFAULT(udepth_detector.min_dist_m);
+  PERCEPTION_EXPECT_DEFAULT(udepth_detector.max_dist_m);
+  PERCEPTION_EXPECT_DEFAULT(udepth_detector.threshold_point);
+  PERCEPTION_EXPECT_DEFAULT(udepth_detector.threshold_line);
+  PERCEPTION_EXPECT_DEFAULT(udepth_detector.min_length_line);
+  PERCEPTION_EXPECT_DEFAULT(udepth_detector.min_box_area);
+  PERCEPTION_EXPECT_DEFAULT(udepth_detector.blur_kernel_cols);
+  PERCEPTION_EXPECT_DEFAULT(udepth_detector.blur_kernel_bins);
+  PERCEPTION_EXPECT_DEFAULT(udepth_detector.blur_sigma);
+  PERCEPTION_EXPECT_DEFAULT(udepth_detector.depth_continuity_px);
+  PERCEPTION_EXPECT_DEFAULT(udepth_detector.far_depth_factor);
+  PERCEPTION_EXPECT_DEFAULT(udepth_detector.drop_ground);
+  PERCEPTION_EXPECT_DEFAULT(udepth_detector.ground_height_m);
+  PERCEPTION_EXPECT_DEFAULT(map_depth_fusion.raw_box_width_limit_upper_m);
+  PERCEPTION_EXPECT_DEFAULT(map_depth_fusion.raw_box_height_limit_upper_m);
+  PERCEPTION_EXPECT_DEFAULT(map_depth_fusion.raw_box_height_clamp_m);
+  PERCEPTION_EXPECT_DEFAULT(map_depth_fusion.inflate_coefficient);
+  PERCEPTION_EXPECT_DEFAULT(map_depth_fusion.map_refine_floor_m);
+  PERCEPTION_EXPECT_DEFAULT(map_depth_fusion.square_footprint_max);
+  PERCEPTION_EXPECT_DEFAULT(map_depth_fusion.voxels);
+  PERCEPTION_EXPECT_DEFAULT(map_depth_fusion.hull_through_centres);
+  PERCEPTION_EXPECT_DEFAULT(map_depth_fusion.column_min_fraction);
+  PERCEPTION_EXPECT_DEFAULT(map_depth_fusion.split_components);
+  PERCEPTION_EXPECT_DEFAULT(map_depth_fusion.component_gap_voxels);
+  PERCEPTION_EXPECT_DEFAULT(map_depth_fusion.footprint_from_points);
+  PERCEPTION_EXPECT_DEFAULT(map_depth_fusion.point_skip_px);
+  PERCEPTION_EXPECT_DEFAULT(map_depth_fusion.point_margin_m);
+  PERCEPTION_EXPECT_DEFAULT(map_depth_fusion.point_trim_fraction);
+  PERCEPTION_EXPECT_DEFAULT(map_depth_fusion.point_min_count);
+  PERCEPTION_EXPECT_DEFAULT(tracker.timestep_s);
+  PERCEPTION_EXPECT_DEFAULT(tracker.overlap_threshold);
+  PERCEPTION_EXPECT_DEFAULT(tracker.match_distance_m);
+  PERCEPTION_EXPECT_DEFAULT(tracker.kf_e_p);
+  PERCEPTION_EXPECT_DEFAULT(tracker.kf_e_q);
+  PERCEPTION_EXPECT_DEFAULT(tracker.kf_e_r);
+  PERCEPTION_EXPECT_DEFAULT(tracker.avg_velocity_history_size);
+  PERCEPTION_EXPECT_DEFAULT(tracker.velocity_window);
+  PERCEPTION_EXPECT_DEFAULT(tracker.turn_window);
+  PERCEPTION_EXPECT_DEFAULT(tracker.turn_gate_mps);
+  PERCEPTION_EXPECT_DEFAULT(tracker.turn_frames);
+  PERCEPTION_EXPECT_DEFAULT(tracker.change_frames);
+  PERCEPTION_EXPECT_DEFAULT(tracker.change_gate_mps);
+  PERCEPTION_EXPECT_DEFAULT(tracker.change_offset_ratio);
+  PERCEPTION_EXPECT_DEFAULT(tracker.change_base_frames);
+  PERCEPTION_EXPECT_DEFAULT(tracker.change_min_base_frames);
+  PERCEPTION_EXPECT_DEFAULT(tracker.change_time_min_frames);
+  PERCEPTION_EXPECT_DEFAULT(tracker.change_time_max_frames);
+  PERCEPTION_EXPECT_DEFAULT(tracker.size_tolerance_m);
+  PERCEPTION_EXPECT_DEFAULT(tracker.size_window);
+  PERCEPTION_EXPECT_DEFAULT(tracker.history_size);
+  PERCEPTION_EXPECT_DEFAULT(tracker.box_history_size);
+  PERCEPTION_EXPECT_DEFAULT(tracker.max_missed_frames);
+  PERCEPTION_EXPECT_DEFAULT(tracker.ground_thickness_m);
+  PERCEPTION_EXPECT_DEFAULT(tracker.latency_compensation_s);
+  PERCEPTION_EXPECT_DEFAULT(tracker.surface_offset_m);
+  PERCEPTION_EXPECT_DEFAULT(tracker.surface_offset_per_m2);
+  PERCEPTION_EXPECT_DEFAULT(dynamic_filter.velocity_threshold_mps);
+  PERCEPTION_EXPECT_DEFAULT(dynamic_filter.continuity_thresh);
+  PERCEPTION_EXPECT_DEFAULT(dynamic_filter.continuity_filter_history_size);
+  PERCEPTION_EXPECT_DEFAULT(dynamic_filter.continuity_filter_interval);
+  PERCEPTION_EXPECT_DEFAULT(dynamic_filter.vote_history_size);
+  PERCEPTION_EXPECT_DEFAULT(dynamic_filter.dynamic_thresh);
+  PERCEPTION_EXPECT_DEFAULT(dynamic_filter.static_thresh);
+  PERCEPTION_EXPECT_DEFAULT(dynamic_filter.min_votes_dynamic);
+  PERCEPTION_EXPECT_DEFAULT(dynamic_filter.edge_consistency_thresh);
+  PERCEPTION_EXPECT_DEFAULT(dynamic_filter.edge_consistency_frames);
+  PERCEPTION_EXPECT_DEFAULT(dynamic_filter.edge_consistency_min_frames);
+  PERCEPTION_EXPECT_DEFAULT(dynamic_filter.image_border_px);
+  PERCEPTION_EXPECT_DEFAULT(dynamic_filter.size_ratio_lower);
+  PERCEPTION_EXPECT_DEFAULT(dynamic_filter.size_ratio_upper);
+  PERCEPTION_EXPECT_DEFAULT(dynamic_filter.fused_box_width_limit_lower_m);
+  PERCEPTION_EXPECT_DEFAULT(dynamic_filter.fused_box_width_limit_upper_m);
+  PERCEPTION_EXPECT_DEFAULT(dynamic_filter.height_limit_lower_m);
+  PERCEPTION_EXPECT_DEFAULT(dynamic_filter.height_limit_upper_m);
+  PERCEPTION_EXPECT_DEFAULT(dynamic_filter.lowest_point_limit_m);
+  PERCEPTION_EXPECT_DEFAULT(region_cleaning.history_size);
+  PERCEPTION_EXPECT_DEFAULT(region_cleaning.history_skip);
+  PERCEPTION_EXPECT_DEFAULT(region_cleaning.inflate_coefficient);
+  PERCEPTION_EXPECT_DEFAULT(region_cleaning.extra_height_m);
+  PERCEPTION_EXPECT_DEFAULT(region_cleaning.min_step_m);
+  PERCEPTION_EXPECT_DEFAULT(ground_truth.view.range_m);
+  PERCEPTION_EXPECT_DEFAULT(ground_truth.view.fov_rad);
+  PERCEPTION_EXPECT_DEFAULT(ground_truth.clean_margin_m);
+#undef PERCEPTION_EXPECT_DEFAULT
+}
+
 TEST(PerceptionConfig, UnknownKeyIsAConfigErrorNamingIt) {
   const ConfigNode c = parseConfigText(
       "mode: vision\noccupancy_map:\n  resolution_m: 0.1\n  p_hitt: 0.7\n", "p.yaml");

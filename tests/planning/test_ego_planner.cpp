@@ -188,6 +188,67 @@ TEST(EgoPlanner, MethodFileLoadsWithTheReleasedDefaults) {
   EXPECT_FALSE(c.optimizer.astar.planar);
 }
 
+// Every value of the struct's defaults is the one configs/ego.yaml states, except the A*
+// search: EgoOptimizerConfig::astar is the shared AstarConfig, whose defaults are ViGO's
+// guide-point search (configs/vigo.yaml); ego.yaml sets EGO's own (3D, larger bounds).
+TEST(EgoPlanner, StructDefaultsAreEgoYaml) {
+  const ConfigNode root = loadConfigFile(std::string(VIGO_SOURCE_DIR) + "/configs/ego.yaml");
+  const EgoPlannerConfig y = EgoPlannerConfig::fromConfig(root.at("planner"));
+  const EgoPlannerConfig d;
+#define EGO_EXPECT_DEFAULT(field) EXPECT_EQ(d.field, y.field) << #field
+  EGO_EXPECT_DEFAULT(seed);
+  EGO_EXPECT_DEFAULT(max_vel);
+  EGO_EXPECT_DEFAULT(max_acc);
+  EGO_EXPECT_DEFAULT(control_points_distance);
+  EGO_EXPECT_DEFAULT(knot_span_factor);
+  EGO_EXPECT_DEFAULT(planning_horizon);
+  EGO_EXPECT_DEFAULT(feasibility_tolerance);
+  EGO_EXPECT_DEFAULT(min_target_distance);
+  EGO_EXPECT_DEFAULT(thresh_replan_m);
+  EGO_EXPECT_DEFAULT(thresh_no_replan_m);
+  EGO_EXPECT_DEFAULT(emergency_time_s);
+  EGO_EXPECT_DEFAULT(safety_check_period_s);
+  EGO_EXPECT_DEFAULT(safety_check_step_s);
+  EGO_EXPECT_DEFAULT(stop_speed_mps);
+  EGO_EXPECT_DEFAULT(flight_height_m);
+  EGO_EXPECT_DEFAULT(goal_reached_tolerance_m);
+  EGO_EXPECT_DEFAULT(virtual_ground_m);
+  EGO_EXPECT_DEFAULT(virtual_ceil_m);
+  EGO_EXPECT_DEFAULT(time_forward_s);
+  EGO_EXPECT_DEFAULT(yaw_rate_max_radps);
+  EGO_EXPECT_DEFAULT(yaw_step_s);
+  EGO_EXPECT_DEFAULT(yaw_min_distance_m);
+  EGO_EXPECT_DEFAULT(trajectory_sample_step_s);
+  EGO_EXPECT_DEFAULT(optimizer.max_vel);
+  EGO_EXPECT_DEFAULT(optimizer.max_acc);
+  EGO_EXPECT_DEFAULT(optimizer.lambda_smooth);
+  EGO_EXPECT_DEFAULT(optimizer.lambda_collision);
+  EGO_EXPECT_DEFAULT(optimizer.lambda_feasibility);
+  EGO_EXPECT_DEFAULT(optimizer.lambda_fitness);
+  EGO_EXPECT_DEFAULT(optimizer.dist0);
+  EGO_EXPECT_DEFAULT(optimizer.fit_a2);
+  EGO_EXPECT_DEFAULT(optimizer.fit_b2);
+  EGO_EXPECT_DEFAULT(optimizer.feasibility_tolerance);
+  EGO_EXPECT_DEFAULT(optimizer.lbfgs_memory);
+  EGO_EXPECT_DEFAULT(optimizer.lbfgs_max_iterations);
+  EGO_EXPECT_DEFAULT(optimizer.rebound_g_epsilon);
+  EGO_EXPECT_DEFAULT(optimizer.refine_g_epsilon);
+  EGO_EXPECT_DEFAULT(optimizer.lbfgs_max_linesearch);
+  EGO_EXPECT_DEFAULT(optimizer.max_rebounds);
+  EGO_EXPECT_DEFAULT(optimizer.max_restarts);
+  EGO_EXPECT_DEFAULT(optimizer.rebound_min_evaluations);
+  EGO_EXPECT_DEFAULT(optimizer.rebound_max_smoothness_per_point);
+  EGO_EXPECT_DEFAULT(optimizer.astar.search_margin_m);
+  EGO_EXPECT_DEFAULT(optimizer.astar.min_height_m);
+  EGO_EXPECT_DEFAULT(optimizer.astar.max_height_m);
+#undef EGO_EXPECT_DEFAULT
+  // The A* bounds and connectivity are EGO's own in ego.yaml (see above).
+  EXPECT_TRUE(d.optimizer.astar.planar);
+  EXPECT_FALSE(y.optimizer.astar.planar);
+  EXPECT_EQ(y.optimizer.astar.max_nodes, 100000);
+  EXPECT_EQ(y.optimizer.astar.max_iterations, 100000);
+}
+
 TEST(EgoPlanner, IdenticalRunsGiveIdenticalSetpoints) {
   GridMap map(Vec3(-2, -4, 0), Vec3(18, 8, 3), 0.1, 0.25);
   addPillarField(&map);

@@ -357,6 +357,81 @@ TEST(VigoPlannerConfig, ShippedConfigParses) {
   EXPECT_EQ(p.optimizer.dynamic_check, DynamicCheckMode::kPredicted);
 }
 
+// Every value of the struct's defaults is the one configs/vigo.yaml states (the YAML file is
+// the statement of the method; the defaults only repeat it, so they must agree).
+TEST(VigoPlannerConfig, StructDefaultsAreVigoYaml) {
+  const VigoPlannerConfig y = VigoPlannerConfig::fromConfig(vigoYaml());
+  const VigoPlannerConfig d;
+#define VIGO_EXPECT_DEFAULT(field) EXPECT_EQ(d.field, y.field) << #field
+  VIGO_EXPECT_DEFAULT(v_max_mps);
+  VIGO_EXPECT_DEFAULT(a_max_mps2);
+  VIGO_EXPECT_DEFAULT(replan_period_s);
+  VIGO_EXPECT_DEFAULT(max_path_length_m);
+  VIGO_EXPECT_DEFAULT(flight_height_m);
+  VIGO_EXPECT_DEFAULT(cruise_speed_mps);
+  VIGO_EXPECT_DEFAULT(profile_acceleration_mps2);
+  VIGO_EXPECT_DEFAULT(knot_interval_s);
+  VIGO_EXPECT_DEFAULT(min_path_samples);
+  VIGO_EXPECT_DEFAULT(min_plan_distance_m);
+  VIGO_EXPECT_DEFAULT(max_tracking_error_m);
+  VIGO_EXPECT_DEFAULT(yaw_rate_max_radps);
+  VIGO_EXPECT_DEFAULT(yaw_step_s);
+  VIGO_EXPECT_DEFAULT(yaw_min_speed_mps);
+  VIGO_EXPECT_DEFAULT(trajectory_sample_step_s);
+  VIGO_EXPECT_DEFAULT(escape_directions);
+  VIGO_EXPECT_DEFAULT(escape_distance_m);
+  VIGO_EXPECT_DEFAULT(escape_attempts);
+  VIGO_EXPECT_DEFAULT(escape_max_bearing_deg);
+  VIGO_EXPECT_DEFAULT(obstacle_memory_s);
+  VIGO_EXPECT_DEFAULT(yaw_to_goal);
+  VIGO_EXPECT_DEFAULT(fallback_astar);
+  VIGO_EXPECT_DEFAULT(fallback_clearance_m);
+  VIGO_EXPECT_DEFAULT(optimizer.v_max_mps);
+  VIGO_EXPECT_DEFAULT(optimizer.a_max_mps2);
+  VIGO_EXPECT_DEFAULT(optimizer.weight_control);
+  VIGO_EXPECT_DEFAULT(optimizer.weight_smooth);
+  VIGO_EXPECT_DEFAULT(optimizer.weight_static);
+  VIGO_EXPECT_DEFAULT(optimizer.weight_dynamic);
+  VIGO_EXPECT_DEFAULT(optimizer.inflate_factor);
+  VIGO_EXPECT_DEFAULT(optimizer.max_reguide_iterations);
+  VIGO_EXPECT_DEFAULT(optimizer.lbfgs_memory);
+  VIGO_EXPECT_DEFAULT(optimizer.lbfgs_max_iterations);
+  VIGO_EXPECT_DEFAULT(optimizer.lbfgs_epsilon);
+  VIGO_EXPECT_DEFAULT(optimizer.lbfgs_past);
+  VIGO_EXPECT_DEFAULT(optimizer.lbfgs_delta);
+  VIGO_EXPECT_DEFAULT(optimizer.lbfgs_max_linesearch);
+  VIGO_EXPECT_DEFAULT(optimizer.static_safe_distance_m);
+  VIGO_EXPECT_DEFAULT(optimizer.static_penalty);
+  VIGO_EXPECT_DEFAULT(optimizer.plan_in_z);
+  VIGO_EXPECT_DEFAULT(optimizer.dynamic_enabled);
+  VIGO_EXPECT_DEFAULT(optimizer.dynamic_check);
+  VIGO_EXPECT_DEFAULT(optimizer.dynamic_check_horizon_s);
+  VIGO_EXPECT_DEFAULT(optimizer.dynamic_collision_margin_m);
+  VIGO_EXPECT_DEFAULT(optimizer.dynamic_check_step_s);
+  VIGO_EXPECT_DEFAULT(optimizer.static_check_step_fraction);
+  VIGO_EXPECT_DEFAULT(optimizer.control_limit);
+  VIGO_EXPECT_DEFAULT(optimizer.control_limit_ratio);
+  VIGO_EXPECT_DEFAULT(optimizer.time_scaling);
+  VIGO_EXPECT_DEFAULT(optimizer.feasibility_check_step_s);
+  VIGO_EXPECT_DEFAULT(optimizer.anchor_scaled_start);
+  VIGO_EXPECT_DEFAULT(optimizer.time_refine_iterations);
+  VIGO_EXPECT_DEFAULT(optimizer.time_refine_tolerance);
+  VIGO_EXPECT_DEFAULT(optimizer.field.prediction_horizon_s);
+  VIGO_EXPECT_DEFAULT(optimizer.field.safety_distance_m);
+  VIGO_EXPECT_DEFAULT(optimizer.field.radius);
+  VIGO_EXPECT_DEFAULT(optimizer.field.use_prediction);
+  VIGO_EXPECT_DEFAULT(optimizer.field.vertical_band);
+  VIGO_EXPECT_DEFAULT(optimizer.field.vertical_margin_m);
+  VIGO_EXPECT_DEFAULT(optimizer.guide.planar);
+  VIGO_EXPECT_DEFAULT(optimizer.guide.astar.max_nodes);
+  VIGO_EXPECT_DEFAULT(optimizer.guide.astar.max_iterations);
+  VIGO_EXPECT_DEFAULT(optimizer.guide.astar.search_margin_m);
+  VIGO_EXPECT_DEFAULT(optimizer.guide.astar.planar);
+  VIGO_EXPECT_DEFAULT(optimizer.guide.astar.min_height_m);
+  VIGO_EXPECT_DEFAULT(optimizer.guide.astar.max_height_m);
+#undef VIGO_EXPECT_DEFAULT
+}
+
 TEST(VigoPlannerConfig, AblationSwitches) {
   const ConfigNode no_rh = parseConfigText(
       "type: vigo\ndynamic_cost:\n  use_prediction: false\n  check: current\n", "no_rh.yaml");
