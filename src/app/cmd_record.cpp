@@ -1,5 +1,7 @@
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <thread>
 
 #include "app/commands.h"
 #include "runner/problem_recorder.h"
@@ -19,6 +21,7 @@ void addRecordProblemsCommand(CLI::App& app, Runner* run) {
   struct Opts {
     std::string suite, out, env, method{"vigo"}, configs;
     int runs{1}, every{10}, goal{0};
+    int jobs{static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))};
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("suite", o->suite, "Suite YAML file")->required();
@@ -36,6 +39,10 @@ void addRecordProblemsCommand(CLI::App& app, Runner* run) {
          "Keep every k-th planning call of each episode (10 Hz replanning: 10 = once a second)")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
+  cmd->add_option("--jobs,-j", o->jobs,
+                  "Worker processes flying the episodes (the file is the same for any number)")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
   cmd->add_option("--method", o->method, "Method that flies (its planner must be ViGO)")
       ->capture_default_str();
   cmd->add_option("--configs", o->configs, "Directory of method configs");
@@ -45,6 +52,7 @@ void addRecordProblemsCommand(CLI::App& app, Runner* run) {
     RecordOptions opt;
     opt.method = o->method;
     opt.runs = o->runs;
+    opt.jobs = o->jobs;
     opt.every = o->every;
     opt.goal = o->goal;
     if (!o->env.empty()) opt.envs = {suite.environment(o->env).name};

@@ -1,8 +1,10 @@
+#include <algorithm>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 
 #include "app/commands.h"
 #include "runner/track_eval.h"
@@ -18,6 +20,7 @@ void addTrackEvalCommand(CLI::App& app, Runner* run) {
   struct Opts {
     std::string suite, env, format{"md"}, method{"vigo"}, configs, samples;
     int runs{1};
+    int jobs{static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))};
     double obstacle_speed{0.0}, turn_rate{-1.0};
   };
   auto o = std::make_shared<Opts>();
@@ -25,6 +28,10 @@ void addTrackEvalCommand(CLI::App& app, Runner* run) {
   cmd->add_option("--env", o->env, "Only this environment (default: all)");
   cmd->add_option("--runs", o->runs, "Runs per environment")
       ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  cmd->add_option("--jobs,-j", o->jobs,
+                  "Worker processes flying the episodes (the output is the same for any number)")
+      ->check(CLI::Range(1, 256))
       ->capture_default_str();
   cmd->add_option("--method", o->method, "Method whose perception is evaluated")
       ->capture_default_str();
@@ -36,7 +43,7 @@ void addTrackEvalCommand(CLI::App& app, Runner* run) {
       "--samples", o->samples,
       "Also write one CSV line per matched track sample (M), false dynamic sample (F), in-view\n"
       "true obstacle (V) and detected track (T) to this file, for breaking the errors down\n"
-      "(columns: src/bench/track_eval.cpp)");
+      "(columns: src/runner/track_eval.cpp)");
   cmd->add_option(
          "--obstacle-speed", o->obstacle_speed,
          "Every moving obstacle walks at this speed (m/s) instead of its environment's range")
@@ -56,6 +63,7 @@ void addTrackEvalCommand(CLI::App& app, Runner* run) {
     TrackEvalOptions opt;
     opt.method = o->method;
     opt.runs = o->runs;
+    opt.jobs = o->jobs;
     if (!o->env.empty()) opt.envs = {suite.environment(o->env).name};
     std::ofstream samples;
     if (!o->samples.empty()) {

@@ -118,8 +118,10 @@ class Writer {
 
 class Reader {
  public:
-  Reader(std::string path, std::vector<char> bytes)
-      : path_(std::move(path)), buf_(std::move(bytes)) {}
+  // `finite_only`: a non-finite number is an error (files); between processes every value
+  // passes as it is.
+  Reader(std::string path, std::vector<char> bytes, bool finite_only = true)
+      : path_(std::move(path)), buf_(std::move(bytes)), finite_only_(finite_only) {}
   template <typename T>
   T pod(const char* what) {
     if (pos_ + sizeof(T) > buf_.size()) fail(std::string("truncated while reading ") + what);
@@ -130,7 +132,7 @@ class Reader {
   }
   double num(const char* what) {
     const double v = pod<double>(what);
-    if (!std::isfinite(v)) fail(std::string("non-finite ") + what);
+    if (finite_only_ && !std::isfinite(v)) fail(std::string("non-finite ") + what);
     return v;
   }
   Vec3 vec(const char* what) {
@@ -160,6 +162,7 @@ class Reader {
   std::vector<char> buf_;
   std::size_t pos_{0};
   int problem_{-1};
+  bool finite_only_{true};
 };
 
 void writeMap(Writer& w, const MapSnapshot& m) {
@@ -208,6 +211,59 @@ MapSnapshot readMap(Reader& r) {
   return MapSnapshot(origin, res, dims, std::move(flags));
 }
 
+void writeProblem(Writer& w, const RecordedProblem& p) {
+  w.str(p.env);
+  w.pod(static_cast<std::int32_t>(p.run));
+  w.pod(static_cast<std::int32_t>(p.goal_index));
+  w.pod(p.time_s);
+  w.vec(p.start.position), w.vec(p.start.velocity), w.vec(p.start.acceleration);
+  w.pod(p.start_yaw);
+  w.vec(p.goal);
+  w.pod(static_cast<std::uint32_t>(p.obstacles.size()));
+  for (const DynamicObstacle& o : p.obstacles) {
+    w.pod(static_cast<std::int32_t>(o.id));
+    w.vec(o.position), w.vec(o.velocity), w.vec(o.size);
+  }
+  w.pod(static_cast<std::uint8_t>(p.recorded_success ? 1 : 0));
+  w.pod(static_cast<std::uint32_t>(p.recorded_control_points.cols()));
+  for (Eigen::Index i = 0; i < p.recorded_control_points.cols(); ++i)
+    w.vec(p.recorded_control_points.col(i));
+  writeMap(w, p.map);
+}
+
+RecordedProblem readProblem(Reader& r) {
+  RecordedProblem p;
+  p.env = r.str("environment name");
+  p.run = r.pod<std::int32_t>("run");
+  p.goal_index = r.pod<std::int32_t>("goal index");
+  p.time_s = r.num("time");
+  p.start.position = r.vec("start position");
+  p.start.velocity = r.vec("start velocity");
+  p.start.acceleration = r.vec("start acceleration");
+  p.start_yaw = r.num("start yaw");
+  p.goal = r.vec("goal");
+  const auto n_obs = r.pod<std::uint32_t>("obstacle count");
+  if (n_obs > kMaxObstacles) r.fail("implausible obstacle count");
+  for (std::uint32_t i = 0; i < n_obs; ++i) {
+    DynamicObstacle o;
+    o.id = r.pod<std::int32_t>("obstacle id");
+    o.position = r.vec("obstacle position");
+    o.velocity = r.vec("obstacle velocity");
+    o.size = r.vec("obstacle size");
+    p.obstacles.push_back(o);
+  }
+  const auto ok = r.pod<std::uint8_t>("recorded success");
+  if (ok > 1) r.fail("recorded success must be 0 or 1");
+  p.recorded_success = ok == 1;
+  const auto n_cp = r.pod<std::uint32_t>("control point count");
+  if (n_cp > kMaxControlPoints) r.fail("implausible control point count");
+  p.recorded_control_points.resize(3, n_cp);
+  for (std::uint32_t i = 0; i < n_cp; ++i)
+    p.recorded_control_points.col(i) = r.vec("control point");
+  p.map = readMap(r);
+  return p;
+}
+
 }  // namespace
 
 void writeProblemSet(const std::string& path, const ProblemSet& set) {
@@ -216,25 +272,7 @@ void writeProblemSet(const std::string& path, const ProblemSet& set) {
   w.pod(kVersion);
   w.str(set.description);
   w.pod(static_cast<std::uint32_t>(set.problems.size()));
-  for (const RecordedProblem& p : set.problems) {
-    w.str(p.env);
-    w.pod(static_cast<std::int32_t>(p.run));
-    w.pod(static_cast<std::int32_t>(p.goal_index));
-    w.pod(p.time_s);
-    w.vec(p.start.position), w.vec(p.start.velocity), w.vec(p.start.acceleration);
-    w.pod(p.start_yaw);
-    w.vec(p.goal);
-    w.pod(static_cast<std::uint32_t>(p.obstacles.size()));
-    for (const DynamicObstacle& o : p.obstacles) {
-      w.pod(static_cast<std::int32_t>(o.id));
-      w.vec(o.position), w.vec(o.velocity), w.vec(o.size);
-    }
-    w.pod(static_cast<std::uint8_t>(p.recorded_success ? 1 : 0));
-    w.pod(static_cast<std::uint32_t>(p.recorded_control_points.cols()));
-    for (Eigen::Index i = 0; i < p.recorded_control_points.cols(); ++i)
-      w.vec(p.recorded_control_points.col(i));
-    writeMap(w, p.map);
-  }
+  for (const RecordedProblem& p : set.problems) writeProblem(w, p);
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -251,6 +289,29 @@ void writeProblemSet(const std::string& path, const ProblemSet& set) {
     std::remove(tmp.c_str());
     throw std::invalid_argument(path + ": cannot replace the file");
   }
+}
+
+std::string encodeProblems(const std::vector<RecordedProblem>& problems) {
+  Writer w;
+  w.pod(static_cast<std::uint64_t>(problems.size()));
+  for (const RecordedProblem& p : problems) writeProblem(w, p);
+  return std::string(w.bytes().data(), w.bytes().size());
+}
+
+std::vector<RecordedProblem> decodeProblems(const std::string& bytes) {
+  Reader r("recorded problems from a worker process", std::vector<char>(bytes.begin(), bytes.end()),
+           false);
+  const auto count = r.pod<std::uint64_t>("problem count");
+  if (count > r.left() / kMinProblemBytes) r.fail("truncated: fewer bytes than problems");
+  std::vector<RecordedProblem> problems;
+  problems.reserve(static_cast<std::size_t>(count));
+  for (std::uint64_t k = 0; k < count; ++k) {
+    r.setProblem(static_cast<int>(k));
+    problems.push_back(readProblem(r));
+  }
+  r.setProblem(-1);
+  if (!r.atEnd()) r.fail("trailing bytes after the last problem");
+  return problems;
 }
 
 ProblemSet readProblemSet(const std::string& path) {
@@ -273,35 +334,7 @@ ProblemSet readProblemSet(const std::string& path) {
   set.problems.reserve(count);
   for (std::uint32_t k = 0; k < count; ++k) {
     r.setProblem(static_cast<int>(k));
-    RecordedProblem p;
-    p.env = r.str("environment name");
-    p.run = r.pod<std::int32_t>("run");
-    p.goal_index = r.pod<std::int32_t>("goal index");
-    p.time_s = r.num("time");
-    p.start.position = r.vec("start position");
-    p.start.velocity = r.vec("start velocity");
-    p.start.acceleration = r.vec("start acceleration");
-    p.start_yaw = r.num("start yaw");
-    p.goal = r.vec("goal");
-    const auto n_obs = r.pod<std::uint32_t>("obstacle count");
-    if (n_obs > kMaxObstacles) r.fail("implausible obstacle count");
-    for (std::uint32_t i = 0; i < n_obs; ++i) {
-      DynamicObstacle o;
-      o.id = r.pod<std::int32_t>("obstacle id");
-      o.position = r.vec("obstacle position");
-      o.velocity = r.vec("obstacle velocity");
-      o.size = r.vec("obstacle size");
-      p.obstacles.push_back(o);
-    }
-    const auto ok = r.pod<std::uint8_t>("recorded success");
-    if (ok > 1) r.fail("recorded success must be 0 or 1");
-    p.recorded_success = ok == 1;
-    const auto n_cp = r.pod<std::uint32_t>("control point count");
-    if (n_cp > kMaxControlPoints) r.fail("implausible control point count");
-    p.recorded_control_points.resize(3, n_cp);
-    for (std::uint32_t i = 0; i < n_cp; ++i)
-      p.recorded_control_points.col(i) = r.vec("control point");
-    p.map = readMap(r);
+    RecordedProblem p = readProblem(r);
     set.problems.push_back(std::move(p));
   }
   r.setProblem(-1);

@@ -81,4 +81,10 @@ struct ProblemSet {
 void writeProblemSet(const std::string& path, const ProblemSet& set);
 ProblemSet readProblemSet(const std::string& path);
 
+// Problems alone in the file's layout, for passing them between processes: decodeProblems
+// returns exactly what was encoded (non-finite numbers included), so a set written from
+// decoded problems is the same bytes as one written from the originals.
+std::string encodeProblems(const std::vector<RecordedProblem>& problems);
+std::vector<RecordedProblem> decodeProblems(const std::string& bytes);
+
 }  // namespace vigo

@@ -1,8 +1,6 @@
 #include "runner/batch_runner.h"
 
-#include <poll.h>
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -19,6 +17,7 @@
 
 #include "results/code_version.h"
 #include "results/episode_fields.h"
+#include "runner/worker_pool.h"
 
 namespace vigo {
 
@@ -121,69 +120,15 @@ ResultStore openExperimentStore(const std::string& db, const Experiment& experim
   return store;
 }
 
-namespace {
-
-// A worker process: reads task indices (one per line) on `in`, writes one result line per
-// task on `out`; "ERROR <message>" on failure.
-// Test hooks (tests/app/test_lost_episodes.cpp): the episode named "method/env/run/goal" in
-// VIGO_TEST_CRASH_EPISODE makes its worker die of SIGSEGV, the one in VIGO_TEST_HANG_EPISODE
-// makes it hang; nothing else reads them.
-bool isHookedEpisode(const char* variable, const EpisodeTask& t) {
-  const char* v = std::getenv(variable);
-  return v && std::string(v) == t.method + "/" + t.env + "/" + std::to_string(t.run) + "/" +
-                                    std::to_string(t.goal);
+void crashTestHooks(const EpisodeTask& t) {
+  auto hooked = [&](const char* variable) {
+    const char* v = std::getenv(variable);
+    return v && std::string(v) == t.method + "/" + t.env + "/" + std::to_string(t.run) + "/" +
+                                      std::to_string(t.goal);
+  };
+  if (hooked("VIGO_TEST_CRASH_EPISODE")) std::raise(SIGSEGV);
+  while (hooked("VIGO_TEST_HANG_EPISODE")) pause();
 }
-
-[[noreturn]] void workerMain(const EpisodeRunner& runner, const std::vector<EpisodeTask>& tasks,
-                             int in, int out) {
-  FILE* fin = fdopen(in, "r");
-  FILE* fout = fdopen(out, "w");
-  char buf[64];
-  int code = 0;
-  while (fin && fgets(buf, sizeof(buf), fin)) {
-    const long idx = std::strtol(buf, nullptr, 10);
-    if (idx < 0 || idx >= static_cast<long>(tasks.size())) break;
-    const EpisodeTask& t = tasks[idx];
-    if (isHookedEpisode("VIGO_TEST_CRASH_EPISODE", t)) std::raise(SIGSEGV);
-    while (isHookedEpisode("VIGO_TEST_HANG_EPISODE", t)) pause();
-    std::string line;
-    try {
-      line = serializeResult(runner.run(t.env, t.method, t.run, t.goal));
-    } catch (const std::exception& e) {
-      std::string msg = e.what();
-      for (char& c : msg)
-        if (c == '\n') c = ' ';
-      line = "ERROR " + t.method + "/" + t.env + "/run " + std::to_string(t.run) + "/goal " +
-             std::to_string(t.goal) + ": " + msg;
-      code = 1;
-    }
-    std::fprintf(fout, "%s\n", line.c_str());
-    std::fflush(fout);
-    if (code) break;
-  }
-  std::fflush(fout);
-  _exit(code);
-}
-
-struct Worker {
-  pid_t pid{-1};
-  int to_child{-1};
-  FILE* from_child{nullptr};
-  int from_fd{-1};
-  long task{-1};                                  // -1 = idle
-  std::chrono::steady_clock::time_point started;  // of the task, for --episode-timeout only
-};
-
-// What ended a worker process, from its wait status.
-std::string deathCause(int status) {
-  if (WIFSIGNALED(status))
-    return "killed by signal " + std::to_string(WTERMSIG(status)) + " (" +
-           strsignal(WTERMSIG(status)) + ")";
-  if (WIFEXITED(status)) return "exited with status " + std::to_string(WEXITSTATUS(status));
-  return "ended (wait status " + std::to_string(status) + ")";
-}
-
-}  // namespace
 
 std::size_t runBatch(const EpisodeRunner& runner, const std::vector<EpisodeTask>& tasks,
                      ResultStore& store, const BatchOptions& options) {
@@ -207,117 +152,30 @@ std::size_t runBatch(const EpisodeRunner& runner, const std::vector<EpisodeTask>
   }
   if (todo.empty()) return 0;
 
-  const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(todo.size())));
-  std::vector<Worker> workers(jobs);
-  // Start a worker. The parent never renders, so children inherit no GL state.
-  auto spawn = [&](Worker& w) {
-    int down[2], up[2];
-    if (pipe(down) != 0 || pipe(up) != 0)
-      throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
-    const pid_t pid = fork();
-    if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
-    if (pid == 0) {
-      close(down[1]);
-      close(up[0]);
-      signal(SIGINT, SIG_IGN);  // the parent decides when to stop
-      workerMain(runner, tasks, down[0], up[1]);
-    }
-    close(down[0]);
-    close(up[1]);
-    w.pid = pid;
-    w.to_child = down[1];
-    w.from_fd = up[0];
-    w.from_child = fdopen(up[0], "r");
-    w.task = -1;
-  };
-  for (auto& w : workers) spawn(w);
-  auto send = [](Worker& w, long task) {
-    const std::string s = std::to_string(task) + "\n";
-    if (write(w.to_child, s.data(), s.size()) != static_cast<ssize_t>(s.size()))
-      throw std::runtime_error("cannot send work to a worker process");
-    w.task = task;
-    w.started = std::chrono::steady_clock::now();
-  };
-  // A worker that died or hung: its episode is recorded as lost (the rest of the batch goes
-  // on), and a fresh worker takes its place. The wall clock decides only when to give up.
-  auto lose = [&](Worker& w, bool kill_it, const std::string& timeout_cause) {
-    if (kill_it) kill(w.pid, SIGKILL);
-    int status = 0;
-    while (waitpid(w.pid, &status, 0) < 0 && errno == EINTR) {
-    }
-    const EpisodeTask& t = tasks[w.task];
-    store.recordLost(EpisodeId{t.method, t.env, t.run, t.goal},
-                     timeout_cause.empty() ? deathCause(status) : timeout_cause);
-    close(w.to_child);
-    fclose(w.from_child);
-    w.pid = -1, w.to_child = -1, w.from_child = nullptr, w.task = -1;
-    spawn(w);
-  };
-  auto shutdown = [&](bool kill_them) {
-    for (auto& w : workers) {
-      if (w.to_child >= 0) close(w.to_child), w.to_child = -1;
-      if (kill_them && w.pid > 0) kill(w.pid, SIGKILL);
-    }
-    for (auto& w : workers) {
-      if (w.pid > 0) waitpid(w.pid, nullptr, 0), w.pid = -1;
-      if (w.from_child) fclose(w.from_child), w.from_child = nullptr;
+  // In a worker: one episode, as one line of text.
+  auto work = [&](long i) {
+    const EpisodeTask& t = tasks[i];
+    crashTestHooks(t);
+    try {
+      return serializeResult(runner.run(t.env, t.method, t.run, t.goal));
+    } catch (const std::exception& e) {
+      std::string msg = e.what();
+      for (char& c : msg)
+        if (c == '\n') c = ' ';
+      throw std::runtime_error("episode failed: " + t.method + "/" + t.env + "/run " +
+                               std::to_string(t.run) + "/goal " + std::to_string(t.goal) + ": " +
+                               msg);
     }
   };
-
-  std::size_t next = 0, ran = 0;
-  std::string failure;
-  try {
-    for (auto& w : workers)
-      if (next < todo.size()) send(w, todo[next++]);
-    while (true) {
-      std::vector<pollfd> fds;
-      for (auto& w : workers)
-        if (w.task >= 0) fds.push_back(pollfd{w.from_fd, POLLIN, 0});
-      if (fds.empty()) break;
-      const int rc = poll(fds.data(), fds.size(), 200);
-      if (rc < 0 && errno != EINTR)
-        throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
-      if (options.should_stop && options.should_stop()) {
-        failure = "interrupted";
-        break;
-      }
-      bool respawned = false;
-      if (options.episode_timeout_s > 0.0) {
-        const auto now = std::chrono::steady_clock::now();
-        for (auto& w : workers) {
-          if (w.task < 0 ||
-              std::chrono::duration<double>(now - w.started).count() <= options.episode_timeout_s)
-            continue;
-          std::ostringstream cause;
-          cause << "timed out after " << options.episode_timeout_s << " s";
-          lose(w, true, cause.str());
-          respawned = true;
-          if (next < todo.size() && !(options.should_stop && options.should_stop()))
-            send(w, todo[next++]);
-        }
-      }
-      if (rc <= 0 || respawned) continue;  // a new worker's pipe may reuse a polled fd number
-      for (auto& w : workers) {
-        if (w.task < 0) continue;
-        bool ready = false;
-        for (const auto& f : fds)
-          ready = ready || (f.fd == w.from_fd && (f.revents & (POLLIN | POLLHUP)));
-        if (!ready) continue;
-        char* line = nullptr;
-        size_t cap = 0;
-        const ssize_t n = getline(&line, &cap, w.from_child);
-        std::string text = n > 0 ? std::string(line, static_cast<std::size_t>(n)) : std::string();
-        std::free(line);
-        if (n <= 0) {  // the worker died in the middle of its episode
-          lose(w, false, "");
-          if (next < todo.size() && !(options.should_stop && options.should_stop()))
-            send(w, todo[next++]);
-          continue;
-        }
-        if (!text.empty() && text.back() == '\n') text.pop_back();
-        if (text.rfind("ERROR ", 0) == 0)
-          throw std::runtime_error("episode failed: " + text.substr(6));
-        const EpisodeResult r = deserializeResult(text);
+  std::size_t ran = 0;
+  WorkerPoolOptions pool;
+  pool.jobs = std::max(1, options.jobs);
+  pool.should_stop = options.should_stop;
+  pool.task_timeout_s = options.episode_timeout_s;
+  runInWorkers(
+      todo, work,
+      [&](long, std::string&& line) {
+        const EpisodeResult r = deserializeResult(line);
         store.addEpisode(r);
         ++ran;
         ++progress.done;
@@ -325,17 +183,13 @@ std::size_t runBatch(const EpisodeRunner& runner, const std::vector<EpisodeTask>
         progress.collision += r.outcome == Outcome::Collision;
         progress.freeze += r.outcome == Outcome::Freeze;
         if (options.on_result) options.on_result(progress, r);
-        w.task = -1;
-        if (next < todo.size() && !(options.should_stop && options.should_stop()))
-          send(w, todo[next++]);
-      }
-    }
-  } catch (...) {
-    shutdown(true);
-    throw;
-  }
-  shutdown(!failure.empty());
-  if (!failure.empty()) throw std::runtime_error(failure);
+      },
+      // A worker that died or hung costs only its episode: recorded as lost, the rest goes on.
+      [&](long i, const std::string& cause) {
+        const EpisodeTask& t = tasks[i];
+        store.recordLost(EpisodeId{t.method, t.env, t.run, t.goal}, cause);
+      },
+      pool);
   return ran;
 }
 

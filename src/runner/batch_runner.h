@@ -1,7 +1,7 @@
 // The benchmark's batch: the ordered list of episodes of a suite, split into shards, run by a
-// pool of worker processes (one OSMesa context each) and written to the results store by the
-// parent alone, one episode per transaction. Results never depend on the number of workers
-// or on sharding: each episode is a pure function of its key.
+// pool of worker processes (runner/worker_pool.h, one OSMesa context each) and written to the
+// results store by the parent alone, one episode per transaction. Results never depend on the
+// number of workers or on sharding: each episode is a pure function of its key.
 #pragma once
 
 #include <functional>
@@ -75,6 +75,12 @@ struct BatchOptions {
 // episode finished before).
 std::size_t runBatch(const EpisodeRunner& runner, const std::vector<EpisodeTask>& tasks,
                      ResultStore& store, const BatchOptions& options);
+
+// Test hooks (tests/app): in a worker, the episode named "method/env/run/goal" in
+// VIGO_TEST_CRASH_EPISODE makes its worker die of SIGSEGV, the one in VIGO_TEST_HANG_EPISODE
+// makes it hang; nothing else reads them. Called by every command that runs episodes in
+// worker processes (bench, track-eval, record-problems) before it runs the episode.
+void crashTestHooks(const EpisodeTask& t);
 
 // Lossless text form of a result, used between workers and the parent.
 std::string serializeResult(const EpisodeResult& r);

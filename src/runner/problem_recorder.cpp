@@ -1,8 +1,11 @@
 #include "runner/problem_recorder.h"
 
 #include <chrono>
+#include <stdexcept>
 
 #include "results/code_version.h"
+#include "runner/batch_runner.h"  // EpisodeTask, crashTestHooks
+#include "runner/worker_pool.h"
 
 namespace vigo {
 
@@ -37,51 +40,72 @@ ProblemSet recordProblems(const EpisodeRunner& runner, const RecordOptions& opti
         method.file, 0, "perception.mode",
         "record-problems needs an occupancy map (vision or map_only), not '" + mode + "'");
 
+  std::vector<EpisodeTask> tasks;  // in the order their problems are kept
+  for (const auto& name : envs) {
+    const EnvironmentSpec& env = suite.environment(name);
+    for (int run = 0; run < options.runs; ++run)
+      for (int goal = 1; goal <= env.numTrajectories(); ++goal)
+        if (options.goal == 0 || goal == options.goal)
+          tasks.push_back(EpisodeTask{options.method, name, run, goal});
+  }
+
+  // One episode (in a worker): its selected planning calls, in the problem file's layout.
+  auto work = [&](long i) {
+    const EpisodeTask& t = tasks[i];
+    crashTestHooks(t);
+    std::vector<RecordedProblem> problems;
+    int seen_replans = 0;
+    int calls = 0;
+    EpisodeOptions eo;
+    eo.on_planner_tick = [&](const PlannerInput& in, const Planner& planner,
+                             const Perception& perception) {
+      if (planner.stats().replans == seen_replans) return;  // no planning call this tick
+      seen_replans = planner.stats().replans;
+      if (calls++ % options.every != 0) return;
+      const PlannerDiagnostics planned = planner.diagnostics();
+      if (!planned.last_call)
+        throw std::logic_error("record-problems: the planner does not report its planning calls");
+      const PlannerDiagnostics::Call& call = *planned.last_call;
+      const std::optional<PerceptionDiagnostics::Grid> grid = perception.diagnostics().map_grid;
+      if (!grid) throw std::logic_error("record-problems: the static map is not an occupancy map");
+      RecordedProblem p;
+      p.env = t.env;
+      p.run = t.run;
+      p.goal_index = t.goal;
+      p.time_s = in.time_s;
+      p.start = call.start;
+      p.start_yaw = call.start_yaw;
+      p.goal = in.goal;
+      p.obstacles = call.obstacles;
+      p.map = snapshotMap(*in.map, grid->origin, grid->dims);
+      p.recorded_success = call.success;
+      if (p.recorded_success && call.trajectory.cols() > 0)
+        p.recorded_control_points = call.trajectory;
+      problems.push_back(std::move(p));
+    };
+    runner.run(t.env, t.method, t.run, t.goal, eo);
+    return encodeProblems(problems);
+  };
+
   ProblemSet set;
   set.description = "suite " + suite.file + ", method " + options.method + ", every " +
                     std::to_string(options.every) + " planning calls, code " + codeVersion();
-  int done = 0;
-  for (const auto& name : envs) {
-    const EnvironmentSpec& env = suite.environment(name);
-    for (int run = 0; run < options.runs; ++run) {
-      for (int goal = 1; goal <= env.numTrajectories(); ++goal) {
-        if (options.goal > 0 && goal != options.goal) continue;
-        int seen_replans = 0;
-        int calls = 0;
-        EpisodeOptions eo;
-        eo.on_planner_tick = [&](const PlannerInput& in, const Planner& planner,
-                                 const Perception& perception) {
-          if (planner.stats().replans == seen_replans) return;  // no planning call this tick
-          seen_replans = planner.stats().replans;
-          if (calls++ % options.every != 0) return;
-          const PlannerDiagnostics planned = planner.diagnostics();
-          if (!planned.last_call)
-            throw std::logic_error(
-                "record-problems: the planner does not report its planning calls");
-          const PlannerDiagnostics::Call& call = *planned.last_call;
-          const std::optional<PerceptionDiagnostics::Grid> grid = perception.diagnostics().map_grid;
-          if (!grid)
-            throw std::logic_error("record-problems: the static map is not an occupancy map");
-          RecordedProblem p;
-          p.env = name;
-          p.run = run;
-          p.goal_index = goal;
-          p.time_s = in.time_s;
-          p.start = call.start;
-          p.start_yaw = call.start_yaw;
-          p.goal = in.goal;
-          p.obstacles = call.obstacles;
-          p.map = snapshotMap(*in.map, grid->origin, grid->dims);
-          p.recorded_success = call.success;
-          if (p.recorded_success && call.trajectory.cols() > 0)
-            p.recorded_control_points = call.trajectory;
-          set.problems.push_back(std::move(p));
-        };
-        runner.run(name, options.method, run, goal, eo);
-        if (progress) progress(++done, total);
-      }
-    }
-  }
+  WorkerPoolOptions workers;
+  workers.jobs = options.jobs;
+  runInWorkersInOrder(
+      tasks.size(), work,
+      [&](long, std::string&& payload) {  // in episode order
+        for (RecordedProblem& p : decodeProblems(payload)) set.problems.push_back(std::move(p));
+      },
+      [&](long i) {
+        const EpisodeTask& t = tasks[i];
+        return "episode " + t.env + " run " + std::to_string(t.run) + " goal " +
+               std::to_string(t.goal) + " (method " + t.method + ")";
+      },
+      workers,
+      [&](std::size_t done, std::size_t) {
+        if (progress) progress(static_cast<int>(done), total);
+      });
   return set;
 }
 

@@ -19,13 +19,16 @@ struct RecordOptions {
   int runs{1};                    // runs 0 .. runs-1
   int goal{0};                    // only this goal index (0 = every goal)
   int every{10};                  // keep every k-th planning call of an episode (first included)
+  // Worker processes flying the episodes (0: this process). The problems are kept in episode
+  // order, so the set is the same for any number.
+  int jobs{0};
 };
 
 // Flies the episodes and keeps the selected planning calls of the method's ViGO planner:
 // the state it planned from, the goal, the moving obstacles it was given, a voxel-exact copy
 // of the occupancy map, and what it produced. Throws ConfigError when the method's planner
 // is not ViGO or its perception has no occupancy map. `progress` (may be empty) is called
-// after each episode with (done, total).
+// after each episode with (done, total); with workers, in the order they finish.
 ProblemSet recordProblems(const EpisodeRunner& runner, const RecordOptions& options,
                           const std::function<void(int, int)>& progress = {});
 

@@ -1,6 +1,12 @@
 #include "runner/track_eval.h"
 
 #include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "runner/batch_runner.h"  // EpisodeTask, crashTestHooks
+#include "runner/worker_pool.h"
 
 namespace vigo {
 
@@ -126,30 +132,93 @@ void writeSamples(std::ostream& os, const std::string& env, int run, int goal,
 
 }  // namespace
 
+namespace {
+
+// Lossless text form of an episode's evaluation (doubles in hexadecimal), one line.
+std::string serializeTrackEval(const TrackEvalResult& r) {
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), "%a %a %a %a %d %ld %ld %ld\n", r.position_error_m,
+                r.velocity_error_mps, r.size_error_m, r.recall, r.false_dynamic, r.matched_samples,
+                r.in_view_samples, r.in_view_matched);
+  return buf;
+}
+
+// Reads serializeTrackEval's line from the start of `text`; returns the position after it.
+std::size_t deserializeTrackEval(const std::string& text, TrackEvalResult* r) {
+  const std::size_t end = text.find('\n');
+  const std::string line = text.substr(0, end);
+  if (end == std::string::npos ||
+      std::sscanf(line.c_str(), "%la %la %la %la %d %ld %ld %ld", &r->position_error_m,
+                  &r->velocity_error_mps, &r->size_error_m, &r->recall, &r->false_dynamic,
+                  &r->matched_samples, &r->in_view_samples, &r->in_view_matched) != 8)
+    throw std::runtime_error("track-eval: malformed episode result '" + line + "'");
+  return end + 1;
+}
+
+}  // namespace
+
 TrackEvalReport evaluateTracking(const EpisodeRunner& runner, const TrackEvalOptions& options) {
-  TrackEvalReport report;
   const SuiteSpec& suite = runner.suite();
   std::vector<std::string> envs = options.envs;
   if (envs.empty())
     for (const auto& e : suite.environments) envs.push_back(e.name);
+  runner.method(options.method);   // a bad method is bad input here, before any worker starts
+  std::vector<EpisodeTask> tasks;  // in the order their evaluations are pooled
+  for (const auto& name : envs) {
+    const EnvironmentSpec& env = suite.environment(name);
+    for (int run = 0; run < options.runs; ++run)
+      for (int goal = 1; goal <= env.numTrajectories(); ++goal)
+        tasks.push_back(EpisodeTask{options.method, name, run, goal});
+  }
+
+  // One episode (in a worker): its evaluation, then its --samples lines, formatted as the
+  // samples stream is.
+  auto work = [&](long i) {
+    const EpisodeTask& t = tasks[i];
+    crashTestHooks(t);
+    std::ostringstream samples;
+    if (options.samples != nullptr) samples.copyfmt(*options.samples);
+    TrackEvaluator episode;
+    EpisodeOptions eo;
+    eo.on_perception = [&](const PerceptionInput& in, const Perception& p) {
+      const std::vector<DynamicObstacle> confirmed = p.dynamicObstacles();
+      const std::vector<bool> in_view =
+          obstaclesInView(*in.frame, in.true_moving_obstacles, options.visible_range_m);
+      const std::vector<int> match = episode.addFrame(confirmed, in.true_moving_obstacles, in_view);
+      if (options.samples != nullptr)
+        writeSamples(samples, t.env, t.run, t.goal, in, p, confirmed, match, in_view);
+    };
+    runner.run(t.env, t.method, t.run, t.goal, eo);
+    return serializeTrackEval(episode.result()) + samples.str();
+  };
+
+  // In the parent, in episode order: the samples written, then the evaluations pooled exactly
+  // as one process flying the episodes one after another pooled them.
+  std::vector<TrackEvalResult> results(tasks.size());
+  WorkerPoolOptions workers;
+  workers.jobs = options.jobs;
+  runInWorkersInOrder(
+      tasks.size(), work,
+      [&](long i, std::string&& payload) {
+        const std::size_t samples_at = deserializeTrackEval(payload, &results[i]);
+        if (options.samples != nullptr)
+          options.samples->write(payload.data() + samples_at,
+                                 static_cast<std::streamsize>(payload.size() - samples_at));
+      },
+      [&](long i) {
+        const EpisodeTask& t = tasks[i];
+        return "episode " + t.env + " run " + std::to_string(t.run) + " goal " +
+               std::to_string(t.goal) + " (method " + t.method + ")";
+      },
+      workers);
+  TrackEvalReport report;
+  std::size_t i = 0;
   for (const auto& name : envs) {
     const EnvironmentSpec& env = suite.environment(name);
     TrackEvalResult per_env;
     for (int run = 0; run < options.runs; ++run) {
       for (int goal = 1; goal <= env.numTrajectories(); ++goal) {
-        TrackEvaluator episode;
-        EpisodeOptions eo;
-        eo.on_perception = [&](const PerceptionInput& in, const Perception& p) {
-          const std::vector<DynamicObstacle> confirmed = p.dynamicObstacles();
-          const std::vector<bool> in_view =
-              obstaclesInView(*in.frame, in.true_moving_obstacles, options.visible_range_m);
-          const std::vector<int> match =
-              episode.addFrame(confirmed, in.true_moving_obstacles, in_view);
-          if (options.samples != nullptr)
-            writeSamples(*options.samples, name, run, goal, in, p, confirmed, match, in_view);
-        };
-        runner.run(name, options.method, run, goal, eo);
-        per_env = pool(per_env, episode.result());
+        per_env = pool(per_env, results[i++]);
         ++report.episodes;
       }
     }

@@ -20,6 +20,10 @@ struct TrackEvalOptions {
   // Optional: one CSV line per matched track sample and per in-view true obstacle (for
   // breaking the errors down); null = none.
   std::ostream* samples{nullptr};
+  // Worker processes flying the episodes (0: this process). The report and the samples are
+  // the same bytes for any number: each episode's evaluation and samples are pooled and
+  // written in episode order.
+  int jobs{0};
 };
 
 struct TrackEvalReport {

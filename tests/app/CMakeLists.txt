@@ -11,6 +11,7 @@ target_link_libraries(test_gazebo_translation PRIVATE vigo_sim)
 add_dependencies(test_cli vigo)
 add_dependencies(test_bench_cli vigo)
 add_dependencies(test_failures_cli vigo)
+add_dependencies(test_workers_cli vigo)
 # The plotting scripts are tested on a database that `vigo bench` makes.
 add_dependencies(test_plot_scripts vigo)
 
