@@ -12,7 +12,7 @@ packages=(
   libmujoco-dev libqhull-dev libosmesa6-dev
   libeigen3-dev libopencv-dev libyaml-cpp-dev libsqlite3-dev sqlite3
   liblbfgs-dev libcli11-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev libbenchmark-dev clang clang-format libfuzzer-14-dev
+  libgtest-dev libgmock-dev libbenchmark-dev clang clang-format libfuzzer-14-dev llvm-14
   python3 python3-matplotlib python3-jinja2 python3-pil chromium
   munge slurmctld slurmd slurm-client
 )
