@@ -75,6 +75,11 @@ planner:
     escape_attempts: 3
     escape_max_bearing_deg: 180
     obstacle_memory_s: 0.0        # ours, off (vigo_plus: 3.0)
+    obstacle_memory_growth_mps: 0.0  # ours, off (measured no help, see vigo_plus.yaml)
+    look_offset_deg: 0.0          # ours, off: look toward a remembered person not seen now
+    look_range_m: 4.0
+    scan_amplitude_deg: 0.0       # ours, off: sweep the heading about the travel direction
+    scan_period_s: 2.0
     fallback_path: none           # ours, off (vigo_plus: astar)
     fallback_clearance_m: 0.3
 

@@ -57,6 +57,14 @@ perception:
     surface_offset_m: 0.03        # near-side bias of the point footprint, growing with d^2
     surface_offset_per_m2: 0.0052
   dynamic_filter:
-    min_votes_dynamic: 20         # no confirmation before 20 votes
+    # Faster confirmation (issue ViGO+): confirmed after 8 votes (0.27 s) instead of 20. With
+    # 20, a person crossing the 79 deg view at 1-1.5 m/s was often never confirmed (crowd
+    # runs 0-1: recall of people in view 0.36; 8 with the provisional report below: 0.53).
+    min_votes_dynamic: 8
+    # The provisional report to the planner (dynamic_obstacle_filter.h): after 4 consistent
+    # "moving" votes, before confirmation, without the image-border gate (a person walking in
+    # is cut by the image's side); such a track stays in the map, so a mistake costs a detour.
+    provisional_votes: 4
+    provisional_ignores_border: true
     edge_consistency_thresh: 0.5  # both footprint edges must share the motion
     image_border_px: 8            # a proposal cut by the image's side votes static

@@ -3,6 +3,6 @@
 name: obstacle_speed
 description: success rate against the moving obstacles' speed
 suite: ../ci.yaml
-methods: [ego, vigo_no_rh, vigo]
+methods: [ego, vigo, vigo_plus]
 parameter: obstacle_speed
-values: [0.5, 1.0, 1.5]
+values: [0.5, 1.0, 1.5, 2.0]

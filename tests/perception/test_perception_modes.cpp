@@ -112,6 +112,8 @@ TEST(PerceptionConfig, StructDefaultsArePerceptionYaml) {
   PERCEPTION_EXPECT_DEFAULT(dynamic_filter.dynamic_thresh);
   PERCEPTION_EXPECT_DEFAULT(dynamic_filter.static_thresh);
   PERCEPTION_EXPECT_DEFAULT(dynamic_filter.min_votes_dynamic);
+  PERCEPTION_EXPECT_DEFAULT(dynamic_filter.provisional_votes);
+  PERCEPTION_EXPECT_DEFAULT(dynamic_filter.provisional_ignores_border);
   PERCEPTION_EXPECT_DEFAULT(dynamic_filter.edge_consistency_thresh);
   PERCEPTION_EXPECT_DEFAULT(dynamic_filter.edge_consistency_frames);
   PERCEPTION_EXPECT_DEFAULT(dynamic_filter.edge_consistency_min_frames);

@@ -497,7 +497,12 @@ TEST(VigoPlannerConfig, StructDefaultsAreVigoYaml) {
   VIGO_EXPECT_DEFAULT(escape_attempts);
   VIGO_EXPECT_DEFAULT(escape_max_bearing_deg);
   VIGO_EXPECT_DEFAULT(obstacle_memory_s);
+  VIGO_EXPECT_DEFAULT(obstacle_memory_growth_mps);
   VIGO_EXPECT_DEFAULT(yaw_to_goal);
+  VIGO_EXPECT_DEFAULT(look_offset_deg);
+  VIGO_EXPECT_DEFAULT(look_range_m);
+  VIGO_EXPECT_DEFAULT(scan_amplitude_deg);
+  VIGO_EXPECT_DEFAULT(scan_period_s);
   VIGO_EXPECT_DEFAULT(fallback_astar);
   VIGO_EXPECT_DEFAULT(fallback_clearance_m);
   VIGO_EXPECT_DEFAULT(optimizer.v_max_mps);
