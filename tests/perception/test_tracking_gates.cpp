@@ -188,7 +188,10 @@ TEST(ReportedPosition, CorrectsLatencyAndSurfaceBias) {
     const double c = tc.surface_offset_per_m2;
     return (-1.0 + std::sqrt(1.0 - 4.0 * c * (tc.surface_offset_m - x))) / (2.0 * c);
   };
-  DynamicObstacleTracker tracker(tc, plus.dynamic_filter);
+  // Confirmed tracks only: a provisional one moves at the slope of its centres instead.
+  DynamicObstacleFilterConfig fc = plus.dynamic_filter;
+  fc.provisional_votes = 0;
+  DynamicObstacleTracker tracker(tc, fc);
   const Vec3 camera(0.0, 0.0, 1.0);
   // A person walks at 1 m/s straight towards the camera from 5 m; its footprint's centre is
   // measured too near by the offset, as the point footprint's is.
@@ -214,7 +217,7 @@ TEST(ReportedPosition, CorrectsLatencyAndSurfaceBias) {
   // Without the offset the same person is seen too near and, as the offset shrinks, too slow.
   DynamicObstacleTrackerConfig none = tc;
   none.surface_offset_m = none.surface_offset_per_m2 = 0.0;
-  DynamicObstacleTracker biased(none, plus.dynamic_filter);
+  DynamicObstacleTracker biased(none, fc);
   for (int i = 0; i < 90; ++i) {
     const double x = 5.0 - i * kDt;
     biased.update({test::personBox(measured(x), 0.0)}, i * kDt, camera);
@@ -223,7 +226,7 @@ TEST(ReportedPosition, CorrectsLatencyAndSurfaceBias) {
   EXPECT_LT(biased.tracks().front().box.center.x(), x - 0.04);
   EXPECT_GT(biased.tracks().front().reported_velocity.x(), -0.95);
   // Released values: the reported position is the filtered centre.
-  DynamicObstacleTracker released(DynamicObstacleTrackerConfig{}, plus.dynamic_filter);
+  DynamicObstacleTracker released(DynamicObstacleTrackerConfig{}, fc);
   for (int i = 0; i < 60; ++i)
     released.update({test::personBox(3.0, -1.0 + i * kDt)}, i * kDt, camera);
   ASSERT_FALSE(released.dynamicObstacles().empty());
@@ -233,21 +236,25 @@ TEST(ReportedPosition, CorrectsLatencyAndSurfaceBias) {
 
 // A person-shaped box walking at 1 m/s is confirmed dynamic; the same box with its proposal
 // cut by the image's side (the flag the vision pipeline sets from image_border_px) never is.
+// vigo_plus still reports it to the planner, provisionally (provisional_ignores_border).
 TEST(ImageBorder, ABoxCutByTheViewIsNeverConfirmedDynamic) {
   const PerceptionConfig plus = test::plusPerceptionStruct();
   ASSERT_GT(plus.dynamic_filter.image_border_px, 0);
+  ASSERT_TRUE(plus.dynamic_filter.provisional_ignores_border);
   for (const bool cut : {false, true}) {
     DynamicObstacleTracker tracker(plus.tracker, plus.dynamic_filter);
     const std::vector<bool> flags{cut};
-    int dynamic_frames = 0;
+    int confirmed_frames = 0, reported_frames = 0;
     for (int i = 0; i < 60; ++i) {
       tracker.update({test::personBox(3.0, -1.0 + i * kDt)}, i * kDt, Vec3::Zero(), &flags);
-      dynamic_frames += tracker.dynamicObstacles().empty() ? 0 : 1;
+      confirmed_frames += tracker.tracks().front().vote.dynamic ? 1 : 0;
+      reported_frames += tracker.dynamicObstacles().empty() ? 0 : 1;
     }
     if (cut)
-      EXPECT_EQ(dynamic_frames, 0);
+      EXPECT_EQ(confirmed_frames, 0);
     else
-      EXPECT_GT(dynamic_frames, 10);
+      EXPECT_GT(confirmed_frames, 10);
+    EXPECT_GT(reported_frames, 10) << (cut ? "cut" : "whole");
   }
 }
 
