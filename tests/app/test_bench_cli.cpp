@@ -4,46 +4,31 @@
 #include <signal.h>
 #include <unistd.h>
 
-#include <array>
 #include <chrono>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <thread>
 
+#include "cli_support.h"
 #include "results/result_store.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kVigo = std::string(VIGO_BINARY_DIR) + "/src/app/vigo";
+using vigo::test::CmdResult;
+using vigo::test::kVigo;
+
 const std::string kTiny = std::string(VIGO_SOURCE_DIR) + "/tests/data/tiny_suite.yaml";
 const std::string kMethods = "--methods straight,straight_silent --runs 1";
 
-struct CmdResult {
-  int code;
-  std::string out;
-};
-
-// `env`: variable assignments put before the command (the test hooks).
+// `env`: variable assignments put before the command (the test hooks). Stderr joins stdout.
 CmdResult sh(const std::string& args, const std::string& env = "") {
-  FILE* p = popen((env + " " + kVigo + " " + args + " 2>&1 </dev/null").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = p ? pclose(p) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return vigo::test::runCommand(env + " " + kVigo + " " + args + " 2>&1");
 }
 
-std::string dir() {
-  const fs::path d = fs::temp_directory_path() /
-                     ("vigo_bench_cli_" +
-                      std::to_string(getpid()));  // per process: concurrent runs never share files
-  fs::create_directories(d);
-  return d.string();
-}
+std::string dir() { return vigo::test::scratchDir("vigo_bench_cli_"); }
 
 std::string db(const std::string& name) {
   const std::string p = dir() + "/" + name;
@@ -61,12 +46,7 @@ std::string rows(const std::string& path) {
   return s.str();
 }
 
-std::string bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string bytes(const std::string& path) { return vigo::test::fileBytes(path); }
 
 }  // namespace
 

@@ -5,12 +5,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "cli_support.h"
 #include "results/failure_breakdown.h"
 #include "results/result_store.h"
 
@@ -18,28 +17,17 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kVigo = std::string(VIGO_BINARY_DIR) + "/src/app/vigo";
+using vigo::test::CmdResult;
+using vigo::test::kVigo;
+
 const std::string kSuite = std::string(VIGO_SOURCE_DIR) + "/tests/data/failures_suite.yaml";
 
-struct CmdResult {
-  int code;
-  std::string out;  // stdout and stderr
-};
-
+// Stdout and stderr together.
 CmdResult run(const std::string& args) {
-  FILE* p = popen((kVigo + " " + args + " 2>&1 </dev/null").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = p ? pclose(p) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return vigo::test::runCommand(kVigo + " " + args + " 2>&1");
 }
 
-std::string dir() {
-  const fs::path d = fs::temp_directory_path() / ("vigo_failures_cli_" + std::to_string(getpid()));
-  fs::create_directories(d);
-  return d.string();
-}
+std::string dir() { return vigo::test::scratchDir("vigo_failures_cli_"); }
 
 // A database with one tracked-person collision and one success of method "vigo".
 std::string scriptedDb() {

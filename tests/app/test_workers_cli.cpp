@@ -4,47 +4,30 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include "cli_support.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kVigo = std::string(VIGO_BINARY_DIR) + "/src/app/vigo";
+using vigo::test::CmdResult;
+using vigo::test::kVigo;
+
 // Two environments (a static course, one crossing person), 2 runs: 4 episodes of ViGO.
 const std::string kSuite = std::string(VIGO_SOURCE_DIR) + "/tests/data/methods_suite.yaml";
 
-struct CmdResult {
-  int code;
-  std::string out;  // stdout only
-};
-
 // `env`: variable assignments put before the command (the test hooks). Stderr to `err`.
 CmdResult sh(const std::string& args, const std::string& err, const std::string& env = "") {
-  FILE* p = popen((env + " " + kVigo + " " + args + " 2>" + err + " </dev/null").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = p ? pclose(p) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return vigo::test::runCommand(env + " " + kVigo + " " + args + " 2>" + err);
 }
 
-std::string dir() {
-  const fs::path d = fs::temp_directory_path() / ("vigo_workers_cli_" + std::to_string(getpid()));
-  fs::create_directories(d);
-  return d.string();
-}
+std::string dir() { return vigo::test::scratchDir("vigo_workers_cli_"); }
 
-std::string bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string bytes(const std::string& path) { return vigo::test::fileBytes(path); }
 
 }  // namespace
 
