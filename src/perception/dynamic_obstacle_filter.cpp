@@ -139,8 +139,10 @@ void DynamicObstacleFilter::classify(double mean_speed_mps, const std::deque<Vec
     s.dynamic = vote;
   const int k = cfg_.provisional_votes;
   if (k == 0) return;
-  s.loose_votes.push_back(vote || moving ? 1 : 0);
-  while (static_cast<int>(s.loose_votes.size()) > k) s.loose_votes.pop_front();
+  if (cfg_.provisional_ignores_border) {
+    s.loose_votes.push_back(vote || moving ? 1 : 0);
+    while (static_cast<int>(s.loose_votes.size()) > k) s.loose_votes.pop_front();
+  }
   const std::deque<int>& recent = cfg_.provisional_ignores_border ? s.loose_votes : s.votes;
   s.provisional = !s.dynamic && static_cast<int>(recent.size()) >= k &&
                   std::all_of(recent.end() - k, recent.end(), [](int v) { return v == 1; });
