@@ -58,6 +58,30 @@ TEST(BenchCli, SameDatabaseForOneAndTwoJobsAndForMergedShards) {
   EXPECT_EQ(std::count(ra.begin(), ra.end(), '\n'), 8);  // 4 trajectories x 2 methods
   EXPECT_EQ(ra, rows(b));
 
+  // tools/compare_results.sh says the same: identical (exit 0). One episode with a changed
+  // reason is a difference (exit 1), still with the other method left out, not with its own
+  // method left out; a missing file is bad input (exit 2).
+  const std::string cmp = std::string(VIGO_SOURCE_DIR) + "/tools/compare_results.sh ";
+  const CmdResult same = vigo::test::runCommand(cmp + a + " " + b + " 2>&1");
+  EXPECT_EQ(same.code, 0) << same.out;
+  EXPECT_NE(same.out.find("identical"), std::string::npos) << same.out;
+  const std::string c = db("changed.sqlite");
+  fs::copy_file(a, c);
+  ASSERT_EQ(vigo::test::runCommand(
+                "sqlite3 " + c +
+                " \"update episodes set reason = reason || '.'"
+                " where id = (select min(e.id) from episodes e join methods m on m.id = e.method_id"
+                " where m.name = 'straight_silent')\"")
+                .code,
+            0);
+  const CmdResult differ = vigo::test::runCommand(cmp + a + " " + c + " 2>&1");
+  EXPECT_EQ(differ.code, 1) << differ.out;
+  EXPECT_NE(differ.out.find("1 episodes changed"), std::string::npos) << differ.out;
+  EXPECT_EQ(vigo::test::runCommand(cmp + a + " " + c + " --exclude straight 2>&1").code, 1);
+  EXPECT_EQ(vigo::test::runCommand(cmp + a + " " + c + " --exclude straight_silent 2>&1").code, 0);
+  EXPECT_EQ(vigo::test::runCommand(cmp + a + " " + b + " --only straight 2>&1").code, 0);
+  EXPECT_EQ(vigo::test::runCommand(cmp + a + " " + dir() + "/none.sqlite 2>&1").code, 2);
+
   const std::string s1 = db("shard1.sqlite"), s2 = db("shard2.sqlite"), m = db("merged.sqlite");
   ASSERT_EQ(sh("bench " + kTiny + " " + kMethods + " -q --shard 1/2 --db " + s1).code, 0);
   ASSERT_EQ(sh("bench " + kTiny + " " + kMethods + " -q --shard 2/2 --db " + s2).code, 0);
