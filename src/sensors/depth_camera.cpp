@@ -80,49 +80,30 @@ DepthCamera::DepthCamera(World& world, const CameraSpec& spec, std::uint64_t noi
 
   ensureContext(spec.width, spec.height);
   mjModel* m = const_cast<mjModel*>(world_.model());
-  // The off-screen buffer must be at least the image size, set before mjr_makeContext.
-  m->vis.global.offwidth = std::max(m->vis.global.offwidth, spec.width);
-  m->vis.global.offheight = std::max(m->vis.global.offheight, spec.height);
   m->cam_fovy[world_.cameraId()] = 2.0 * std::atan(0.5 * spec.height / spec.fx) * 180.0 / M_PI;
-  mjv_defaultScene(&scn_);
-  mjr_defaultContext(&con_);
-  mjv_defaultCamera(&cam_);
-  mjv_defaultOption(&opt_);
-  mjv_makeScene(m, &scn_, 2000);
-  mjr_makeContext(m, &con_, mjFONTSCALE_50);
-  mjr_setBuffer(mjFB_OFFSCREEN, &con_);
-  if (con_.currentBuffer != mjFB_OFFSCREEN)
-    throw MujocoError("off-screen framebuffer not available");
-  cam_.type = mjCAMERA_FIXED;
-  cam_.fixedcamid = world_.cameraId();
-  for (int g = 0; g < mjNGROUP; ++g) opt_.geomgroup[g] = 0;
-  opt_.geomgroup[kWorldGeomGroup] = 1;  // the drone's own geoms stay invisible to its camera
-  for (int g = 0; g < mjNGROUP; ++g) opt_.sitegroup[g] = 0;
-  scn_.flags[mjRND_SHADOW] = 0;
-  scn_.flags[mjRND_REFLECTION] = 0;
-  scn_.flags[mjRND_SKYBOX] = 0;
-  scn_.flags[mjRND_FOG] = 0;
-  scn_.flags[mjRND_HAZE] = 0;
+  // The drone's own geoms stay invisible to its camera.
+  view_.emplace(m, spec.width, spec.height, std::initializer_list<int>{kWorldGeomGroup},
+                "DepthCamera");
+  view_->cam.type = mjCAMERA_FIXED;
+  view_->cam.fixedcamid = world_.cameraId();
   raw_.resize(static_cast<std::size_t>(spec.width) * spec.height);
 }
 
-DepthCamera::~DepthCamera() {
-  mjr_freeContext(&con_);
-  mjv_freeScene(&scn_);
-}
+DepthCamera::~DepthCamera() = default;
 
 void DepthCamera::render(DepthFrame* frame) {
   const mjModel* m = world_.model();
   mjData* d = world_.data();
   // Several cameras may share the process's GL context: bind this camera's buffer each time.
-  mjr_setBuffer(mjFB_OFFSCREEN, &con_);
-  mjv_updateScene(m, d, &opt_, nullptr, &cam_, mjCAT_STATIC | mjCAT_DYNAMIC, &scn_);
+  OffscreenView& v = *view_;
+  mjr_setBuffer(mjFB_OFFSCREEN, &v.con);
+  mjv_updateScene(m, d, &v.opt, nullptr, &v.cam, mjCAT_STATIC | mjCAT_DYNAMIC, &v.scn);
   const mjrRect vp{0, 0, spec_.width, spec_.height};
   // Depth only: the colour buffer is never read, so it is neither cleared nor written (a
   // quarter of llvmpipe's work). Depth values depend only on the geometry, so they are the
   // same bits as with colour on. The mask is restored for other cameras (the chase view).
   glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-  mjr_render(vp, &scn_, &con_);
+  mjr_render(vp, &v.scn, &v.con);
   // The 24-bit buffer as integers (Mesa's copy path; mjr_readPixels asks for floats, which
   // costs a second pass), converted exactly as the float read-back would be.
   glReadPixels(0, 0, spec_.width, spec_.height, GL_DEPTH_COMPONENT, GL_UNSIGNED_INT, raw_.data());
@@ -136,8 +117,8 @@ void DepthCamera::render(DepthFrame* frame) {
   DepthConversion conv;
   conv.width = spec_.width;
   conv.height = spec_.height;
-  conv.near_m = scn_.camera[0].frustum_near;
-  conv.far_m = scn_.camera[0].frustum_far;
+  conv.near_m = v.scn.camera[0].frustum_near;
+  conv.far_m = v.scn.camera[0].frustum_far;
   conv.min_range_m = static_cast<float>(spec_.min_range_m);
   conv.max_range_m = static_cast<float>(spec_.max_range_m);
   conv.fx = spec_.fx;

@@ -6,10 +6,12 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 #include "core/depth_image.h"
 #include "core/rng.h"
 #include "sensors/depth_noise.h"
+#include "sensors/offscreen_view.h"
 #include "sim/scenario.h"
 #include "sim/world.h"
 
@@ -33,11 +35,8 @@ class DepthCamera {
   CameraIntrinsics intr_;
   DepthNoiseConfig noise_;
   Rng rng_;
-  mjvScene scn_;
-  mjrContext con_;
-  mjvCamera cam_;
-  mjvOption opt_;
-  std::vector<std::uint32_t> raw_;  // the depth buffer as read back (24-bit values)
+  std::optional<OffscreenView> view_;  // made once the process's GL context exists
+  std::vector<std::uint32_t> raw_;     // the depth buffer as read back (24-bit values)
 };
 
 // Write a depth frame as a 16-bit PNG in millimetres (0 = invalid).

@@ -26,53 +26,34 @@ ChaseCamera::ChaseCamera(World& world, const ChaseCameraSpec& spec) : world_(wor
   // this renderer's GL objects with it.
   if (!OSMesaGetCurrentContext())
     throw MujocoError("ChaseCamera: no current OpenGL context (create a DepthCamera first)");
-  mjModel* m = const_cast<mjModel*>(world_.model());
-  // The off-screen buffer of this context is sized from the model when it is made.
-  m->vis.global.offwidth = std::max(m->vis.global.offwidth, spec.width);
-  m->vis.global.offheight = std::max(m->vis.global.offheight, spec.height);
-  mjv_defaultScene(&scn_);
-  mjr_defaultContext(&con_);
-  mjv_defaultCamera(&cam_);
-  mjv_defaultOption(&opt_);
-  mjv_makeScene(m, &scn_, 2000);
-  mjr_makeContext(m, &con_, mjFONTSCALE_50);
-  mjr_setBuffer(mjFB_OFFSCREEN, &con_);
-  if (con_.currentBuffer != mjFB_OFFSCREEN)
-    throw MujocoError("ChaseCamera: off-screen framebuffer not available");
-  cam_.type = mjCAMERA_FREE;
-  for (int g = 0; g < mjNGROUP; ++g) opt_.geomgroup[g] = 0;
-  opt_.geomgroup[kWorldGeomGroup] = 1;
-  opt_.geomgroup[kDroneGeomGroup] = 1;  // the drone itself is the subject of this view
-  for (int g = 0; g < mjNGROUP; ++g) opt_.sitegroup[g] = 0;
-  scn_.flags[mjRND_SHADOW] = 0;
-  scn_.flags[mjRND_REFLECTION] = 0;
-  scn_.flags[mjRND_SKYBOX] = 0;
-  scn_.flags[mjRND_FOG] = 0;
-  scn_.flags[mjRND_HAZE] = 0;
+  // The drone itself is the subject of this view.
+  view_.emplace(const_cast<mjModel*>(world_.model()), spec.width, spec.height,
+                std::initializer_list<int>{kWorldGeomGroup, kDroneGeomGroup}, "ChaseCamera");
+  view_->cam.type = mjCAMERA_FREE;
   rgb_.resize(static_cast<std::size_t>(spec.width) * spec.height * 3);
 }
 
-ChaseCamera::~ChaseCamera() {
-  mjr_freeContext(&con_);
-  mjv_freeScene(&scn_);
-}
+ChaseCamera::~ChaseCamera() = default;
 
 void ChaseCamera::render(const Vec3& drone, double yaw, cv::Mat* bgr) {
   const mjModel* m = world_.model();
   mjData* d = world_.data();
+  OffscreenView& v = *view_;
+  mjvCamera& cam = v.cam;
+  mjvScene& scn = v.scn;
   // Behind and above: MuJoCo's free camera looks along (cos az, sin az) tilted by elevation.
   const Vec3 ahead = drone + spec_.lookat_ahead_m * Vec3(std::cos(yaw), std::sin(yaw), 0.0);
-  for (int i = 0; i < 3; ++i) cam_.lookat[i] = ahead[i];
-  cam_.distance = spec_.distance_m;
-  cam_.azimuth = yaw * 180.0 / M_PI;
-  cam_.elevation = spec_.elevation_deg;
+  for (int i = 0; i < 3; ++i) cam.lookat[i] = ahead[i];
+  cam.distance = spec_.distance_m;
+  cam.azimuth = yaw * 180.0 / M_PI;
+  cam.elevation = spec_.elevation_deg;
 
   // Several renderers share the process's GL context: bind this one's buffer each time.
-  mjr_setBuffer(mjFB_OFFSCREEN, &con_);
-  mjv_updateScene(m, d, &opt_, nullptr, &cam_, mjCAT_STATIC | mjCAT_DYNAMIC, &scn_);
+  mjr_setBuffer(mjFB_OFFSCREEN, &v.con);
+  mjv_updateScene(m, d, &v.opt, nullptr, &cam, mjCAT_STATIC | mjCAT_DYNAMIC, &scn);
   // Every geom is grey in the model (the depth camera needs no colour); tell them apart here.
-  for (int i = 0; i < scn_.ngeom; ++i) {
-    mjvGeom& g = scn_.geoms[i];
+  for (int i = 0; i < scn.ngeom; ++i) {
+    mjvGeom& g = scn.geoms[i];
     if (g.objtype != mjOBJ_GEOM || g.objid < 0) continue;
     const int body = m->geom_bodyid[g.objid];
     if (m->geom_type[g.objid] == mjGEOM_PLANE)
@@ -85,17 +66,17 @@ void ChaseCamera::render(const Vec3& drone, double yaw, cv::Mat* bgr) {
       setRgba(g, 0.6f, 0.65f, 0.75f);
   }
   // The model's headlight is dim (the depth camera ignores light); brighten it in this scene only.
-  if (scn_.nlight > 0 && scn_.lights[0].headlight) {
+  if (scn.nlight > 0 && scn.lights[0].headlight) {
     for (int i = 0; i < 3; ++i) {
-      scn_.lights[0].ambient[i] = 0.45f;
-      scn_.lights[0].diffuse[i] = 0.6f;
-      scn_.lights[0].specular[i] = 0.1f;
+      scn.lights[0].ambient[i] = 0.45f;
+      scn.lights[0].diffuse[i] = 0.6f;
+      scn.lights[0].specular[i] = 0.1f;
     }
   }
   const mjrRect vp{0, 0, spec_.width, spec_.height};
-  mjr_render(vp, &scn_, &con_);
-  mjr_readPixels(rgb_.data(), nullptr, vp, &con_);
-  gl_ = mjv_averageCamera(&scn_.camera[0], &scn_.camera[1]);
+  mjr_render(vp, &scn, &v.con);
+  mjr_readPixels(rgb_.data(), nullptr, vp, &v.con);
+  gl_ = mjv_averageCamera(&scn.camera[0], &scn.camera[1]);
 
   bgr->create(spec_.height, spec_.width, CV_8UC3);
   const int w = spec_.width, h = spec_.height;

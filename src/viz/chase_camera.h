@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/types.h"
+#include "sensors/offscreen_view.h"
 #include "sim/world.h"
 
 namespace vigo {
@@ -42,10 +43,7 @@ class ChaseCamera {
  private:
   World& world_;
   ChaseCameraSpec spec_;
-  mjvScene scn_;
-  mjrContext con_;
-  mjvCamera cam_;
-  mjvOption opt_;
+  std::optional<OffscreenView> view_;
   mjvGLCamera gl_{};  // the camera of the last render
   std::vector<unsigned char> rgb_;
 };
