@@ -96,13 +96,13 @@ dynamic_filter:
   vote_history_size: 20
   dynamic_thresh: 16
   static_thresh: 4
-  min_votes_dynamic: 1       # released: the latest vote decides while the history is short (ours: 8)
+  min_votes_dynamic: 1       # released: the latest vote decides while the history is short (ours: 20)
   provisional_votes: 0       # ours, off: no report to the planner before confirmation (ours: 4)
   provisional_ignores_border: false  # ours (vigo_plus: true)
   edge_consistency_thresh: 0.0  # released: no edge-consistency gate (ours: 0.5)
   edge_consistency_frames: 10
   edge_consistency_min_frames: 3
-  image_border_px: 0         # released: no image-border rule (ours: 8)
+  image_border_px: 0         # released: no image-border rule (ours: 20)
   size_ratio_lower: 0.2
   size_ratio_upper: 0.7
   fused_box_width_limit_lower_m: 0.4

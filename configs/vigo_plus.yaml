@@ -57,10 +57,10 @@ perception:
     surface_offset_m: 0.03        # near-side bias of the point footprint, growing with d^2
     surface_offset_per_m2: 0.0052
   dynamic_filter:
-    # Faster confirmation (issue ViGO+): confirmed after 8 votes (0.27 s) instead of 20. With
-    # 20, a person crossing the 79 deg view at 1-1.5 m/s was often never confirmed (crowd
-    # runs 0-1: recall of people in view 0.36; 8 with the provisional report below: 0.53).
-    min_votes_dynamic: 8
+    # No confirmation before 20 votes. Faster confirmation (8 votes, 0.27 s) was tried and
+    # dropped: with the provisional report below it scored the same on crowd.yaml (366 of 420
+    # both ways), so it adds nothing (configs/vigo_plus_votes8.yaml, results/vigo_plus.md).
+    min_votes_dynamic: 20
     # The provisional report to the planner (dynamic_obstacle_filter.h): after 4 consistent
     # "moving" votes, before confirmation, without the image-border gate (a person walking in
     # is cut by the image's side); such a track stays in the map, so a mistake costs a detour.
