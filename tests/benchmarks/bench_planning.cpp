@@ -4,17 +4,23 @@
 // number of re-guide iterations, the success rate and the share of replays whose outcome and
 // trajectory match the episode's. Always also on a fixed synthetic set (pillar fields and
 // corridors, 0-3 moving obstacles, fixed seeds).
-//   build/tests/benchmarks/bench_planning --problems=FILE --benchmark_repetitions=5
+//   build/tests/benchmarks/bench_planning --problems=FILE [--method=NAME] --benchmark_repetitions=5
+// --method: the ViGO method of configs/ whose planner replays them (default vigo); use the
+// method the problems were recorded with.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstring>
+#include <iostream>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "../planning/grid_map.h"
 #include "core/rng.h"
 #include "planning/vigo_planner.h"
 #include "recorded_problems.h"
+#include "runner/method_registry.h"
 #include "runner/problem_recorder.h"
 
 namespace vigo {
@@ -95,9 +101,14 @@ const std::vector<Problem>& problems() {
   return set;
 }
 
+// The method whose planner replays the problems: --method=NAME (default vigo), a ViGO method
+// of configs/ with its base: chain (record and replay with the same method, or
+// same_as_episode says little).
+std::string g_method = "vigo";
+
 VigoPlannerConfig vigoConfig() {
-  return VigoPlannerConfig::fromConfig(
-      loadConfigFile(std::string(VIGO_SOURCE_DIR) + "/configs/vigo.yaml").at("planner"));
+  const MethodSpec m = loadMethod(g_method, std::string(VIGO_SOURCE_DIR) + "/configs");
+  return VigoPlannerConfig::fromConfig(m.node().at("planner"));
 }
 
 void recordedReplan(benchmark::State& state, const ProblemSet* set) {
@@ -160,6 +171,25 @@ BENCHMARK(BM_VigoReplanSynthetic)->Iterations(400)->Unit(benchmark::kMillisecond
 }  // namespace vigo
 
 int main(int argc, char** argv) {
+  int out = 1;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strncmp(argv[i], "--method=", 9) == 0)
+      vigo::g_method = argv[i] + 9;
+    else
+      argv[out++] = argv[i];
+  }
+  argc = out;
+  try {
+    const vigo::MethodSpec m =
+        vigo::loadMethod(vigo::g_method, std::string(VIGO_SOURCE_DIR) + "/configs");
+    if (m.node().at("planner").getString("type", "") != "vigo") {
+      std::cerr << "error: --method=" << vigo::g_method << ": not a ViGO method (planner.type)\n";
+      return 2;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "error: --method=" << vigo::g_method << ": " << e.what() << "\n";
+    return 2;
+  }
   return vigo::benchtools::recordedBenchmarkMain(argc, argv, "BM_VigoReplanRecorded",
                                                  vigo::recordedReplan);
 }
