@@ -10,7 +10,6 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <cstring>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -101,15 +100,12 @@ const std::vector<Problem>& problems() {
   return set;
 }
 
-// The method whose planner replays the problems: --method=NAME (default vigo), a ViGO method
-// of configs/ with its base: chain (record and replay with the same method, or
-// same_as_episode says little).
-std::string g_method = "vigo";
+// The planner that replays the problems: that of --method=NAME (default vigo), a ViGO method
+// of configs/ with its base: chain, read once in main (record and replay with the same
+// method, or same_as_episode says little).
+VigoPlannerConfig g_config;
 
-VigoPlannerConfig vigoConfig() {
-  const MethodSpec m = loadMethod(g_method, std::string(VIGO_SOURCE_DIR) + "/configs");
-  return VigoPlannerConfig::fromConfig(m.node().at("planner"));
-}
+const VigoPlannerConfig& vigoConfig() { return g_config; }
 
 void recordedReplan(benchmark::State& state, const ProblemSet* set) {
   const VigoPlannerConfig config = vigoConfig();
@@ -171,23 +167,18 @@ BENCHMARK(BM_VigoReplanSynthetic)->Iterations(400)->Unit(benchmark::kMillisecond
 }  // namespace vigo
 
 int main(int argc, char** argv) {
-  int out = 1;
-  for (int i = 1; i < argc; ++i) {
-    if (std::strncmp(argv[i], "--method=", 9) == 0)
-      vigo::g_method = argv[i] + 9;
-    else
-      argv[out++] = argv[i];
-  }
-  argc = out;
+  std::string method = vigo::benchtools::takeArgument(&argc, argv, "--method=");
+  if (method.empty()) method = "vigo";
   try {
-    const vigo::MethodSpec m =
-        vigo::loadMethod(vigo::g_method, std::string(VIGO_SOURCE_DIR) + "/configs");
-    if (m.node().at("planner").getString("type", "") != "vigo") {
-      std::cerr << "error: --method=" << vigo::g_method << ": not a ViGO method (planner.type)\n";
+    const vigo::MethodSpec m = vigo::loadMethod(method, std::string(VIGO_SOURCE_DIR) + "/configs");
+    const vigo::ConfigNode planner = m.node().at("planner");
+    if (planner.getString("type", "") != "vigo") {
+      std::cerr << "error: --method=" << method << ": not a ViGO method (planner.type)\n";
       return 2;
     }
+    vigo::g_config = vigo::VigoPlannerConfig::fromConfig(planner);
   } catch (const std::exception& e) {
-    std::cerr << "error: --method=" << vigo::g_method << ": " << e.what() << "\n";
+    std::cerr << "error: --method=" << method << ": " << e.what() << "\n";
     return 2;
   }
   return vigo::benchtools::recordedBenchmarkMain(argc, argv, "BM_VigoReplanRecorded",

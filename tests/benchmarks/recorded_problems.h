@@ -14,21 +14,24 @@
 
 namespace vigo::benchtools {
 
-// Removes --problems=FILE from argv (Google Benchmark rejects unknown flags) and returns FILE,
-// or "" when absent.
-inline std::string takeProblemsArgument(int* argc, char** argv) {
-  std::string path;
+// Removes every `flag`VALUE argument (flag like "--problems=") from argv (Google Benchmark
+// rejects unknown flags) and returns the last VALUE, or "" when absent.
+inline std::string takeArgument(int* argc, char** argv, const char* flag) {
+  std::string value;
   int out = 1;
   for (int i = 1; i < *argc; ++i) {
-    constexpr const char* kFlag = "--problems=";
-    if (std::strncmp(argv[i], kFlag, std::strlen(kFlag)) == 0) {
-      path = argv[i] + std::strlen(kFlag);
-    } else {
+    if (std::strncmp(argv[i], flag, std::strlen(flag)) == 0)
+      value = argv[i] + std::strlen(flag);
+    else
       argv[out++] = argv[i];
-    }
   }
   *argc = out;
-  return path;
+  return value;
+}
+
+// --problems=FILE: a file written by `vigo record-problems`.
+inline std::string takeProblemsArgument(int* argc, char** argv) {
+  return takeArgument(argc, argv, "--problems=");
 }
 
 // Loads the problem file; on a bad file prints the error and exits 2 (bad input).
