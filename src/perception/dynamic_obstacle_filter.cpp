@@ -28,8 +28,10 @@ DynamicObstacleFilterConfig DynamicObstacleFilterConfig::fromConfig(const Config
                    "height_limit_lower_m",
                    "height_limit_upper_m",
                    "lowest_point_limit_m",
-                   "image_border_px"});
+                   "image_border_px",
+                   "view_cut_margin_px"});
   c.image_border_px = node.getIntInRange("image_border_px", 0, 10000, c.image_border_px);
+  c.view_cut_margin_px = node.getIntInRange("view_cut_margin_px", 0, 10000, c.view_cut_margin_px);
   c.velocity_threshold_mps =
       node.getNonNegative("velocity_threshold_mps", c.velocity_threshold_mps);
   c.continuity_thresh = node.getInRange("continuity_thresh", -1.0, 1.0, c.continuity_thresh);
@@ -86,17 +88,20 @@ double DynamicObstacleFilter::continuity(const std::deque<Vec2>& centers) const 
   return count > 0 ? sum / count : cfg_.continuity_thresh;
 }
 
-bool DynamicObstacleFilter::isPersonShaped(const Box3& box) const {
+bool DynamicObstacleFilter::isPersonShaped(const Box3& box, const ViewCut& cut) const {
+  const int m = cfg_.view_cut_margin_px;
+  // A hidden part can only add to what is seen: a cut height is a lower bound.
+  const bool cut_bottom = cut.bottom < m, cut_height = cut.top < m || cut_bottom;
   const double wx = box.size.x(), wy = box.size.y(), h = box.size.z();
-  if (h < cfg_.height_limit_lower_m || h > cfg_.height_limit_upper_m) return false;
+  if ((!cut_height && h < cfg_.height_limit_lower_m) || h > cfg_.height_limit_upper_m) return false;
   const double rx = wx / h, ry = wy / h;
-  if (rx < cfg_.size_ratio_lower || rx > cfg_.size_ratio_upper) return false;
-  if (ry < cfg_.size_ratio_lower || ry > cfg_.size_ratio_upper) return false;
+  if (rx < cfg_.size_ratio_lower || (!cut_height && rx > cfg_.size_ratio_upper)) return false;
+  if (ry < cfg_.size_ratio_lower || (!cut_height && ry > cfg_.size_ratio_upper)) return false;
   if (wx < cfg_.fused_box_width_limit_lower_m && wy < cfg_.fused_box_width_limit_lower_m)
     return false;
   if (wx > cfg_.fused_box_width_limit_upper_m && wy > cfg_.fused_box_width_limit_upper_m)
     return false;
-  return box.center.z() - 0.5 * h <= cfg_.lowest_point_limit_m;
+  return cut_bottom || box.center.z() - 0.5 * h <= cfg_.lowest_point_limit_m;
 }
 
 double DynamicObstacleFilter::edgeConsistency(const std::deque<Box3>& boxes) const {
@@ -117,13 +122,13 @@ double DynamicObstacleFilter::edgeConsistency(const std::deque<Box3>& boxes) con
 void DynamicObstacleFilter::classify(double mean_speed_mps, const std::deque<Vec2>& centers,
                                      const Box3& box, DynamicVoteState& s,
                                      const std::deque<Box3>* measured_boxes,
-                                     bool at_image_border) const {
+                                     const ViewCut& cut) const {
   const bool edges_ok = cfg_.edge_consistency_thresh <= 0.0 || measured_boxes == nullptr ||
                         edgeConsistency(*measured_boxes) >= cfg_.edge_consistency_thresh;
   const bool moving = mean_speed_mps > cfg_.velocity_threshold_mps &&
-                      continuity(centers) >= cfg_.continuity_thresh && isPersonShaped(box) &&
+                      continuity(centers) >= cfg_.continuity_thresh && isPersonShaped(box, cut) &&
                       edges_ok;
-  const bool vote = s.force_dynamic || (!at_image_border && moving);
+  const bool vote = s.force_dynamic || (!atImageBorder(cut) && moving);
   s.votes.push_back(vote ? 1 : 0);
   while (static_cast<int>(s.votes.size()) > cfg_.vote_history_size) s.votes.pop_front();
   const int sum = std::accumulate(s.votes.begin(), s.votes.end(), 0);

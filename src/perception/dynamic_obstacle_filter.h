@@ -4,6 +4,7 @@
 // objects) and its box is person-shaped; the decision is a vote over recent frames.
 #pragma once
 
+#include <algorithm>
 #include <deque>
 
 #include "core/config.h"
@@ -55,6 +56,18 @@ struct DynamicObstacleFilterConfig {
   // was inverted there). The view cuts such an object: its visible part, a shelf's end or a
   // person half in view, moves with the camera, not with the object. 0 disables.
   int image_border_px{0};
+  // Ours: the shape test of a box that the view cuts at the top or the bottom. A person near
+  // the camera is taller than the vertical field of view at its distance (+-32 deg: 1.2 m at
+  // 1 m), so its box is too short and does not reach the ground, and the released test calls
+  // it not person-shaped exactly while it walks up to the drone. A box whose depth-image
+  // proposal reaches within this many pixels of the image's top or bottom has a height that
+  // is only a lower bound and, cut at the bottom, an unknown lowest point: it fails only the
+  // bounds that the hidden part cannot mend (too tall, too wide, too thin). 0: every box takes
+  // the whole test (released). The same relief for a box cut at a side (its widths as lower
+  // bounds) was measured and left out: the sliding visible part of a static object at the
+  // image's side then passed the provisional report (crowd.yaml, vigo_plus: 361 of 420
+  // against 373 with the top and bottom only).
+  int view_cut_margin_px{0};
   // Person-shape test (metres).
   double size_ratio_lower{0.2};  // width / height and length / height
   double size_ratio_upper{0.7};
@@ -65,6 +78,13 @@ struct DynamicObstacleFilterConfig {
   double lowest_point_limit_m{0.2};  // the box must reach down to the ground
 
   static DynamicObstacleFilterConfig fromConfig(const ConfigNode& node);
+};
+
+// How far a box's depth-image proposal lies from each image edge, in pixels (0: it touches the
+// edge). The default is a box well inside the view.
+struct ViewCut {
+  static constexpr int kInside = 1 << 20;
+  int left{kInside}, right{kInside}, top{kInside}, bottom{kInside};
 };
 
 // What the filter reads and writes in a track.
@@ -83,16 +103,21 @@ class DynamicObstacleFilter {
   // Mean cosine between consecutive displacement vectors over the centre history (oldest
   // first); returns the threshold itself while the history is short (passes, as released).
   double continuity(const std::deque<Vec2>& centers) const;
-  bool isPersonShaped(const Box3& box) const;
+  // `cut`: where the view cuts the box (see view_cut_margin_px).
+  bool isPersonShaped(const Box3& box, const ViewCut& cut = {}) const;
+  // The box's proposal is cut by the image's side (image_border_px): it votes static.
+  bool atImageBorder(const ViewCut& cut) const {
+    return cfg_.image_border_px > 0 && std::min(cut.left, cut.right) < cfg_.image_border_px;
+  }
   // Shared edge motion / centre motion over the measured boxes (oldest first), in [0, 1];
   // 1 while fewer than edge_consistency_min_frames + 1 boxes are stored.
   double edgeConsistency(const std::deque<Box3>& measured_boxes) const;
   // One frame: first-layer vote, then the vote over the recent history. `measured_boxes`
   // (the track's measured boxes, oldest first) feeds the edge-consistency gate; null skips it.
-  // `at_image_border`: the box's proposal is cut by the image's side (see image_border_px).
+  // `cut`: where the view cuts the box's proposal (image_border_px, view_cut_margin_px).
   void classify(double mean_speed_mps, const std::deque<Vec2>& centers, const Box3& box,
                 DynamicVoteState& state, const std::deque<Box3>* measured_boxes = nullptr,
-                bool at_image_border = false) const;
+                const ViewCut& cut = {}) const;
 
   const DynamicObstacleFilterConfig& config() const { return cfg_; }
 

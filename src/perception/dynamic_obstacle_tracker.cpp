@@ -267,8 +267,7 @@ void DynamicObstacleTracker::push(Track& t, const Box3& measured, double time_s,
 }
 
 void DynamicObstacleTracker::update(const std::vector<Box3>& measured_boxes, double time_s,
-                                    const Vec3& camera_position,
-                                    const std::vector<bool>* at_image_border) {
+                                    const Vec3& camera_position, const std::vector<ViewCut>* cuts) {
   camera_xy_ = camera_position.head<2>();
   // The near-side bias: each measured centre moves away from the camera by the offset at its
   // distance.
@@ -348,9 +347,9 @@ void DynamicObstacleTracker::update(const std::vector<Box3>& measured_boxes, dou
       }
     }
     if (restarted || !sizeJumped(t)) t.reported_velocity = t.mean_velocity;
-    t.cut_by_view = at_image_border != nullptr && (*at_image_border)[bi];
-    filter_.classify(t.mean_velocity.norm(), t.centers, t.box, t.vote, &t.measured_boxes,
-                     t.cut_by_view);
+    const ViewCut cut = cuts != nullptr ? (*cuts)[bi] : ViewCut{};
+    t.cut_by_view = filter_.atImageBorder(cut);
+    filter_.classify(t.mean_velocity.norm(), t.centers, t.box, t.vote, &t.measured_boxes, cut);
     kept.push_back(std::move(t));
   }
   // Track birth: new tracks start at rest.

@@ -127,11 +127,11 @@ class DynamicObstacleTracker {
                          const DynamicObstacleFilterConfig& filter_config);
 
   // One frame of fused boxes at time `time_s`, seen from `camera_position` (the surface offset
-  // is measured from it); `at_image_border`
-  // (optional, one flag per box): the box's proposal is cut by the image's side.
+  // is measured from it); `cuts` (optional, one per box): how far each box's proposal lies
+  // from the image's edges.
   void update(const std::vector<Box3>& boxes, double time_s,
               const Vec3& camera_position = Vec3::Zero(),
-              const std::vector<bool>* at_image_border = nullptr);
+              const std::vector<ViewCut>* cuts = nullptr);
 
   const std::vector<Track>& tracks() const { return tracks_; }
   // Confirmed moving obstacles, and the provisional ones (DynamicObstacleFilterConfig::

@@ -18,15 +18,16 @@ void VisionPerception::processFrame(const PerceptionInput& input) {
   fused_ = fusion_.refine(proposals_, map_, &cleaner_, frame.world_T_camera.translation());
   fusion_.refineFootprints(fused_, frame);
   std::vector<Box3> boxes;
-  std::vector<bool> at_border;
+  std::vector<ViewCut> cuts;
   boxes.reserve(fused_.size());
-  const int border = tracker_.filter().config().image_border_px;
+  cuts.reserve(fused_.size());
   for (const FusedObstacle& f : fused_) {
     boxes.push_back(f.box);
-    at_border.push_back(border > 0 && (f.proposal.u_min < border ||
-                                       f.proposal.u_max >= frame.intrinsics.width - border));
+    const RegionProposal& p = f.proposal;
+    cuts.push_back({p.u_min, frame.intrinsics.width - 1 - p.u_max, p.v_min,
+                    frame.intrinsics.height - 1 - p.v_max});
   }
-  tracker_.update(boxes, frame.time_s, frame.world_T_camera.translation(), &at_border);
+  tracker_.update(boxes, frame.time_s, frame.world_T_camera.translation(), &cuts);
   for (const Track& t : tracker_.tracks())
     if (t.vote.dynamic) cleaner_.cleanHistory(t.box_history, map_);
 }

@@ -228,10 +228,55 @@ TEST(DynamicTracking, ProvisionalReportOfAPersonCutByTheView) {
     int first_provisional = -1;
     for (int k = 0; k < 15; ++k) {
       centers.push_back(vigo::Vec2(0.04 * k, 0.0));
-      filter.classify(1.2, centers, box, s, nullptr, /*at_image_border=*/true);
+      vigo::ViewCut at_left;
+      at_left.left = 3;  // within the 8 px border
+      filter.classify(1.2, centers, box, s, nullptr, at_left);
       EXPECT_FALSE(s.dynamic);
       if (s.provisional && first_provisional < 0) first_provisional = k + 1;
     }
     EXPECT_EQ(first_provisional, ignore ? 5 : -1);
   }
+}
+
+// A person close to the camera: the view cuts its top and bottom (visible from 0.4 to 1.6 m).
+// Without the margin the box fails the shape test (too short, not reaching the ground); with
+// it, only a bound the hidden part cannot mend fails it, and only for a cut at the top or the
+// bottom (a cut at a side leaves the whole test).
+TEST(DynamicTracking, ShapeTestOfABoxCutByTheView) {
+  vigo::DynamicObstacleFilterConfig fc;
+  vigo::Box3 near_person;  // the middle 1.2 m of a 0.5 x 0.5 x 1.8 m person
+  near_person.center = vigo::Vec3(0.0, 0.0, 1.0);
+  near_person.size = vigo::Vec3(0.5, 0.5, 1.2);
+  vigo::ViewCut top_bottom;
+  top_bottom.top = 0;
+  top_bottom.bottom = 2;
+  EXPECT_FALSE(vigo::DynamicObstacleFilter(fc).isPersonShaped(near_person, top_bottom));
+  fc.view_cut_margin_px = 4;
+  const vigo::DynamicObstacleFilter cut(fc);
+  EXPECT_TRUE(cut.isPersonShaped(near_person, top_bottom));
+  vigo::ViewCut bottom_only;  // its top seen, its lower part below the view
+  bottom_only.bottom = 0;
+  EXPECT_TRUE(cut.isPersonShaped(near_person, bottom_only));
+  // The cut must be the right one: a box cut only at a side, or only at the top (its bottom
+  // is seen, 0.4 m up), or just outside the margin, or not at all, takes the whole test.
+  vigo::ViewCut side;
+  side.left = 0;
+  vigo::ViewCut top_only;
+  top_only.top = 0;
+  vigo::ViewCut far;
+  far.top = far.bottom = 4;
+  EXPECT_FALSE(cut.isPersonShaped(near_person, side));
+  EXPECT_FALSE(cut.isPersonShaped(near_person, top_only));
+  EXPECT_FALSE(cut.isPersonShaped(near_person, far));
+  EXPECT_FALSE(cut.isPersonShaped(near_person));
+  // What no hidden part mends: too tall, too wide, too thin.
+  vigo::Box3 wall = near_person;
+  wall.size = vigo::Vec3(2.0, 2.0, 1.2);
+  EXPECT_FALSE(cut.isPersonShaped(wall, top_bottom));
+  vigo::Box3 tall = near_person;
+  tall.size.z() = 2.4;
+  EXPECT_FALSE(cut.isPersonShaped(tall, top_bottom));
+  vigo::Box3 pole = near_person;
+  pole.size = vigo::Vec3(0.2, 0.2, 1.2);
+  EXPECT_FALSE(cut.isPersonShaped(pole, top_bottom));
 }

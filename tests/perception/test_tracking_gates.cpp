@@ -234,8 +234,8 @@ TEST(ReportedPosition, CorrectsLatencyAndSurfaceBias) {
             released.tracks().front().box.center.head<2>());
 }
 
-// A person-shaped box walking at 1 m/s is confirmed dynamic; the same box with its proposal
-// cut by the image's side (the flag the vision pipeline sets from image_border_px) never is.
+// A person-shaped box walking at 1 m/s is confirmed dynamic; the same box whose proposal lies
+// within image_border_px of the image's side (cut by the view) never is.
 // vigo_plus still reports it to the planner, provisionally (provisional_ignores_border).
 TEST(ImageBorder, ABoxCutByTheViewIsNeverConfirmedDynamic) {
   const PerceptionConfig plus = test::plusPerceptionStruct();
@@ -243,10 +243,11 @@ TEST(ImageBorder, ABoxCutByTheViewIsNeverConfirmedDynamic) {
   ASSERT_TRUE(plus.dynamic_filter.provisional_ignores_border);
   for (const bool cut : {false, true}) {
     DynamicObstacleTracker tracker(plus.tracker, plus.dynamic_filter);
-    const std::vector<bool> flags{cut};
+    std::vector<ViewCut> cuts(1);
+    if (cut) cuts[0].left = 0;  // the proposal touches the image's left side
     int confirmed_frames = 0, reported_frames = 0;
     for (int i = 0; i < 60; ++i) {
-      tracker.update({test::personBox(3.0, -1.0 + i * kDt)}, i * kDt, Vec3::Zero(), &flags);
+      tracker.update({test::personBox(3.0, -1.0 + i * kDt)}, i * kDt, Vec3::Zero(), &cuts);
       confirmed_frames += tracker.tracks().front().vote.dynamic ? 1 : 0;
       reported_frames += tracker.dynamicObstacles().empty() ? 0 : 1;
     }
