@@ -68,3 +68,8 @@ perception:
     provisional_ignores_border: true
     edge_consistency_thresh: 0.5  # both footprint edges must share the motion
     image_border_px: 8            # a proposal cut by the image's side votes static
+    # The shape test of a box the view cuts (dynamic_obstacle_filter.h): a proposal within 8 px
+    # (the border gate's margin) of the image's top or bottom has a height that is only a lower
+    # bound, since a person near the camera is taller than the view; such a box fails only the
+    # bounds its hidden part cannot mend.
+    view_cut_margin_px: 8
