@@ -23,6 +23,8 @@ DynamicObstacleTrackerConfig DynamicObstacleTrackerConfig::fromConfig(const Conf
                    "history_size",
                    "box_history_size",
                    "max_missed_frames",
+                   "reacquire_s",
+                   "reacquire_speed_mps",
                    "ground_thickness_m",
                    "latency_compensation_s",
                    "surface_offset_m",
@@ -54,6 +56,8 @@ DynamicObstacleTrackerConfig DynamicObstacleTrackerConfig::fromConfig(const Conf
     node.fail("velocity_window must not exceed history_size + 1");
   c.box_history_size = node.getIntInRange("box_history_size", 1, 100000, c.box_history_size);
   c.max_missed_frames = node.getIntInRange("max_missed_frames", 0, 1000, c.max_missed_frames);
+  c.reacquire_s = node.getNonNegative("reacquire_s", c.reacquire_s);
+  c.reacquire_speed_mps = node.getNonNegative("reacquire_speed_mps", c.reacquire_speed_mps);
   c.ground_thickness_m = node.getDouble("ground_thickness_m", c.ground_thickness_m);
   c.latency_compensation_s =
       node.getNonNegative("latency_compensation_s", c.latency_compensation_s);
@@ -303,55 +307,29 @@ void DynamicObstacleTracker::update(const std::vector<Box3>& measured_boxes, dou
 
   std::vector<Track> kept;
   kept.reserve(tracks_.size() + boxes.size());
+  std::erase_if(lost_, [&](const Track& t) { return time_s - t.seen_s > cfg_.reacquire_s; });
   for (int ti = 0; ti < static_cast<int>(tracks_.size()); ++ti) {
     Track& t = tracks_[ti];
     const Vec2 prev = t.kf.state().head<2>();
     t.kf.predict(dt);
     const int bi = box_of_track[ti];
     if (bi < 0) {
-      if (++t.missed > cfg_.max_missed_frames) continue;  // track death
+      if (++t.missed > cfg_.max_missed_frames) {  // track death
+        if (cfg_.reacquire_s > 0.0 && (t.vote.dynamic || t.vote.provisional)) {
+          t.lost_s = time_s;
+          lost_.push_back(std::move(t));
+        }
+        continue;
+      }
       t.box.center.head<2>() = t.kf.state().head<2>();
       kept.push_back(std::move(t));
       continue;
     }
-    const Box3& m = boxes[bi];
-    // Velocity observation: displacement from the previous filtered position over dt
-    // (released), or the slope of the recent measured centres.
-    Vec2 vel((m.center.x() - prev.x()) / dt, (m.center.y() - prev.y()) / dt);
-    if (cfg_.velocity_window > 1 && !t.centers.empty())
-      vel = windowVelocity(t, m.center.head<2>(), time_s, cfg_.velocity_window);
-    ConstantVelocityKalmanFilter::Vec4 z;
-    z << m.center.x(), m.center.y(), vel.x(), vel.y();
-    t.kf.update(z);
-    t.box = m;
-    t.box.center.head<2>() = t.kf.state().head<2>();
-    t.missed = 0;
-    ++t.age;
-    push(t, m, time_s, offsets[bi]);
-    ++t.segment_frames;
-    bool restarted = false;
-    // Change detector: a turn seen in the last few centres restarts the velocity and the segment.
-    Vec2 changed;
-    if (detectChange(t, &changed)) {
-      restartVelocity(t, changed);
-      t.segment_frames = cfg_.change_frames;
-      restarted = true;
-    }
-    // Velocity-consistency gate: a turn restarts the velocity from the recent slope.
-    if (cfg_.turn_window >= 2 && t.age >= cfg_.turn_window) {
-      const Vec2 recent = recentSlope(t, cfg_.turn_window);
-      t.turn_count = (recent - t.mean_velocity).norm() > cfg_.turn_gate_mps ? t.turn_count + 1 : 0;
-      if (t.turn_count >= cfg_.turn_frames) {
-        restartVelocity(t, recent);
-        restarted = true;
-      }
-    }
-    if (restarted || !sizeJumped(t)) t.reported_velocity = t.mean_velocity;
-    const ViewCut cut = cuts != nullptr ? (*cuts)[bi] : ViewCut{};
-    t.cut_by_view = filter_.atImageBorder(cut);
-    filter_.classify(t.mean_velocity.norm(), t.centers, t.box, t.vote, &t.measured_boxes, cut);
+    updateMatched(t, boxes[bi], time_s, dt, prev, offsets[bi],
+                  cuts != nullptr ? (*cuts)[bi] : ViewCut{});
     kept.push_back(std::move(t));
   }
+  if (!lost_.empty()) reacquire(boxes, time_s, offsets, cuts, box_used, kept);
   // Track birth: new tracks start at rest.
   for (int bi = 0; bi < static_cast<int>(boxes.size()); ++bi) {
     if (box_used[bi]) continue;
@@ -362,10 +340,90 @@ void DynamicObstacleTracker::update(const std::vector<Box3>& measured_boxes, dou
     t.kf.init(s, cfg_.kf_e_p, cfg_.kf_e_q, cfg_.kf_e_r);
     t.box = boxes[bi];
     t.age = 1;
+    t.seen_s = time_s;
     push(t, boxes[bi], time_s, offsets[bi]);
     kept.push_back(std::move(t));
   }
   tracks_ = std::move(kept);
+}
+
+void DynamicObstacleTracker::reacquire(const std::vector<Box3>& boxes, double time_s,
+                                       const std::vector<Vec2>& offsets,
+                                       const std::vector<ViewCut>* cuts,
+                                       std::vector<bool>& box_used, std::vector<Track>& kept) {
+  // Candidate pairs, nearest first, each lost track and each box used at most once.
+  std::vector<std::tuple<double, int, int>> pairs;
+  for (int li = 0; li < static_cast<int>(lost_.size()); ++li) {
+    const Track& t = lost_[li];
+    if (t.lost_s >= time_s) continue;  // died in this frame: no box was near it
+    const double unseen_s = time_s - t.seen_s;
+    const Vec2 walked = t.centers.back() + unseen_s * t.reported_velocity;
+    const double gate = cfg_.match_distance_m + cfg_.reacquire_speed_mps * unseen_s;
+    for (int bi = 0; bi < static_cast<int>(boxes.size()); ++bi) {
+      if (box_used[bi]) continue;
+      const ViewCut cut = cuts != nullptr ? (*cuts)[bi] : ViewCut{};
+      const double d = (boxes[bi].center.head<2>() - walked).norm();
+      if (d <= gate && filter_.isPersonShaped(boxes[bi], cut)) pairs.emplace_back(d, li, bi);
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<bool> resumed(lost_.size(), false);
+  for (const auto& [d, li, bi] : pairs) {
+    if (resumed[li] || box_used[bi]) continue;
+    resumed[li] = true;
+    box_used[bi] = true;
+    Track& t = lost_[li];
+    // The filter was predicted up to the frame the track died in; it coasts on from there.
+    const double dt = time_s - t.lost_s;
+    const Vec2 prev = t.kf.state().head<2>();
+    t.kf.predict(dt);
+    ++t.reacquired;
+    updateMatched(t, boxes[bi], time_s, dt, prev, offsets[bi],
+                  cuts != nullptr ? (*cuts)[bi] : ViewCut{});
+    kept.push_back(std::move(t));
+  }
+  for (int li = static_cast<int>(lost_.size()) - 1; li >= 0; --li)
+    if (resumed[li]) lost_.erase(lost_.begin() + li);
+}
+
+void DynamicObstacleTracker::updateMatched(Track& t, const Box3& m, double time_s, double dt,
+                                           const Vec2& prev, const Vec2& offset,
+                                           const ViewCut& cut) {
+  t.seen_s = time_s;
+  // Velocity observation: displacement from the previous filtered position over dt
+  // (released), or the slope of the recent measured centres.
+  Vec2 vel((m.center.x() - prev.x()) / dt, (m.center.y() - prev.y()) / dt);
+  if (cfg_.velocity_window > 1 && !t.centers.empty())
+    vel = windowVelocity(t, m.center.head<2>(), time_s, cfg_.velocity_window);
+  ConstantVelocityKalmanFilter::Vec4 z;
+  z << m.center.x(), m.center.y(), vel.x(), vel.y();
+  t.kf.update(z);
+  t.box = m;
+  t.box.center.head<2>() = t.kf.state().head<2>();
+  t.missed = 0;
+  ++t.age;
+  push(t, m, time_s, offset);
+  ++t.segment_frames;
+  bool restarted = false;
+  // Change detector: a turn seen in the last few centres restarts the velocity and the segment.
+  Vec2 changed;
+  if (detectChange(t, &changed)) {
+    restartVelocity(t, changed);
+    t.segment_frames = cfg_.change_frames;
+    restarted = true;
+  }
+  // Velocity-consistency gate: a turn restarts the velocity from the recent slope.
+  if (cfg_.turn_window >= 2 && t.age >= cfg_.turn_window) {
+    const Vec2 recent = recentSlope(t, cfg_.turn_window);
+    t.turn_count = (recent - t.mean_velocity).norm() > cfg_.turn_gate_mps ? t.turn_count + 1 : 0;
+    if (t.turn_count >= cfg_.turn_frames) {
+      restartVelocity(t, recent);
+      restarted = true;
+    }
+  }
+  if (restarted || !sizeJumped(t)) t.reported_velocity = t.mean_velocity;
+  t.cut_by_view = filter_.atImageBorder(cut);
+  filter_.classify(t.mean_velocity.norm(), t.centers, t.box, t.vote, &t.measured_boxes, cut);
 }
 
 std::vector<DynamicObstacle> DynamicObstacleTracker::dynamicObstacles() const {

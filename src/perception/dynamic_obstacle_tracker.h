@@ -76,6 +76,20 @@ struct DynamicObstacleTrackerConfig {
   // drops a track at its first missed frame (0); ours (vigo_plus: 2): one missed frame must not
   // reset the votes.
   int max_missed_frames{0};
+  // Ours: re-acquisition of a moving track. A track that dies while it is dynamic or
+  // provisional (a person that walked behind a pillar or out of the view) is kept, unseen
+  // and not reported, for reacquire_s seconds. A new box that is person-shaped and lies within
+  // match_distance_m + reacquire_speed_mps * (time unseen) of where the track would have
+  // walked at its last velocity resumes that track (nearest first) instead of starting a new
+  // one at rest: it keeps its identity, its filter, its velocity and its votes, so the person
+  // is a moving obstacle again at the first frame it reappears, where a new track needs ~0.5 s
+  // of votes. reacquire_speed_mps bounds how far a person walks off its last velocity while
+  // unseen (walking speed). 0: a dead track is gone (released). Measured and not kept in
+  // vigo_plus: 3 s scored 371 of 420 on crowd.yaml against 373 without (377 against 381 with
+  // the look toward remembered people); the planner's obstacle memory already carries a lost
+  // person over the gap, and a track resumed from the wrong box costs more than it gains.
+  double reacquire_s{0.0};
+  double reacquire_speed_mps{1.5};
   double ground_thickness_m{0.0};  // dynamic boxes stand on the ground: z = h/2 + this
   // Ours (released: none): corrections of two biases of a fused box, both measured on the
   // paper suite with `track-eval --samples` (results/track_eval.md):
@@ -119,6 +133,9 @@ struct Track {
   bool cut_by_view{false};  // the last detection's proposal was cut by the image's side
   int age{0};               // frames with a detection
   int missed{0};            // consecutive frames without one
+  double seen_s{0.0};       // time of the last detection
+  double lost_s{0.0};       // time of the frame it died in (a lost track, reacquire_s)
+  int reacquired{0};        // times a re-acquisition resumed this track
 };
 
 class DynamicObstacleTracker {
@@ -147,10 +164,19 @@ class DynamicObstacleTracker {
   bool detectChange(const Track& t, Vec2* velocity) const;
   bool sizeJumped(const Track& t) const;
   void restartVelocity(Track& t, const Vec2& v) const;
+  // The update of a track matched to a measured box (offset: its surface offset), after the
+  // filter's prediction to this frame.
+  void updateMatched(Track& t, const Box3& m, double time_s, double dt, const Vec2& prev,
+                     const Vec2& offset, const ViewCut& cut);
+  // Unused boxes that resume a lost moving track (reacquire_s); marks them used.
+  void reacquire(const std::vector<Box3>& boxes, double time_s, const std::vector<Vec2>& offsets,
+                 const std::vector<ViewCut>* cuts, std::vector<bool>& box_used,
+                 std::vector<Track>& kept);
 
   DynamicObstacleTrackerConfig cfg_;
   DynamicObstacleFilter filter_;
   std::vector<Track> tracks_;
+  std::vector<Track> lost_;  // dead moving tracks that a new box may resume (reacquire_s)
   int next_id_{0};
   bool have_time_{false};
   double last_time_s_{0.0};

@@ -363,5 +363,66 @@ TEST(ChangeDetector, BadKeysAreRejected) {
                ConfigError);
 }
 
+// A person walking at 0.5 m/s (the authors' speed) passes behind a pillar for 1 s. With
+// re-acquisition (reacquire_s) the first box after the gap resumes the moving track: the same
+// id, reported to the planner at once, at its walking velocity. Without it the person comes
+// back as a new track at rest, which is not reported for its first frames. A box that is not
+// person-shaped, or that lies beyond the walking-speed gate, does not resume the track.
+TEST(Reacquire, APersonBehindAPillarIsMovingAgainAtOnce) {
+  const auto walk = [](DynamicObstacleTracker& tracker, int from, int to, double y_offset = 0.0,
+                       const Vec3& size = Vec3(0.5, 0.5, 1.8)) {
+    for (int i = from; i < to; ++i)
+      tracker.update({test::personBox(3.0, -1.0 + 0.5 * i * kDt + y_offset, size)}, i * kDt,
+                     Vec3::Zero());
+  };
+  const auto hide = [](DynamicObstacleTracker& tracker, int from, int to) {
+    for (int i = from; i < to; ++i) tracker.update({}, i * kDt, Vec3::Zero());
+  };
+  PerceptionConfig plus = test::plusPerceptionStruct();
+  for (const double reacquire : {0.0, 2.0}) {
+    plus.tracker.reacquire_s = reacquire;
+    DynamicObstacleTracker tracker(plus.tracker, plus.dynamic_filter);
+    walk(tracker, 0, 60);
+    ASSERT_EQ(tracker.dynamicObstacles().size(), 1u);
+    const int id = tracker.dynamicObstacles().front().id;
+    hide(tracker, 60, 90);
+    EXPECT_TRUE(tracker.dynamicObstacles().empty());
+    walk(tracker, 90, 91);
+    const std::vector<DynamicObstacle> back = tracker.dynamicObstacles();
+    if (reacquire > 0.0) {
+      ASSERT_EQ(back.size(), 1u);
+      EXPECT_EQ(back.front().id, id);
+      EXPECT_NEAR(back.front().velocity.y(), 0.5, 0.15);
+      EXPECT_EQ(tracker.tracks().front().reacquired, 1);
+    } else {
+      EXPECT_TRUE(back.empty());
+      ASSERT_EQ(tracker.tracks().size(), 1u);
+      EXPECT_NE(tracker.tracks().front().id, id);
+    }
+  }
+  plus.tracker.reacquire_s = 2.0;
+  {  // a box 2 m off where the person would be after 1 s (gate: 0.22 + 1.5 m)
+    DynamicObstacleTracker tracker(plus.tracker, plus.dynamic_filter);
+    walk(tracker, 0, 60);
+    hide(tracker, 60, 90);
+    walk(tracker, 90, 91, 2.0);
+    EXPECT_TRUE(tracker.dynamicObstacles().empty());
+  }
+  {  // a wide box (a shelf) where the person would be
+    DynamicObstacleTracker tracker(plus.tracker, plus.dynamic_filter);
+    walk(tracker, 0, 60);
+    hide(tracker, 60, 90);
+    walk(tracker, 90, 91, 0.0, Vec3(1.6, 1.6, 1.8));
+    EXPECT_TRUE(tracker.dynamicObstacles().empty());
+  }
+  {  // gone for longer than reacquire_s
+    DynamicObstacleTracker tracker(plus.tracker, plus.dynamic_filter);
+    walk(tracker, 0, 60);
+    hide(tracker, 60, 130);
+    walk(tracker, 130, 131);
+    EXPECT_TRUE(tracker.dynamicObstacles().empty());
+  }
+}
+
 }  // namespace
 }  // namespace vigo

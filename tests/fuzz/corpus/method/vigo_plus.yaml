@@ -19,6 +19,10 @@ planner:
     # Obstacle memory: a person who left the view stays an obstacle for 3 s, coasting at its
     # last velocity (runs 0-3 of the crowd conditions: vigo_gt collisions 10 -> 6 of 84).
     obstacle_memory_s: 3.0
+    # Yaw as a sensor (vigo_planner.h): while the memory holds a person not seen now within
+    # 4 m, the heading turns from the travel direction toward it by at most 60 deg, so that
+    # the camera finds it again (crowd.yaml: 381 of 420 against 373 without, results/vigo_plus.md).
+    look_offset_deg: 60
     yaw_to_goal: false            # face the travel direction (facing the goal measured worse)
     fallback_path: astar          # re-plan from an A* path when the straight path ends in static collision
   optimizer:
