@@ -64,9 +64,9 @@ struct DynamicObstacleFilterConfig {
   // is only a lower bound and, cut at the bottom, an unknown lowest point: it fails only the
   // bounds that the hidden part cannot mend (too tall, too wide, too thin). 0: every box takes
   // the whole test (released). The same relief for a box cut at a side (its widths as lower
-  // bounds) was measured and left out: the sliding visible part of a static object at the
-  // image's side then passed the provisional report (crowd.yaml, vigo_plus: 361 of 420
-  // against 373 with the top and bottom only).
+  // bounds) was measured and left out (crowd.yaml, vigo_plus: 361 of 420 against 373 with the
+  // top and bottom only), probably because the sliding visible part of a static object at the
+  // image's side then passes the provisional report, which skips the border gate.
   int view_cut_margin_px{0};
   // Person-shape test (metres).
   double size_ratio_lower{0.2};  // width / height and length / height
