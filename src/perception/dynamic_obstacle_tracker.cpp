@@ -307,7 +307,11 @@ void DynamicObstacleTracker::update(const std::vector<Box3>& measured_boxes, dou
 
   std::vector<Track> kept;
   kept.reserve(tracks_.size() + boxes.size());
-  std::erase_if(lost_, [&](const Track& t) { return time_s - t.seen_s > cfg_.reacquire_s; });
+  std::erase_if(lost_,
+                [&](const Track& t) { return time_s - t.center_times.back() > cfg_.reacquire_s; });
+  // Where the view cuts each box (none given: every box inside the view).
+  const std::vector<ViewCut> inside(cuts != nullptr ? 0 : boxes.size());
+  const std::vector<ViewCut>& cut_of = cuts != nullptr ? *cuts : inside;
   for (int ti = 0; ti < static_cast<int>(tracks_.size()); ++ti) {
     Track& t = tracks_[ti];
     const Vec2 prev = t.kf.state().head<2>();
@@ -325,11 +329,10 @@ void DynamicObstacleTracker::update(const std::vector<Box3>& measured_boxes, dou
       kept.push_back(std::move(t));
       continue;
     }
-    updateMatched(t, boxes[bi], time_s, dt, prev, offsets[bi],
-                  cuts != nullptr ? (*cuts)[bi] : ViewCut{});
+    updateMatched(t, boxes[bi], time_s, dt, prev, offsets[bi], cut_of[bi]);
     kept.push_back(std::move(t));
   }
-  if (!lost_.empty()) reacquire(boxes, time_s, offsets, cuts, box_used, kept);
+  if (!lost_.empty()) reacquire(boxes, time_s, offsets, cut_of, box_used, kept);
   // Track birth: new tracks start at rest.
   for (int bi = 0; bi < static_cast<int>(boxes.size()); ++bi) {
     if (box_used[bi]) continue;
@@ -340,7 +343,6 @@ void DynamicObstacleTracker::update(const std::vector<Box3>& measured_boxes, dou
     t.kf.init(s, cfg_.kf_e_p, cfg_.kf_e_q, cfg_.kf_e_r);
     t.box = boxes[bi];
     t.age = 1;
-    t.seen_s = time_s;
     push(t, boxes[bi], time_s, offsets[bi]);
     kept.push_back(std::move(t));
   }
@@ -349,21 +351,20 @@ void DynamicObstacleTracker::update(const std::vector<Box3>& measured_boxes, dou
 
 void DynamicObstacleTracker::reacquire(const std::vector<Box3>& boxes, double time_s,
                                        const std::vector<Vec2>& offsets,
-                                       const std::vector<ViewCut>* cuts,
+                                       const std::vector<ViewCut>& cuts,
                                        std::vector<bool>& box_used, std::vector<Track>& kept) {
   // Candidate pairs, nearest first, each lost track and each box used at most once.
   std::vector<std::tuple<double, int, int>> pairs;
   for (int li = 0; li < static_cast<int>(lost_.size()); ++li) {
     const Track& t = lost_[li];
     if (t.lost_s >= time_s) continue;  // died in this frame: no box was near it
-    const double unseen_s = time_s - t.seen_s;
+    const double unseen_s = time_s - t.center_times.back();
     const Vec2 walked = t.centers.back() + unseen_s * t.reported_velocity;
     const double gate = cfg_.match_distance_m + cfg_.reacquire_speed_mps * unseen_s;
     for (int bi = 0; bi < static_cast<int>(boxes.size()); ++bi) {
       if (box_used[bi]) continue;
-      const ViewCut cut = cuts != nullptr ? (*cuts)[bi] : ViewCut{};
       const double d = (boxes[bi].center.head<2>() - walked).norm();
-      if (d <= gate && filter_.isPersonShaped(boxes[bi], cut)) pairs.emplace_back(d, li, bi);
+      if (d <= gate && filter_.isPersonShaped(boxes[bi], cuts[bi])) pairs.emplace_back(d, li, bi);
     }
   }
   std::sort(pairs.begin(), pairs.end());
@@ -378,8 +379,7 @@ void DynamicObstacleTracker::reacquire(const std::vector<Box3>& boxes, double ti
     const Vec2 prev = t.kf.state().head<2>();
     t.kf.predict(dt);
     ++t.reacquired;
-    updateMatched(t, boxes[bi], time_s, dt, prev, offsets[bi],
-                  cuts != nullptr ? (*cuts)[bi] : ViewCut{});
+    updateMatched(t, boxes[bi], time_s, dt, prev, offsets[bi], cuts[bi]);
     kept.push_back(std::move(t));
   }
   for (int li = static_cast<int>(lost_.size()) - 1; li >= 0; --li)
@@ -389,7 +389,6 @@ void DynamicObstacleTracker::reacquire(const std::vector<Box3>& boxes, double ti
 void DynamicObstacleTracker::updateMatched(Track& t, const Box3& m, double time_s, double dt,
                                            const Vec2& prev, const Vec2& offset,
                                            const ViewCut& cut) {
-  t.seen_s = time_s;
   // Velocity observation: displacement from the previous filtered position over dt
   // (released), or the slope of the recent measured centres.
   Vec2 vel((m.center.x() - prev.x()) / dt, (m.center.y() - prev.y()) / dt);

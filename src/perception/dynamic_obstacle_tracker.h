@@ -133,7 +133,6 @@ struct Track {
   bool cut_by_view{false};  // the last detection's proposal was cut by the image's side
   int age{0};               // frames with a detection
   int missed{0};            // consecutive frames without one
-  double seen_s{0.0};       // time of the last detection
   double lost_s{0.0};       // time of the frame it died in (a lost track, reacquire_s)
   int reacquired{0};        // times a re-acquisition resumed this track
 };
@@ -170,7 +169,7 @@ class DynamicObstacleTracker {
                      const Vec2& offset, const ViewCut& cut);
   // Unused boxes that resume a lost moving track (reacquire_s); marks them used.
   void reacquire(const std::vector<Box3>& boxes, double time_s, const std::vector<Vec2>& offsets,
-                 const std::vector<ViewCut>* cuts, std::vector<bool>& box_used,
+                 const std::vector<ViewCut>& cuts, std::vector<bool>& box_used,
                  std::vector<Track>& kept);
 
   DynamicObstacleTrackerConfig cfg_;
