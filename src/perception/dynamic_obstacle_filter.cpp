@@ -18,6 +18,7 @@ DynamicObstacleFilterConfig DynamicObstacleFilterConfig::fromConfig(const Config
                    "min_votes_dynamic",
                    "provisional_votes",
                    "provisional_ignores_border",
+                   "provisional_hold_votes",
                    "edge_consistency_thresh",
                    "edge_consistency_frames",
                    "edge_consistency_min_frames",
@@ -50,6 +51,8 @@ DynamicObstacleFilterConfig DynamicObstacleFilterConfig::fromConfig(const Config
       node.getIntInRange("provisional_votes", 0, c.vote_history_size, c.provisional_votes);
   c.provisional_ignores_border =
       node.getBool("provisional_ignores_border", c.provisional_ignores_border);
+  c.provisional_hold_votes = node.getIntInRange("provisional_hold_votes", 0, c.vote_history_size,
+                                                c.provisional_hold_votes);
   c.edge_consistency_thresh =
       node.getInRange("edge_consistency_thresh", 0.0, 1.0, c.edge_consistency_thresh);
   c.edge_consistency_frames =
@@ -144,13 +147,18 @@ void DynamicObstacleFilter::classify(double mean_speed_mps, const std::deque<Vec
     s.dynamic = vote;
   const int k = cfg_.provisional_votes;
   if (k == 0) return;
+  const int hold = cfg_.provisional_hold_votes;
   if (cfg_.provisional_ignores_border) {
     s.loose_votes.push_back(vote || moving ? 1 : 0);
-    while (static_cast<int>(s.loose_votes.size()) > k) s.loose_votes.pop_front();
+    while (static_cast<int>(s.loose_votes.size()) > std::max(k, hold)) s.loose_votes.pop_front();
   }
   const std::deque<int>& recent = cfg_.provisional_ignores_border ? s.loose_votes : s.votes;
-  s.provisional = !s.dynamic && static_cast<int>(recent.size()) >= k &&
-                  std::all_of(recent.end() - k, recent.end(), [](int v) { return v == 1; });
+  const int n = static_cast<int>(recent.size());
+  const auto is_moving = [](int v) { return v == 1; };
+  const bool reported = n >= k && std::all_of(recent.end() - k, recent.end(), is_moving);
+  const bool held = hold > 0 && s.provisional &&
+                    std::any_of(recent.end() - std::min(n, hold), recent.end(), is_moving);
+  s.provisional = !s.dynamic && (reported || held);
 }
 
 }  // namespace vigo

@@ -40,6 +40,12 @@ struct DynamicObstacleFilterConfig {
   // report matters; the gate exists to keep the sliding visible part of a long static object
   // out of the map cleaning, which a provisional report does not touch.
   bool provisional_ignores_border{false};
+  // Ours: hysteresis of the provisional report. Once reported, a track stays provisional until
+  // its last provisional_hold_votes (loose) votes are all "not moving", instead of lapsing at
+  // the first one. A person seen close up fails a single frame's gate now and then (a shape
+  // or edge test of a box the view or an occluder cuts), and each lapse hands the planner's
+  // obstacle memory a coasting guess in place of a measured track. 0: off (lapses at once).
+  int provisional_hold_votes{0};
   // Ours: the edge-consistency gate. A box that grows or shrinks at one side (a static object
   // coming into view, the visible part of a long shelf or wall sliding with the camera, the
   // square footprint growing away from the camera) has a moving centre but one fixed edge; a

@@ -25,6 +25,7 @@ DynamicObstacleTrackerConfig DynamicObstacleTrackerConfig::fromConfig(const Conf
                    "max_missed_frames",
                    "reacquire_s",
                    "reacquire_speed_mps",
+                   "provisional_segment_slope",
                    "ground_thickness_m",
                    "latency_compensation_s",
                    "surface_offset_m",
@@ -58,6 +59,8 @@ DynamicObstacleTrackerConfig DynamicObstacleTrackerConfig::fromConfig(const Conf
   c.max_missed_frames = node.getIntInRange("max_missed_frames", 0, 1000, c.max_missed_frames);
   c.reacquire_s = node.getNonNegative("reacquire_s", c.reacquire_s);
   c.reacquire_speed_mps = node.getNonNegative("reacquire_speed_mps", c.reacquire_speed_mps);
+  c.provisional_segment_slope =
+      node.getBool("provisional_segment_slope", c.provisional_segment_slope);
   c.ground_thickness_m = node.getDouble("ground_thickness_m", c.ground_thickness_m);
   c.latency_compensation_s =
       node.getNonNegative("latency_compensation_s", c.latency_compensation_s);
@@ -432,9 +435,12 @@ std::vector<DynamicObstacle> DynamicObstacleTracker::dynamicObstacles() const {
     DynamicObstacle o;
     o.id = t.id;
     // A provisional track is young: its filter velocity is still converging from rest, so
-    // it moves at the least-squares slope of its measured centres (at most history_size).
-    const Vec2 v =
-        t.vote.dynamic ? t.reported_velocity : recentSlope(t, static_cast<int>(t.centers.size()));
+    // it moves at the least-squares slope of its measured centres (at most history_size, or
+    // since the last turn the change detector found).
+    const int size = static_cast<int>(t.centers.size());
+    const int fitted =
+        cfg_.provisional_segment_slope ? std::min(size, std::max(2, t.segment_frames)) : size;
+    const Vec2 v = t.vote.dynamic ? t.reported_velocity : recentSlope(t, fitted);
     const Vec2 c = t.box.center.head<2>() + cfg_.latency_compensation_s * v;
     o.position = Vec3(c.x(), c.y(), 0.5 * t.box.size.z() + cfg_.ground_thickness_m);
     o.velocity = Vec3(v.x(), v.y(), 0.0);

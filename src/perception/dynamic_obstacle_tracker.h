@@ -90,6 +90,14 @@ struct DynamicObstacleTrackerConfig {
   // person over the gap, and a track resumed from the wrong box costs more than it gains.
   double reacquire_s{0.0};
   double reacquire_speed_mps{1.5};
+  // Ours: the velocity of a provisional report (DynamicObstacleFilterConfig::provisional_votes)
+  // is the least-squares slope of the measured centres since the last restart of the change
+  // detector's segment (a turn), not of the whole centre history. A person who turns (the
+  // crowd's people walk back and forth) is otherwise reported, for up to history_size frames,
+  // at a blend of the old and the new motion, which points back along the old heading; if the
+  // report then lapses, the planner's obstacle memory coasts it that wrong way. false: the
+  // whole history (as first built).
+  bool provisional_segment_slope{false};
   double ground_thickness_m{0.0};  // dynamic boxes stand on the ground: z = h/2 + this
   // Ours (released: none): corrections of two biases of a fused box, both measured on the
   // paper suite with `track-eval --samples` (results/track_eval.md):

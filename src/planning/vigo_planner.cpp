@@ -45,7 +45,10 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
                     "scan_amplitude_deg",
                     "scan_period_s",
                     "fallback_path",
-                    "fallback_clearance_m"});
+                    "fallback_clearance_m",
+                    "candidate_clearance_m",
+                    "candidate_slow_factor",
+                    "candidate_side_offset_m"});
     c.replan_period_s = nav.getPositive("replan_period_s", c.replan_period_s);
     c.max_path_length_m = nav.getPositive("max_path_length_m", c.max_path_length_m);
     c.flight_height_m = nav.getDouble("flight_height_m", c.flight_height_m);
@@ -80,6 +83,11 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
       nav.at("fallback_path").fail("expected 'astar' or 'none', got '" + fallback + "'");
     c.fallback_astar = fallback == "astar";
     c.fallback_clearance_m = nav.getNonNegative("fallback_clearance_m", c.fallback_clearance_m);
+    c.candidate_clearance_m = nav.getNonNegative("candidate_clearance_m", c.candidate_clearance_m);
+    c.candidate_slow_factor =
+        nav.getInRange("candidate_slow_factor", 0.05, 1.0, c.candidate_slow_factor);
+    c.candidate_side_offset_m =
+        nav.getNonNegative("candidate_side_offset_m", c.candidate_side_offset_m);
   }
   c.optimizer = ReguideConfig::fromConfig(node.child("optimizer"), node.child("dynamic_cost"),
                                           node.child("guide_points"), c.v_max_mps, c.a_max_mps2);
@@ -269,6 +277,8 @@ void VigoPlanner::plan(const PlannerInput& input) {
   last_plan_.solver_iterations = result.solver_iterations;
   if (!result.success && result.static_collision && config_.fallback_astar)
     retryFromAstarPath(start, local_goal, map, input.obstacles, &result);
+  if (result.success && config_.candidate_clearance_m > 0.0 && !input.obstacles.empty())
+    chooseCandidate(start, local_goal, map, input.obstacles, &result);
   last_plan_.guides = result.guides;
   if (!result.success) {
     escapeOrFail(input, start, start_yaw, wall_start, result.failure);
@@ -355,6 +365,59 @@ void VigoPlanner::retryFromAstarPath(const BsplineState& start, const Vec3& loca
     *result = std::move(second);
   } else {
     result->failure += "; from the A* path: " + second.failure;
+  }
+}
+
+double predictedClearance(const BsplineTrajectory& traj,
+                          const std::vector<DynamicObstacle>& obstacles, double horizon_s) {
+  constexpr double kStep = 0.05;
+  double worst = std::numeric_limits<double>::infinity();
+  const int steps = static_cast<int>(std::ceil(horizon_s / kStep));
+  for (int k = 0; k <= steps; ++k) {
+    const double t = std::min(horizon_s, k * kStep);
+    const Vec2 p = traj.position(std::min(t, traj.duration())).head<2>();
+    for (const DynamicObstacle& o : obstacles) {
+      const Vec2 c = o.position.head<2>() + t * o.velocity.head<2>();
+      worst = std::min(worst, (p - c).norm() - 0.5 * o.size.head<2>().norm());
+    }
+  }
+  return worst;
+}
+
+void VigoPlanner::chooseCandidate(const BsplineState& start, const Vec3& local_goal,
+                                  const StaticMapView& map,
+                                  const std::vector<DynamicObstacle>& obstacles,
+                                  ReguideResult* result) {
+  const double horizon = config_.optimizer.field.prediction_horizon_s;
+  const double cap = config_.candidate_clearance_m;
+  double best = std::min(cap, predictedClearance(result->trajectory, obstacles, horizon));
+  if (best >= cap) return;
+  std::vector<ControlPoints> initials;
+  VigoPlannerConfig slow = config_;
+  slow.cruise_speed_mps *= config_.candidate_slow_factor;
+  if (auto c = initialControlPoints(start, local_goal, slow)) initials.push_back(std::move(*c));
+  const Vec3 way = local_goal - start.position;
+  if (config_.candidate_side_offset_m > 0.0 && way.head<2>().norm() > 1e-6) {
+    const Vec3 side = Vec3(-way.y(), way.x(), 0.0) / way.head<2>().norm();
+    for (const double sign : {1.0, -1.0}) {
+      const Vec3 mid = start.position + 0.5 * way + sign * config_.candidate_side_offset_m * side;
+      if (map.isInflatedOccupied(mid)) continue;
+      if (auto c = initialControlPoints(start, std::vector<Vec3>{start.position, mid, local_goal},
+                                        config_))
+        initials.push_back(std::move(*c));
+    }
+  }
+  for (const ControlPoints& initial : initials) {
+    ReguideResult r = optimizer_.optimize(initial, config_.knot_interval_s, map, obstacles);
+    last_plan_.reguide_iterations += r.reguide_iterations;
+    last_plan_.solver_iterations += r.solver_iterations;
+    if (!r.success) continue;
+    const double c = std::min(cap, predictedClearance(r.trajectory, obstacles, horizon));
+    if (c > best + 1e-9) {
+      best = c;
+      *result = std::move(r);
+      if (best >= cap) return;
+    }
   }
 }
 

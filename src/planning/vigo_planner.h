@@ -87,6 +87,18 @@ struct VigoPlannerConfig {
   // path with a min-snap polynomial (only without moving obstacles); ours uses the same
   // bounded, deterministic A* as the guide points, with or without moving obstacles.
   // Without it a long wall across the way (the hall's shelves) freezes the drone.
+  // Several candidates per replan (ours): when the plan's predicted clearance to the moving
+  // obstacles (VigoPlanner::predictedClearance) is below candidate_clearance_m, the call also
+  // optimizes two kinds of alternative from other initial paths: the same straight path at
+  // candidate_slow_factor times the cruise speed (yield, and let the person pass), and a
+  // detour through a point candidate_side_offset_m to either side of the straight path's
+  // middle (pass on the other side). The successful candidate with the largest clearance,
+  // capped at candidate_clearance_m, is flown; ties go to the earlier one, the plan itself
+  // first. Every candidate is optimized and checked like the plan itself. 0: off (one
+  // optimization per call, as the paper's planner).
+  double candidate_clearance_m{0.0};
+  double candidate_slow_factor{0.5};
+  double candidate_side_offset_m{1.0};
   bool fallback_astar{false};
   double fallback_clearance_m{0.3};  // room the fallback path keeps from the inflation (if it can)
   ReguideConfig optimizer;
@@ -141,6 +153,10 @@ class VigoPlanner : public Planner {
   // A failed call: an escape trajectory if one is needed and found, else finishPlan(false).
   void escapeOrFail(const PlannerInput& input, const BsplineState& start, double start_yaw,
                     WallClock::time_point wall_start, const std::string& failure);
+  // Several candidates (candidate_clearance_m): replaces *result by the alternative with the
+  // largest predicted clearance when the plan's is below the threshold.
+  void chooseCandidate(const BsplineState& start, const Vec3& local_goal, const StaticMapView& map,
+                       const std::vector<DynamicObstacle>& obstacles, ReguideResult* result);
   void recordPlanTime(WallClock::time_point wall_start);
   // Statistics of the call; on failure keeps the previous trajectory while it is free.
   void finishPlan(const PlannerInput& input, WallClock::time_point wall_start, bool ok,
@@ -187,6 +203,13 @@ std::optional<ControlPoints> initialControlPoints(const BsplineState& start, con
 std::optional<ControlPoints> initialControlPoints(const BsplineState& start,
                                                   const std::vector<Vec3>& path,
                                                   const VigoPlannerConfig& config);
+
+// The smallest horizontal clearance of `traj` to the moving obstacles over `horizon_s` from its
+// start, time-aligned with their linear predictions (the vehicle at rest at the end once the
+// trajectory is over), to the circle of each obstacle's footprint half diagonal. Infinite
+// without obstacles.
+double predictedClearance(const BsplineTrajectory& traj,
+                          const std::vector<DynamicObstacle>& obstacles, double horizon_s);
 
 std::unique_ptr<Planner> makeVigoPlanner(const ConfigNode& cfg);
 

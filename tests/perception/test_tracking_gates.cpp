@@ -8,6 +8,7 @@
 #include <deque>
 #include <random>
 #include <utility>
+#include <vector>
 
 #include "perception/dynamic_obstacle_filter.h"
 #include "perception/dynamic_obstacle_tracker.h"
@@ -421,6 +422,63 @@ TEST(Reacquire, APersonBehindAPillarIsMovingAgainAtOnce) {
     hide(tracker, 60, 130);
     walk(tracker, 130, 131);
     EXPECT_TRUE(tracker.dynamicObstacles().empty());
+  }
+}
+
+// provisional_segment_slope (ours): a person reported provisionally (not yet confirmed) who
+// reverses is reported at its new velocity within a few frames of the change detector's
+// restart; the slope of the whole centre history still points along the old heading.
+TEST(ProvisionalVelocity, FollowsAReversalFromTheChangeDetectorsRestart) {
+  PerceptionConfig plus = test::plusPerceptionStruct();
+  ASSERT_GT(plus.dynamic_filter.provisional_votes, 0);
+  ASSERT_GE(plus.dynamic_filter.min_votes_dynamic, 20);
+  const int reverse_at = 12, looked_at = reverse_at + 4;
+  const double speed = 1.2;
+  for (const bool segment : {false, true}) {
+    plus.tracker.provisional_segment_slope = segment;
+    DynamicObstacleTracker tracker(plus.tracker, plus.dynamic_filter);
+    for (int i = 0; i <= looked_at; ++i) {
+      const double t = i * kDt;
+      const double y = i < reverse_at ? speed * t : speed * (2 * reverse_at - i) * kDt;
+      tracker.update({test::personBox(3.0, y)}, t, Vec3::Zero());
+    }
+    ASSERT_EQ(tracker.tracks().size(), 1u);
+    EXPECT_GT(tracker.tracks().front().restarts, 0);
+    const std::vector<DynamicObstacle> reported = tracker.dynamicObstacles();
+    ASSERT_EQ(reported.size(), 1u);
+    EXPECT_TRUE(tracker.tracks().front().vote.provisional);
+    if (segment)
+      EXPECT_LT(reported.front().velocity.y(), -0.8 * speed);
+    else
+      EXPECT_GT(reported.front().velocity.y(), 0.0);
+  }
+}
+
+// provisional_hold_votes (ours): a provisional report survives single "not moving" votes and
+// lapses after hold such votes in a row; without the hold it lapses at the first.
+TEST(ProvisionalHold, ASingleFailedVoteDoesNotEndTheReport) {
+  DynamicObstacleFilterConfig fc;
+  fc.min_votes_dynamic = 20;
+  fc.provisional_votes = 4;
+  fc.provisional_ignores_border = true;
+  const Box3 box = test::personBox(0.0, 0.0);
+  for (const int hold : {0, 3}) {
+    fc.provisional_hold_votes = hold;
+    const DynamicObstacleFilter filter(fc);
+    std::deque<Vec2> centers;
+    DynamicVoteState s;
+    std::vector<int> reported;
+    // 6 moving votes, one failed, 3 moving, then 3 failed.
+    const std::vector<double> speeds = {1, 1, 1, 1, 1, 1, 0, 1, 1, 1, 0, 0, 0};
+    for (std::size_t k = 0; k < speeds.size(); ++k) {
+      centers.push_back(Vec2(0.04 * k, 0.0));
+      filter.classify(speeds[k], centers, box, s);
+      reported.push_back(s.provisional ? 1 : 0);
+    }
+    if (hold == 0)
+      EXPECT_EQ(reported, (std::vector<int>{0, 0, 0, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0}));
+    else
+      EXPECT_EQ(reported, (std::vector<int>{0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1, 0}));
   }
 }
 

@@ -433,6 +433,55 @@ TEST(VigoPlanner, ScanningSweepsTheHeadingToBothSides) {
   EXPECT_LT(off_hi, 2.0);
 }
 
+// predictedClearance: time-aligned with the linear prediction, to the footprint's half
+// diagonal, over the given horizon only; the vehicle rests at the trajectory's end.
+TEST(VigoPlanner, PredictedClearanceIsTimeAligned) {
+  ControlPoints still(3, BsplineTrajectory::kMinPoints + 3);
+  for (Eigen::Index i = 0; i < still.cols(); ++i) still.col(i) = Vec3(0, 0, 1);
+  const BsplineTrajectory hover(still, 0.1);
+  // Passes 1 m beside the hovering vehicle 1 s from now.
+  const DynamicObstacle passer = person(1, Vec3(-2.0, 1.0, 0.9), Vec3(2.0, 0.0, 0.0));
+  const double half_diagonal = 0.5 * std::sqrt(0.5);
+  EXPECT_NEAR(predictedClearance(hover, {passer}, 2.0), 1.0 - half_diagonal, 1e-9);
+  EXPECT_NEAR(predictedClearance(hover, {passer}, 0.5), std::sqrt(2.0) - half_diagonal, 1e-9);
+  EXPECT_TRUE(std::isinf(predictedClearance(hover, {}, 2.0)));
+}
+
+// candidate_clearance_m (ours): a person crossing the way at 1.5 m/s, so that the one plan of
+// the call passes it with less predicted clearance than the threshold; the call then flies
+// the alternative (slower, or a detour to one side) with the most clearance. Off, or with the
+// person far away, the call's plan is the plain one.
+TEST(VigoPlanner, SeveralCandidatesWhenThePlanPassesAPersonClosely) {
+  const GridMap map = forestMap({});
+  const auto clearanceOfPlan = [&](double threshold, const DynamicObstacle& walker) {
+    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+    cfg.candidate_clearance_m = threshold;
+    VigoPlanner planner(cfg);
+    VehicleState s;
+    s.position = Vec3(0, 0, 1);
+    s.velocity = Vec3(1.0, 0, 0);
+    planner.reset(s, Vec3(10, 0, 1));
+    PlannerInput in;
+    in.state = s;
+    in.map = &map;
+    in.goal = Vec3(10, 0, 1);
+    in.obstacles = {walker};
+    planner.tick(in);
+    EXPECT_TRUE(planner.lastPlan().success);
+    return planner.trajectory() ? predictedClearance(*planner.trajectory(), in.obstacles,
+                                                     cfg.optimizer.field.prediction_horizon_s)
+                                : -1.0;
+  };
+  const DynamicObstacle crossing = person(1, Vec3(3.0, 2.5, 0.9), Vec3(0.0, -1.5, 0.0));
+  const double one = clearanceOfPlan(0.0, crossing);
+  const double chosen = clearanceOfPlan(1.0, crossing);
+  std::printf("predicted clearance: one plan %.2f m, with candidates %.2f m\n", one, chosen);
+  EXPECT_LT(one, 1.0);
+  EXPECT_GT(chosen, one + 0.1);
+  const DynamicObstacle far = person(1, Vec3(3.0, 9.0, 0.9), Vec3(0.0, -1.0, 0.0));
+  EXPECT_DOUBLE_EQ(clearanceOfPlan(0.0, far), clearanceOfPlan(1.0, far));
+}
+
 TEST(VigoPlannerConfig, ShippedConfigParses) {
   const VigoPlannerConfig c = VigoPlannerConfig::fromConfig(vigoYaml());
   EXPECT_DOUBLE_EQ(c.v_max_mps, 1.5);
