@@ -45,6 +45,8 @@ struct DynamicObstacleFilterConfig {
   // the first one. A person seen close up fails a single frame's gate now and then (a shape
   // or edge test of a box the view or an occluder cuts), and each lapse hands the planner's
   // obstacle memory a coasting guess in place of a measured track. 0: off (lapses at once).
+  // Measured and not kept in vigo_plus: 3 votes scored 375 of 420 on crowd.yaml against 381
+  // (results/vigo_plus.md).
   int provisional_hold_votes{0};
   // Ours: the edge-consistency gate. A box that grows or shrinks at one side (a static object
   // coming into view, the visible part of a long shelf or wall sliding with the camera, the

@@ -96,7 +96,8 @@ struct DynamicObstacleTrackerConfig {
   // crowd's people walk back and forth) is otherwise reported, for up to history_size frames,
   // at a blend of the old and the new motion, which points back along the old heading; if the
   // report then lapses, the planner's obstacle memory coasts it that wrong way. false: the
-  // whole history (as first built).
+  // whole history (as first built). Measured and not kept in vigo_plus: crowd.yaml 378 of 420
+  // against 381 (results/vigo_plus.md).
   bool provisional_segment_slope{false};
   double ground_thickness_m{0.0};  // dynamic boxes stand on the ground: z = h/2 + this
   // Ours (released: none): corrections of two biases of a fused box, both measured on the

@@ -95,7 +95,9 @@ struct VigoPlannerConfig {
   // middle (pass on the other side). The successful candidate with the largest clearance,
   // capped at candidate_clearance_m, is flown; ties go to the earlier one, the plan itself
   // first. Every candidate is optimized and checked like the plan itself. 0: off (one
-  // optimization per call, as the paper's planner).
+  // optimization per call, as the paper's planner). Measured and not kept in vigo_plus: 1 m
+  // scored 373 of 420 on crowd.yaml against 381, and 396 against 398 with the true people in
+  // view (results/vigo_plus.md).
   double candidate_clearance_m{0.0};
   double candidate_slow_factor{0.5};
   double candidate_side_offset_m{1.0};
