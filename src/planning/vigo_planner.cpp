@@ -40,6 +40,7 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
                     "obstacle_memory_s",
                     "obstacle_memory_growth_mps",
                     "yaw_to_goal",
+                    "yaw_lead_s",
                     "look_offset_deg",
                     "look_range_m",
                     "scan_amplitude_deg",
@@ -73,6 +74,7 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
     c.obstacle_memory_growth_mps =
         nav.getInRange("obstacle_memory_growth_mps", 0.0, 10.0, c.obstacle_memory_growth_mps);
     c.yaw_to_goal = nav.getBool("yaw_to_goal", c.yaw_to_goal);
+    c.yaw_lead_s = nav.getInRange("yaw_lead_s", 0.0, 10.0, c.yaw_lead_s);
     c.look_offset_deg = nav.getInRange("look_offset_deg", 0.0, 180.0, c.look_offset_deg);
     c.look_range_m = nav.getPositive("look_range_m", c.look_range_m);
     c.scan_amplitude_deg = nav.getInRange("scan_amplitude_deg", 0.0, 90.0, c.scan_amplitude_deg);
@@ -523,8 +525,14 @@ void VigoPlanner::setTrajectory(const BsplineTrajectory& traj, double start_s, d
     const Vec3 v = traj.velocity(t);
     const Vec3 to_goal = goal_ - traj.position(t);
     const bool far = to_goal.head<2>().norm() > 1.0;  // near the goal: face the travel direction
-    const Vec3 dir = config_.yaw_to_goal && far ? to_goal : v;
+    Vec3 dir = config_.yaw_to_goal && far ? to_goal : v;
     if (v.head<2>().norm() <= config_.yaw_min_speed_mps) return std::nullopt;
+    if (!config_.yaw_to_goal && config_.yaw_lead_s > 0.0) {
+      // Look where the drone will be: the chord to its position yaw_lead_s ahead.
+      const Vec3 chord =
+          traj.position(std::min(t + config_.yaw_lead_s, traj.duration())) - traj.position(t);
+      if (chord.head<2>().norm() > 0.05) dir = chord;
+    }
     double target = std::atan2(dir.y(), dir.x());
     if (config_.look_offset_deg > 0.0) target = lookTowardUnseen(traj, t, start_s, target);
     if (config_.scan_amplitude_deg > 0.0)

@@ -66,6 +66,13 @@ struct VigoPlannerConfig {
   // the goal direction", reference notes 6.1), so that the camera keeps looking at the region
   // the drone must cross while it detours; or toward the direction of travel (false, ours).
   bool yaw_to_goal{true};
+  // Looking into the turn (ours; with yaw_to_goal false): the heading follows the chord from
+  // the drone's position to where the trajectory puts it yaw_lead_s later, instead of the
+  // velocity now, so that the camera sees the way the drone turns into before it is there
+  // (a person in a crossing aisle, round a corner). 0: off (the velocity's direction).
+  // Measured and not kept in vigo_plus: 1 s scored 378 of 420 on crowd.yaml against 381, and
+  // 397 against 398 with the true people in view (results/vigo_plus.md).
+  double yaw_lead_s{0.0};
   // Looking for a person who left the view (ours): while the obstacle memory holds a person
   // not seen now whose coasted position is within look_range_m of the drone, the heading
   // turns from the travel direction toward it by at most look_offset_deg (the camera sees

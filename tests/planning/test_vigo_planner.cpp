@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <utility>
 
@@ -480,6 +481,49 @@ TEST(VigoPlanner, SeveralCandidatesWhenThePlanPassesAPersonClosely) {
   EXPECT_GT(chosen, one + 0.1);
   const DynamicObstacle far = person(1, Vec3(3.0, 9.0, 0.9), Vec3(0.0, -1.0, 0.0));
   EXPECT_DOUBLE_EQ(clearanceOfPlan(0.0, far), clearanceOfPlan(1.0, far));
+}
+
+// yaw_lead_s (ours): around a pillar in the way the heading follows where the drone will be a
+// second later, so it turns into each bend before the drone does; on a straight way it is the
+// travel direction, as without the key.
+TEST(VigoPlanner, LooksIntoTheTurnWithAYawLead) {
+  const auto plan = [](double lead, const GridMap& map) {
+    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+    cfg.yaw_lead_s = lead;
+    auto planner = std::make_unique<VigoPlanner>(cfg);
+    VehicleState s;
+    s.position = Vec3(0, 0, 1);
+    planner->reset(s, Vec3(8, 0, 1));
+    PlannerInput in;
+    in.state = s;
+    in.map = &map;
+    in.goal = Vec3(8, 0, 1);
+    planner->tick(in);
+    return planner;
+  };
+  const GridMap bend = forestMap({Pillar{Vec2(3.0, 0.0), 0.5}});
+  const auto plain = plan(0.0, bend), leading = plan(1.0, bend);
+  ASSERT_TRUE(plain->trajectory() && leading->trajectory());
+  const BsplineTrajectory& traj = *leading->trajectory();
+  int nearer = 0, farther = 0;
+  for (double t = 0.5; t + 1.0 < traj.duration(); t += 0.05) {
+    const Vec3 chord = traj.position(t + 1.0) - traj.position(t);
+    const Vec3 v = traj.velocity(t);
+    const double ahead = std::atan2(chord.y(), chord.x()), now = std::atan2(v.y(), v.x());
+    if (std::abs(std::remainder(ahead - now, 2 * M_PI)) < 0.15) continue;  // no bend here
+    const auto off = [&](const VigoPlanner& p) {
+      return std::abs(std::remainder(p.setpoint(t)->yaw - ahead, 2 * M_PI));
+    };
+    if (off(*leading) + 0.01 < off(*plain)) ++nearer;
+    if (off(*leading) > off(*plain) + 0.01) ++farther;
+  }
+  EXPECT_GT(nearer, 10);
+  EXPECT_EQ(farther, 0);
+  // A straight way: the same heading with and without the lead.
+  const GridMap open = forestMap({});
+  const auto a = plan(0.0, open), b = plan(1.0, open);
+  for (double t = 0.5; t + 1.0 < b->trajectory()->duration(); t += 0.25)
+    EXPECT_NEAR(a->setpoint(t)->yaw, b->setpoint(t)->yaw, 1e-6);
 }
 
 TEST(VigoPlannerConfig, ShippedConfigParses) {
