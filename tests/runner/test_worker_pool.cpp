@@ -122,10 +122,15 @@ TEST(WorkerPool, AWorkerThatDiesIsReportedAndTheRestRuns) {
   EXPECT_NE(lost[2].find("killed by signal 11"), std::string::npos) << lost[2];
   EXPECT_EQ(lost[4], "exited with status 7");
 
-  // In task order a lost task is an error that names it.
+  // In task order a lost task is an error that names it. (One task dies here: with two, the
+  // one whose death the pool sees first ends the run, and which that is depends on timing.)
+  auto dies_once = [](long t) {
+    if (t == 2) raise(SIGSEGV);
+    return payloadOf(t);
+  };
   try {
     runInWorkersInOrder(
-        tasks.size(), work, [](long, std::string&&) {},
+        tasks.size(), dies_once, [](long, std::string&&) {},
         [](long t) { return "episode " + std::to_string(t); }, withJobs(2));
     FAIL() << "no exception";
   } catch (const std::runtime_error& e) {
