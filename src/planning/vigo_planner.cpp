@@ -100,6 +100,24 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
 
 namespace {
 
+// The smallest horizontal clearance of the positions position_at(t_k), t_k = time_at(k) for
+// k = 0..n, to the obstacles' linear predictions at the same times, to the circle of each
+// footprint's half diagonal (infinite without obstacles).
+template <class TimeAt, class PositionAt>
+double worstClearance(int n, TimeAt time_at, PositionAt position_at,
+                      const std::vector<DynamicObstacle>& obstacles) {
+  double worst = std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= n; ++k) {
+    const double t = time_at(k);
+    const Vec2 p = position_at(t).template head<2>();
+    for (const DynamicObstacle& o : obstacles) {
+      const Vec2 c = o.position.head<2>() + t * o.velocity.head<2>();
+      worst = std::min(worst, (p - c).norm() - 0.5 * o.size.head<2>().norm());
+    }
+  }
+  return worst;
+}
+
 // Samples dt apart along the polyline `path` with a speed profile that starts at v0, speeds
 // up to the cruise speed and comes to rest at its end (bounded number of samples).
 std::vector<Vec3> pathSamples(const std::vector<Vec3>& path, double v0, double cruise, double acc,
@@ -373,17 +391,10 @@ void VigoPlanner::retryFromAstarPath(const BsplineState& start, const Vec3& loca
 double predictedClearance(const BsplineTrajectory& traj,
                           const std::vector<DynamicObstacle>& obstacles, double horizon_s) {
   constexpr double kStep = 0.05;
-  double worst = std::numeric_limits<double>::infinity();
   const int steps = static_cast<int>(std::ceil(horizon_s / kStep));
-  for (int k = 0; k <= steps; ++k) {
-    const double t = std::min(horizon_s, k * kStep);
-    const Vec2 p = traj.position(std::min(t, traj.duration())).head<2>();
-    for (const DynamicObstacle& o : obstacles) {
-      const Vec2 c = o.position.head<2>() + t * o.velocity.head<2>();
-      worst = std::min(worst, (p - c).norm() - 0.5 * o.size.head<2>().norm());
-    }
-  }
-  return worst;
+  return worstClearance(
+      steps, [&](int k) { return std::min(horizon_s, k * kStep); },
+      [&](double t) { return traj.position(std::min(t, traj.duration())); }, obstacles);
 }
 
 void VigoPlanner::chooseCandidate(const BsplineState& start, const Vec3& local_goal,
@@ -479,18 +490,14 @@ std::optional<BsplineTrajectory> VigoPlanner::escape(
   const double horizon = config_.optimizer.field.prediction_horizon_s;
   auto clearance = [&](const Vec3& to) {
     const double len = (to - start.position).norm();
-    double worst = std::numeric_limits<double>::infinity();
-    for (int k = 0; k <= 20; ++k) {
-      const double t = horizon * k / 20.0;
-      const double s = std::min(len, config_.cruise_speed_mps * t);
-      const Vec3 p =
-          len > 1e-9 ? Vec3(start.position + (to - start.position) * (s / len)) : start.position;
-      for (const DynamicObstacle& o : obstacles) {
-        const Vec2 c = o.position.head<2>() + t * o.velocity.head<2>();
-        worst = std::min(worst, (p.head<2>() - c).norm() - 0.5 * o.size.head<2>().norm());
-      }
-    }
-    return worst;
+    return worstClearance(
+        20, [&](int k) { return horizon * k / 20.0; },
+        [&](double t) {
+          const double s = std::min(len, config_.cruise_speed_mps * t);
+          return len > 1e-9 ? Vec3(start.position + (to - start.position) * (s / len))
+                            : start.position;
+        },
+        obstacles);
   };
   std::vector<std::pair<double, Vec3>> candidates;
   for (int k = 0; k < config_.escape_directions; ++k) {
