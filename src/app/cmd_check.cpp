@@ -63,7 +63,8 @@ void addCheckCommand(CLI::App& app, Runner* run) {
       return 0;
     }
     const std::string dir = configsDirFor(*suite, *configs);
-    for (const auto& m : s.methods) loadMethod(m, dir);  // every method must resolve
+    // Every method must resolve, with a valid rig if it has one.
+    for (const auto& m : s.methods) rigExtraYawsDeg(loadMethod(m, dir));
     std::cout << "suite " << s.name << " (" << s.file << "): seed " << s.seed << ", " << s.runs
               << " runs\n";
     std::cout << "  moving: "

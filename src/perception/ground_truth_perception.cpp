@@ -9,14 +9,21 @@ GroundTruthPerception::GroundTruthPerception(const PerceptionConfig& config,
       cleaner_(config.region_cleaning, map_) {}
 
 void GroundTruthPerception::processFrame(const PerceptionInput& input) {
-  Iso3 world_T_camera = cameraPoseFromState(input.state);
+  // The view of every camera: the frame's own pose (the state's without a frame), then the rig's.
+  std::vector<Iso3> views{cameraPoseFromState(input.state)};
   if (input.frame != nullptr) {
     map_.integrateDepthFrame(*input.frame);
-    world_T_camera = input.frame->world_T_camera;
+    views.front() = input.frame->world_T_camera;
+  }
+  for (const DepthFrame* f : input.rig_frames) {
+    map_.integrateDepthFrame(*f);
+    views.push_back(f->world_T_camera);
   }
   obstacles_.clear();
   for (const DynamicObstacle& o : input.true_moving_obstacles) {
-    if (!isInCameraView(o.position, world_T_camera, cfg_.view)) continue;
+    bool seen = false;
+    for (const Iso3& v : views) seen = seen || isInCameraView(o.position, v, cfg_.view);
+    if (!seen) continue;
     obstacles_.push_back(o);
     // Free what the obstacle left in the map, as the authors' simulation does with its
     // ground-truth boxes: a margin around it horizontally, from its base to above its top.

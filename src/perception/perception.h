@@ -19,6 +19,9 @@ namespace vigo {
 // mode does, for ablations and tests, and the evaluator compares against it).
 struct PerceptionInput {
   const DepthFrame* frame{nullptr};
+  // The rig's other cameras at the same time (a method's `sensor_rig`); empty for the single
+  // camera of every suite. Each carries its own pose.
+  std::vector<const DepthFrame*> rig_frames;
   VehicleState state;  // vehicle state at frame time
   std::vector<DynamicObstacle> true_moving_obstacles;
 };

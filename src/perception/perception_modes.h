@@ -74,6 +74,19 @@ class GroundTruthPerception : public Perception {
   std::vector<DynamicObstacle> obstacles_;
 };
 
+// A fused box of one camera of a rig, with how its proposal lies in that camera's image.
+struct RigBox {
+  Box3 box;
+  ViewCut cut;
+  int camera{0};  // 0: the forward camera
+};
+
+// Boxes of different cameras whose footprints overlap (or come within `gap_m`) are one object
+// that spans two views: each becomes their union, as far from the image's edges as the farther
+// of the two. Boxes of one camera are left apart (the detector separated them). Order kept.
+inline constexpr double kRigMergeGapM = 0.05;
+void mergeAcrossCameras(std::vector<RigBox>& boxes, double gap_m = kRigMergeGapM);
+
 class VisionPerception : public Perception {
  public:
   VisionPerception(const PerceptionConfig& config, const Box3& world_bounds);
@@ -84,7 +97,8 @@ class VisionPerception : public Perception {
   }
   PerceptionDiagnostics diagnostics() const override;
 
-  // Intermediate results of the last frame, for tests, benchmarks and visualisation.
+  // Intermediate results of the last frame, for tests, benchmarks and visualisation; the
+  // proposals and fused boxes are the forward camera's (the rig's others go to the tracker only).
   const OccupancyMap& occupancyMap() const { return map_; }
   const std::vector<RegionProposal>& lastProposals() const { return proposals_; }
   const std::vector<FusedObstacle>& lastFused() const { return fused_; }
@@ -98,6 +112,10 @@ class VisionPerception : public Perception {
   DynamicRegionCleaner cleaner_;
   std::vector<RegionProposal> proposals_;
   std::vector<FusedObstacle> fused_;
+
+  // Map update, detection and fusion of one camera's frame, appending its boxes to `out`;
+  // `keep` stores its proposals and fused boxes as the last frame's.
+  void detectIn(const DepthFrame& frame, int camera, std::vector<RigBox>* out, bool keep);
 };
 
 // `perception_cfg` is the root of configs/perception.yaml (or the `perception:` node of a

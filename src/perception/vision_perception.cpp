@@ -1,3 +1,5 @@
+#include <algorithm>
+
 #include "perception/perception_modes.h"
 
 namespace vigo {
@@ -9,23 +11,75 @@ VisionPerception::VisionPerception(const PerceptionConfig& config, const Box3& w
       tracker_(config.tracker, config.dynamic_filter),
       cleaner_(config.region_cleaning, map_) {}
 
-// The four steps of the vision-aided 3D dynamic map, after the map update.
+void mergeAcrossCameras(std::vector<RigBox>& boxes, double gap_m) {
+  const auto overlap = [gap_m](const Box3& a, const Box3& b) {
+    const Vec3 d = (a.center - b.center).cwiseAbs();
+    const Vec3 reach = 0.5 * (a.size + b.size) + Vec3::Constant(gap_m);
+    return d.x() <= reach.x() && d.y() <= reach.y();
+  };
+  bool merged = true;
+  while (merged) {
+    merged = false;
+    for (std::size_t i = 0; i < boxes.size() && !merged; ++i)
+      for (std::size_t j = i + 1; j < boxes.size() && !merged; ++j) {
+        RigBox& a = boxes[i];
+        const RigBox& b = boxes[j];
+        if (a.camera == b.camera || !overlap(a.box, b.box)) continue;
+        const Vec3 lo = a.box.min().cwiseMin(b.box.min());
+        const Vec3 hi = a.box.max().cwiseMax(b.box.max());
+        a.box.center = 0.5 * (lo + hi);
+        a.box.size = hi - lo;
+        // Each camera cut off what the other saw: the union is as far from the edges as the
+        // farther of the two (one wide image).
+        a.cut.left = std::max(a.cut.left, b.cut.left);
+        a.cut.right = std::max(a.cut.right, b.cut.right);
+        a.cut.top = std::max(a.cut.top, b.cut.top);
+        a.cut.bottom = std::max(a.cut.bottom, b.cut.bottom);
+        boxes.erase(boxes.begin() + static_cast<std::ptrdiff_t>(j));
+        merged = true;
+      }
+  }
+}
+
+void VisionPerception::detectIn(const DepthFrame& frame, int camera, std::vector<RigBox>* out,
+                                bool keep) {
+  map_.integrateDepthFrame(frame);
+  std::vector<RegionProposal> proposals = detector_.detect(frame);
+  std::vector<FusedObstacle> fused =
+      fusion_.refine(proposals, map_, &cleaner_, frame.world_T_camera.translation());
+  fusion_.refineFootprints(fused, frame);
+  for (const FusedObstacle& f : fused) {
+    const RegionProposal& p = f.proposal;
+    out->push_back({f.box,
+                    {p.u_min, frame.intrinsics.width - 1 - p.u_max, p.v_min,
+                     frame.intrinsics.height - 1 - p.v_max},
+                    camera});
+  }
+  if (keep) {
+    proposals_ = std::move(proposals);
+    fused_ = std::move(fused);
+  }
+}
+
+// The four steps of the vision-aided 3D dynamic map, after the map update. With a rig, each
+// camera's frame updates the map and is detected and fused in turn (the fusion reads the
+// voxels its own frame saw); the boxes of all cameras, merged where one object spans two
+// views, go to the tracker together.
 void VisionPerception::processFrame(const PerceptionInput& input) {
   if (input.frame == nullptr) return;
   const DepthFrame& frame = *input.frame;
-  map_.integrateDepthFrame(frame);
-  proposals_ = detector_.detect(frame);
-  fused_ = fusion_.refine(proposals_, map_, &cleaner_, frame.world_T_camera.translation());
-  fusion_.refineFootprints(fused_, frame);
+  std::vector<RigBox> found;
+  detectIn(frame, 0, &found, true);
+  for (std::size_t i = 0; i < input.rig_frames.size(); ++i)
+    detectIn(*input.rig_frames[i], static_cast<int>(i) + 1, &found, false);
+  if (!input.rig_frames.empty()) mergeAcrossCameras(found, kRigMergeGapM);
   std::vector<Box3> boxes;
   std::vector<ViewCut> cuts;
-  boxes.reserve(fused_.size());
-  cuts.reserve(fused_.size());
-  for (const FusedObstacle& f : fused_) {
+  boxes.reserve(found.size());
+  cuts.reserve(found.size());
+  for (const RigBox& f : found) {
     boxes.push_back(f.box);
-    const RegionProposal& p = f.proposal;
-    cuts.push_back({p.u_min, frame.intrinsics.width - 1 - p.u_max, p.v_min,
-                    frame.intrinsics.height - 1 - p.v_max});
+    cuts.push_back(f.cut);
   }
   tracker_.update(boxes, frame.time_s, frame.world_T_camera.translation(), &cuts);
   for (const Track& t : tracker_.tracks())

@@ -35,10 +35,16 @@ FactsRecorder::FactsRecorder(const std::vector<std::string>& mover_names) {
   for (std::size_t i = 0; i < mover_names.size(); ++i) facts_.movers[i].name = mover_names[i];
 }
 
-void FactsRecorder::addFrame(const DepthFrame& frame, const std::vector<DynamicObstacle>& truth,
+void FactsRecorder::addFrame(const DepthFrame& frame,
+                             const std::vector<const DepthFrame*>& rig_frames,
+                             const std::vector<DynamicObstacle>& truth,
                              const std::vector<DynamicObstacle>& dynamic) {
   const std::size_t n = std::min(truth.size(), facts_.movers.size());
-  const std::vector<bool> visible = obstaclesVisible(frame, truth);
+  std::vector<bool> visible = obstaclesVisible(frame, truth);
+  for (const DepthFrame* f : rig_frames) {
+    const std::vector<bool> v = obstaclesVisible(*f, truth);
+    for (std::size_t i = 0; i < visible.size(); ++i) visible[i] = visible[i] || v[i];
+  }
   const std::vector<int> match = matchDynamicToTruth(dynamic, truth);
   const double t = frame.time_s;
   for (std::size_t i = 0; i < n; ++i) {

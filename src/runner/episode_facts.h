@@ -25,9 +25,11 @@ class FactsRecorder {
  public:
   explicit FactsRecorder(const std::vector<std::string>& mover_names);
 
-  // One perception frame: the rendered frame, the true moving obstacles at its time (parallel
-  // to the names) and the dynamic obstacles perception output after processing it.
-  void addFrame(const DepthFrame& frame, const std::vector<DynamicObstacle>& truth,
+  // One perception frame: the rendered frame (and the rig's other cameras' at the same time:
+  // in view means in any camera's view), the true moving obstacles at its time (parallel to
+  // the names) and the dynamic obstacles perception output after processing it.
+  void addFrame(const DepthFrame& frame, const std::vector<const DepthFrame*>& rig_frames,
+                const std::vector<DynamicObstacle>& truth,
                 const std::vector<DynamicObstacle>& dynamic);
   // The drone began to hold position at time t (no valid trajectory), or flies again.
   void holdBegan(double t, const Vec3& drone, const std::vector<DynamicObstacle>& truth);

@@ -74,8 +74,16 @@ EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string&
   // Moving obstacles depend on the run only: every goal and method of a run sees the same people.
   std::vector<MovingObstacle> movers = instantiateMovingObstacles(
       env, runSeed(suite_.seed, env_name, run), start, ep.start_clearance_m, ep.time_limit_s);
-  World world(env, std::move(movers), suite_.camera, ep, start, start_yaw);
-  DepthCamera camera(world, suite_.camera, deriveSeed(result.key.seed, "depth_noise"));
+  // The suite's camera, and the method's rig of more cameras of the same kind if it has one.
+  CameraSpec camera_spec = suite_.camera;
+  camera_spec.extra_yaw_deg = rigExtraYawsDeg(method);
+  World world(env, std::move(movers), camera_spec, ep, start, start_yaw);
+  DepthCamera camera(world, camera_spec, deriveSeed(result.key.seed, "depth_noise"));
+  std::vector<std::unique_ptr<DepthCamera>> rig;
+  for (int i = 1; i < world.numCameras(); ++i)
+    rig.push_back(std::make_unique<DepthCamera>(
+        world, camera_spec, deriveSeed(result.key.seed, "depth_noise_" + std::to_string(i)), i));
+  std::vector<DepthFrame> rig_frames(rig.size());
   std::unique_ptr<Perception> perception = makeMethodPerception(method, env.bounds());
   std::unique_ptr<Planner> planner = makePlanner(method);
 
@@ -121,11 +129,13 @@ EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string&
       auto t0 = Clock::now();
       world.updateKinematics();
       camera.render(&frame);
+      for (std::size_t i = 0; i < rig.size(); ++i) rig[i]->render(&rig_frames[i]);
       result.timings.render_ms += msSince(t0);
       result.timings.frames += 1;
       if (options.on_frame) options.on_frame(result.timings.frames - 1, frame);
       PerceptionInput in;
       in.frame = &frame;
+      for (const DepthFrame& f : rig_frames) in.rig_frames.push_back(&f);
       in.state = state;
       in.true_moving_obstacles = world.movingObstaclesAt(t);
       t0 = Clock::now();
@@ -133,7 +143,7 @@ EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string&
       obstacles = perception->dynamicObstacles();
       result.timings.perception_ms += msSince(t0);
       t0 = Clock::now();
-      facts.addFrame(frame, in.true_moving_obstacles, obstacles);
+      facts.addFrame(frame, in.rig_frames, in.true_moving_obstacles, obstacles);
       result.timings.facts_ms += msSince(t0);
       if (options.on_perception) options.on_perception(in, *perception);
     }

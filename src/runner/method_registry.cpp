@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <set>
+#include <sstream>
 
 #include "perception/perception_modes.h"
 #include "planning/ego_planner.h"
@@ -42,7 +43,7 @@ MethodSpec loadMethod(const std::string& name, const std::string& configs_dir) {
       throw ConfigError(
           p.string(), 0, "planner",
           "'" + current + "' is not a method: it has neither a 'planner' section nor a 'base'");
-    n.expectKeys({"base", "description", "planner", "perception"});
+    n.expectKeys({"base", "description", "planner", "perception", "sensor_rig"});
     chain.push_back(n);
     if (!n.has("base")) break;
     current = n.getString("base");
@@ -74,6 +75,33 @@ std::unique_ptr<Planner> makePlanner(const MethodSpec& method) {
 std::unique_ptr<Perception> makeMethodPerception(const MethodSpec& method,
                                                  const Box3& world_bounds) {
   return makePerception(method.node().at("perception"), world_bounds);
+}
+
+std::vector<double> rigExtraYawsDeg(const MethodSpec& method) {
+  const ConfigNode rig = method.node().child("sensor_rig");
+  if (!rig.valid()) return {};
+  rig.expectMap();
+  rig.expectKeys({"extra_camera_yaw_deg"});
+  const ConfigNode list = rig.at("extra_camera_yaw_deg");
+  const std::vector<double> yaws = list.asDoubles();
+  const auto deg = [](double v) {
+    std::ostringstream o;
+    o << v;
+    return o.str();
+  };
+  if (yaws.size() > kMaxExtraCameras)
+    list.fail("at most " + std::to_string(kMaxExtraCameras) + " extra cameras, got " +
+              std::to_string(yaws.size()));
+  for (std::size_t i = 0; i < yaws.size(); ++i) {
+    if (!(yaws[i] > -180.0 && yaws[i] <= 180.0) || yaws[i] == 0.0)
+      list.fail(
+          "each yaw is in (-180, 180] degrees and not 0 (the forward camera is always "
+          "there), got " +
+          std::to_string(yaws[i]));
+    for (std::size_t j = 0; j < i; ++j)
+      if (yaws[j] == yaws[i]) list.fail("yaw " + deg(yaws[i]) + " given twice");
+  }
+  return yaws;
 }
 
 std::string defaultConfigsDir(const std::string& suite_file) {

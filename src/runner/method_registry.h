@@ -28,6 +28,13 @@ std::unique_ptr<Planner> makePlanner(const MethodSpec& method);
 std::unique_ptr<Perception> makeMethodPerception(const MethodSpec& method,
                                                  const Box3& world_bounds);
 
+// The yaws of the method's extra depth cameras (its `sensor_rig: extra_camera_yaw_deg`, in
+// degrees, counter-clockwise from the forward camera), empty for the single camera of every
+// suite. Throws ConfigError for a yaw out of (-180, 180], a 0 or repeated yaw, or more than
+// kMaxExtraCameras.
+inline constexpr std::size_t kMaxExtraCameras = 5;
+std::vector<double> rigExtraYawsDeg(const MethodSpec& method);
+
 // Where configs/ is: next to the suite's scenarios/ folder if present, else the source tree.
 std::string defaultConfigsDir(const std::string& suite_file);
 

@@ -182,8 +182,14 @@ TrackEvalReport evaluateTracking(const EpisodeRunner& runner, const TrackEvalOpt
     EpisodeOptions eo;
     eo.on_perception = [&](const PerceptionInput& in, const Perception& p) {
       const std::vector<DynamicObstacle> confirmed = p.dynamicObstacles();
-      const std::vector<bool> in_view =
+      // In view of any camera (a method's rig has more than the forward one).
+      std::vector<bool> in_view =
           obstaclesInView(*in.frame, in.true_moving_obstacles, options.visible_range_m);
+      for (const DepthFrame* f : in.rig_frames) {
+        const std::vector<bool> v =
+            obstaclesInView(*f, in.true_moving_obstacles, options.visible_range_m);
+        for (std::size_t i = 0; i < in_view.size(); ++i) in_view[i] = in_view[i] || v[i];
+      }
       const std::vector<int> match = episode.addFrame(confirmed, in.true_moving_obstacles, in_view);
       if (options.samples != nullptr)
         writeSamples(samples, t.env, t.run, t.goal, in, p, confirmed, match, in_view);

@@ -61,9 +61,12 @@ void ensureContext(int width, int height) {
 
 }  // namespace
 
-DepthCamera::DepthCamera(World& world, const CameraSpec& spec, std::uint64_t noise_seed)
-    : world_(world), spec_(spec), rng_(noise_seed) {
+DepthCamera::DepthCamera(World& world, const CameraSpec& spec, std::uint64_t noise_seed, int camera)
+    : world_(world), spec_(spec), camera_(camera), rng_(noise_seed) {
   installMujocoHandlers();
+  if (camera < 0 || camera >= world.numCameras())
+    throw std::invalid_argument("DepthCamera: no camera " + std::to_string(camera) +
+                                " (the world has " + std::to_string(world.numCameras()) + ")");
   intr_.width = spec.width;
   intr_.height = spec.height;
   intr_.fx = intr_.fy = spec.fx;
@@ -80,12 +83,13 @@ DepthCamera::DepthCamera(World& world, const CameraSpec& spec, std::uint64_t noi
 
   ensureContext(spec.width, spec.height);
   mjModel* m = const_cast<mjModel*>(world_.model());
-  m->cam_fovy[world_.cameraId()] = 2.0 * std::atan(0.5 * spec.height / spec.fx) * 180.0 / M_PI;
+  m->cam_fovy[world_.cameraId(camera_)] =
+      2.0 * std::atan(0.5 * spec.height / spec.fx) * 180.0 / M_PI;
   // The drone's own geoms stay invisible to its camera.
   view_.emplace(m, spec.width, spec.height, std::initializer_list<int>{kWorldGeomGroup},
                 "DepthCamera");
   view_->cam.type = mjCAMERA_FIXED;
-  view_->cam.fixedcamid = world_.cameraId();
+  view_->cam.fixedcamid = world_.cameraId(camera_);
   raw_.resize(static_cast<std::size_t>(spec.width) * spec.height);
 }
 
@@ -111,7 +115,7 @@ void DepthCamera::render(DepthFrame* frame) {
 
   frame->time_s = d->time;
   frame->intrinsics = intr_;
-  frame->world_T_camera = world_.cameraPose();
+  frame->world_T_camera = world_.cameraPose(camera_);
   // Buffer value to z-depth: z = n f / (f - d (f - n)); d == 1 means nothing was hit. Then
   // the stereo noise, from this camera's generator.
   DepthConversion conv;

@@ -19,7 +19,9 @@ namespace vigo {
 
 class DepthCamera {
  public:
-  DepthCamera(World& world, const CameraSpec& spec, std::uint64_t noise_seed);
+  // `camera` selects which of the world's depth cameras this is (0: the forward one; the
+  // rig's others follow CameraSpec::extra_yaw_deg).
+  DepthCamera(World& world, const CameraSpec& spec, std::uint64_t noise_seed, int camera = 0);
   ~DepthCamera();
   DepthCamera(const DepthCamera&) = delete;
   DepthCamera& operator=(const DepthCamera&) = delete;
@@ -32,6 +34,7 @@ class DepthCamera {
  private:
   World& world_;
   CameraSpec spec_;
+  int camera_{0};
   CameraIntrinsics intr_;
   DepthNoiseConfig noise_;
   Rng rng_;

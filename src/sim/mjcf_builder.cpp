@@ -70,8 +70,17 @@ std::string buildMjcf(const EnvironmentSpec& env, const std::vector<MovingObstac
     << "\" mass=\"0\"/>\n"
     // MuJoCo cameras look along their -z with +y up; this one looks along body +x.
     << "      <camera name=\"depth\" pos=\"" << v3(camera.offset)
-    << "\" xyaxes=\"0 -1 0 0 0 1\" fovy=\"" << fovy_deg << "\"/>\n"
-    << "    </body>\n"
+    << "\" xyaxes=\"0 -1 0 0 0 1\" fovy=\"" << fovy_deg << "\"/>\n";
+  // The rig's other cameras: the forward camera turned by each yaw about the body's z axis
+  // (its right axis (0, -1, 0) becomes (sin, -cos, 0)).
+  for (std::size_t i = 0; i < camera.extra_yaw_deg.size(); ++i) {
+    const double yaw = camera.extra_yaw_deg[i] * M_PI / 180.0;
+    const Vec3 pos = Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * camera.offset;
+    x << "      <camera name=\"" << rigCameraName(static_cast<int>(i) + 1) << "\" pos=\"" << v3(pos)
+      << "\" xyaxes=\"" << std::sin(yaw) << " " << -std::cos(yaw) << " 0 0 0 1\" fovy=\""
+      << fovy_deg << "\"/>\n";
+  }
+  x << "    </body>\n"
     << "  </worldbody>\n"
     << "</mujoco>\n";
   return x.str();

@@ -23,4 +23,10 @@ std::string buildMjcf(const EnvironmentSpec& env, const std::vector<MovingObstac
                       const CameraSpec& camera, const EpisodeSpec& episode,
                       const DroneBodySpec& drone, const Vec3& start, double start_yaw);
 
+// The model's name of camera `index` of the rig: "depth" for the forward camera (0), then
+// "depth_1", "depth_2", ... for CameraSpec::extra_yaw_deg in order.
+inline std::string rigCameraName(int index) {
+  return index == 0 ? std::string("depth") : "depth_" + std::to_string(index);
+}
+
 }  // namespace vigo

@@ -102,6 +102,10 @@ struct CameraSpec {
   bool noise{true};
   double baseline_m{0.05}, subpixel_px{0.08}, dropout_prob{0.0};
   Vec3 offset{0.09, 0.0, 0.095};  // camera position in the body frame
+  // A rig of more cameras of the same kind (a method's `sensor_rig`, never a suite's): the
+  // yaw of each on the body, degrees, counter-clockwise from the forward camera. Each sits at
+  // `offset` turned by its yaw about the body's z axis. Empty: the single camera.
+  std::vector<double> extra_yaw_deg;
 };
 
 struct EpisodeSpec {

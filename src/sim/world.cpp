@@ -17,7 +17,8 @@ World::World(const EnvironmentSpec& env, std::vector<MovingObstacle> movers,
   d_ = mj_makeData(m_);
   drone_body_ = mj_name2id(m_, mjOBJ_BODY, "drone");
   drone_geom_ = mj_name2id(m_, mjOBJ_GEOM, "drone_hull");
-  cam_id_ = mj_name2id(m_, mjOBJ_CAMERA, "depth");
+  for (int i = 0; i <= static_cast<int>(camera.extra_yaw_deg.size()); ++i)
+    cam_ids_.push_back(mj_name2id(m_, mjOBJ_CAMERA, rigCameraName(i).c_str()));
   for (const auto& mv : movers_) {
     const int b = mj_name2id(m_, mjOBJ_BODY, mv.name.c_str());
     mover_mocap_.push_back(m_->body_mocapid[b]);
@@ -128,10 +129,11 @@ std::optional<std::string> World::droneContact() const {
   return std::nullopt;
 }
 
-Iso3 World::cameraPose() const {
+Iso3 World::cameraPose(int camera) const {
   // MuJoCo camera frame: x right, y up, looking along -z. Optical: x right, y down, z forward.
-  const mjtNum* xp = d_->cam_xpos + 3 * cam_id_;
-  const mjtNum* xm = d_->cam_xmat + 9 * cam_id_;
+  const int id = cameraId(camera);
+  const mjtNum* xp = d_->cam_xpos + 3 * id;
+  const mjtNum* xm = d_->cam_xmat + 9 * id;
   Mat3 rc;
   rc << xm[0], xm[1], xm[2], xm[3], xm[4], xm[5], xm[6], xm[7], xm[8];
   Mat3 flip = Mat3::Identity();

@@ -26,7 +26,9 @@ class World {
 
   const mjModel* model() const { return m_; }
   mjData* data() const { return d_; }
-  int cameraId() const { return cam_id_; }
+  // The depth cameras: 0 is the forward one, then the rig's others (CameraSpec::extra_yaw_deg).
+  int numCameras() const { return static_cast<int>(cam_ids_.size()); }
+  int cameraId(int camera = 0) const { return cam_ids_.at(static_cast<std::size_t>(camera)); }
   double time() const { return d_->time; }
   double timestep() const { return m_->opt.timestep; }
   const EnvironmentSpec& environment() const { return env_; }
@@ -47,8 +49,8 @@ class World {
 
   // Name of the first geom the drone touches, if any (at the current state).
   std::optional<std::string> droneContact() const;
-  // World pose of the depth camera's optical frame (z forward, x right, y down).
-  Iso3 cameraPose() const;
+  // World pose of a depth camera's optical frame (z forward, x right, y down).
+  Iso3 cameraPose(int camera = 0) const;
 
  private:
   EnvironmentSpec env_;
@@ -60,7 +62,7 @@ class World {
   mjData* d_{nullptr};
   int drone_body_{-1};
   int drone_geom_{-1};
-  int cam_id_{-1};
+  std::vector<int> cam_ids_;  // model ids of the depth cameras, forward first
   std::vector<int> mover_mocap_;
   Vec3 last_velocity_{Vec3::Zero()};
   Vec3 last_acc_{Vec3::Zero()};

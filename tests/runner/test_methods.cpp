@@ -136,4 +136,46 @@ TEST(Methods, UnknownMethodOrKeyIsAClearError) {
   }
 }
 
+TEST(Methods, ASensorRigIsReadFromTheMethodAndCheckedNamingItsKey) {
+  EXPECT_TRUE(rigExtraYawsDeg(loadMethod("vigo_plus", kConfigs)).empty());
+  EXPECT_EQ(rigExtraYawsDeg(loadMethod("vigo_plus_rig", kConfigs)),
+            (std::vector<double>{75.0, -75.0}));
+  const std::string dir = ::testing::TempDir() + "/vigo_rig_cfg";
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy(
+      kConfigs, dir,
+      std::filesystem::copy_options::overwrite_existing | std::filesystem::copy_options::recursive);
+  const std::vector<std::pair<std::string, std::string>> bad{
+      {"extra_camera_yaw_deg: [0]", "not 0"},
+      {"extra_camera_yaw_deg: [200]", "(-180, 180]"},
+      {"extra_camera_yaw_deg: [60, 60]", "given twice"},
+      {"extra_camera_yaw_deg: [10, 20, 30, 40, 50, 60]", "at most 5"},
+      {"extra_camera_yaw_deg: 60", "list of numbers"},
+      {"extra_camera_yaws: [60]", "extra_camera_yaws"}};
+  for (const auto& [body, expected] : bad) {
+    std::ofstream(dir + "/vigo_bad_rig.yaml") << "base: vigo\nsensor_rig:\n  " << body << "\n";
+    try {
+      rigExtraYawsDeg(loadMethod("vigo_bad_rig", dir));
+      ADD_FAILURE() << body;
+    } catch (const ConfigError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(expected), std::string::npos) << what;
+      EXPECT_NE(what.find("vigo_bad_rig.yaml"), std::string::npos) << what;
+    }
+  }
+}
+
+// A rig's episode is as deterministic as any other, and its other cameras are used: their
+// frames change the map, so the flown trajectory differs from the single camera's.
+TEST(Methods, ARigEpisodeIsDeterministicAndUsesItsCameras) {
+  const SuiteSpec s = loadSuite(kData + "methods_suite.yaml");
+  const EpisodeRunner runner(s, kConfigs);
+  const EpisodeResult a = runner.run("pillars", "vigo_plus_rig", 0, 1);
+  const EpisodeResult b = runner.run("pillars", "vigo_plus_rig", 0, 1);
+  EXPECT_EQ(a.digest, b.digest);
+  const EpisodeResult single = runner.run("pillars", "vigo_plus", 0, 1);
+  EXPECT_NE(a.digest, single.digest);
+  EXPECT_EQ(a.outcome, Outcome::Success) << a.reason;
+}
+
 }  // namespace vigo

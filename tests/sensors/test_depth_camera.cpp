@@ -52,6 +52,34 @@ TEST(DepthCamera, CameraPoseFollowsTheBody) {
   EXPECT_NEAR(f.at(320, 240), 5.0 - 1.09, 1e-3);
 }
 
+TEST(DepthCamera, ARigCameraLooksAlongItsYaw) {
+  // A rig of the forward camera and one turned 90 deg to the left. The drone faces -y, so the
+  // turned camera faces the wall at x = 5 from body (0, 0.09, 0.095), which is world
+  // (0.09, 0, 4.095): z-depth 4.91 m everywhere, as the forward camera reads it facing +x.
+  SuiteSpec s = loadSuite(kData + "tiny_suite.yaml");
+  s.camera.extra_yaw_deg = {90.0};
+  const Vec3 pos(0, 0, 4);
+  World world(s.environment("wall"), {}, s.camera, s.episode, pos, -M_PI / 2);
+  world.setVehiclePose(pos, -M_PI / 2);
+  world.updateKinematics();
+  ASSERT_EQ(world.numCameras(), 2);
+  DepthCamera side(world, s.camera, 1, 1);
+  DepthFrame f;
+  side.render(&f);
+  EXPECT_NEAR((f.world_T_camera.translation() - Vec3(0.09, 0, 4.095)).norm(), 0, 1e-9);
+  const Mat3 r = f.world_T_camera.linear();
+  EXPECT_NEAR((r.col(2) - Vec3(1, 0, 0)).norm(), 0, 1e-9);
+  EXPECT_NEAR((r.col(0) - Vec3(0, -1, 0)).norm(), 0, 1e-9);
+  double worst = 0;
+  for (float z : f.depth_m) worst = std::max(worst, std::abs(z - 4.91));
+  EXPECT_LT(worst, 1e-3);
+  // The forward camera of the same rig faces -y, away from the wall.
+  DepthCamera front(world, s.camera, 1, 0);
+  front.render(&f);
+  EXPECT_NEAR((f.world_T_camera.linear().col(2) - Vec3(0, -1, 0)).norm(), 0, 1e-9);
+  EXPECT_THROW(DepthCamera(world, s.camera, 1, 2), std::invalid_argument);
+}
+
 TEST(DepthCamera, BoxAppearsWhereThePinholeModelPutsIt) {
   const SuiteSpec s = loadSuite(kData + "tiny_suite.yaml");
   const DepthFrame f = renderAt(s, "box", Vec3(0, 0, 4), 0.0);
