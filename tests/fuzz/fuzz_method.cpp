@@ -46,6 +46,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const vigo::MethodSpec m = vigo::loadMethod("fz0", dir.string());
     (void)m.settings();
     (void)vigo::makePlanner(m);
+    (void)vigo::rigExtraYawsDeg(m);
     (void)vigo::makeMethodPerception(m, vigo::Box3{vigo::Vec3(0, 0, 1.5), vigo::Vec3(20, 10, 3)});
   });
 }
