@@ -26,6 +26,7 @@ DynamicObstacleTrackerConfig DynamicObstacleTrackerConfig::fromConfig(const Conf
                    "reacquire_s",
                    "reacquire_speed_mps",
                    "provisional_segment_slope",
+                   "report_largest_size",
                    "ground_thickness_m",
                    "latency_compensation_s",
                    "surface_offset_m",
@@ -61,6 +62,7 @@ DynamicObstacleTrackerConfig DynamicObstacleTrackerConfig::fromConfig(const Conf
   c.reacquire_speed_mps = node.getNonNegative("reacquire_speed_mps", c.reacquire_speed_mps);
   c.provisional_segment_slope =
       node.getBool("provisional_segment_slope", c.provisional_segment_slope);
+  c.report_largest_size = node.getBool("report_largest_size", c.report_largest_size);
   c.ground_thickness_m = node.getDouble("ground_thickness_m", c.ground_thickness_m);
   c.latency_compensation_s =
       node.getNonNegative("latency_compensation_s", c.latency_compensation_s);
@@ -442,9 +444,12 @@ std::vector<DynamicObstacle> DynamicObstacleTracker::dynamicObstacles() const {
         cfg_.provisional_segment_slope ? std::min(size, std::max(2, t.segment_frames)) : size;
     const Vec2 v = t.vote.dynamic ? t.reported_velocity : recentSlope(t, fitted);
     const Vec2 c = t.box.center.head<2>() + cfg_.latency_compensation_s * v;
-    o.position = Vec3(c.x(), c.y(), 0.5 * t.box.size.z() + cfg_.ground_thickness_m);
+    Vec3 size_m = t.box.size;
+    if (cfg_.report_largest_size)
+      for (const Box3& b : t.measured_boxes) size_m = size_m.cwiseMax(b.size);
+    o.position = Vec3(c.x(), c.y(), 0.5 * size_m.z() + cfg_.ground_thickness_m);
     o.velocity = Vec3(v.x(), v.y(), 0.0);
-    o.size = t.box.size;
+    o.size = size_m;
     out.push_back(o);
   }
   return out;

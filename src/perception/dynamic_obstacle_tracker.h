@@ -99,6 +99,11 @@ struct DynamicObstacleTrackerConfig {
   // whole history (as first built). Measured and not kept in vigo_plus: crowd.yaml 378 of 420
   // against 381 (results/vigo_plus.md).
   bool provisional_segment_slope{false};
+  // Ours (off): a reported obstacle has the largest size (x, y and z each) of its measured
+  // boxes (history_size long), not the last one's. A person does not shrink, but its box does
+  // when it comes so near that the view cuts it, which is when its size matters most.
+  // Measured and not kept in vigo_plus: crowd.yaml 377 of 420 against 381 (results/vigo_plus.md).
+  bool report_largest_size{false};
   double ground_thickness_m{0.0};  // dynamic boxes stand on the ground: z = h/2 + this
   // Ours (released: none): corrections of two biases of a fused box, both measured on the
   // paper suite with `track-eval --samples` (results/track_eval.md):

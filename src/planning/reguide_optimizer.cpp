@@ -102,13 +102,17 @@ ReguideConfig ReguideConfig::fromConfig(const ConfigNode& optimizer, const Confi
     c.field.vertical_band = d.getBool("vertical_band", c.field.vertical_band);
     c.field.vertical_margin_m = d.getNonNegative("vertical_margin_m", c.field.vertical_margin_m);
     const std::string check = d.getString(
-        "check", c.dynamic_check == DynamicCheckMode::kCurrent ? "current" : "predicted");
+        "check", c.dynamic_check == DynamicCheckMode::kCurrent
+                     ? "current"
+                     : (c.dynamic_check == DynamicCheckMode::kPredicted ? "predicted" : "swept"));
     if (check == "predicted") {
       c.dynamic_check = DynamicCheckMode::kPredicted;
     } else if (check == "current") {
       c.dynamic_check = DynamicCheckMode::kCurrent;
+    } else if (check == "swept") {
+      c.dynamic_check = DynamicCheckMode::kSwept;
     } else {
-      d.at("check").fail("expected 'predicted' or 'current', got '" + check + "'");
+      d.at("check").fail("expected 'predicted', 'swept' or 'current', got '" + check + "'");
     }
     c.dynamic_check_horizon_s = d.getNonNegative("check_horizon_s", c.dynamic_check_horizon_s);
     c.dynamic_collision_margin_m =
@@ -165,14 +169,24 @@ bool TrajectoryChecks::dynamicCollision(const BsplineTrajectory& traj,
     const double t = steps > 0 ? t_from + (t_end - t_from) * s / steps : t_from;
     const Vec3 p = traj.position(t);
     for (const DynamicObstacle& o : obstacles) {
-      const double ahead = config.dynamic_check == DynamicCheckMode::kPredicted ? t - t_from : 0.0;
+      const double ahead = config.dynamic_check == DynamicCheckMode::kCurrent ? 0.0 : t - t_from;
       const Vec3 c = o.position + ahead * Vec3(o.velocity.x(), o.velocity.y(), 0.0);
       // Planar like the field unless the field has a vertical band.
       const double half_z = 0.5 * o.size.z() + config.dynamic_collision_margin_m;
       if (config.field.vertical_band && std::abs(p.z() - c.z()) > half_z) continue;
       const double radius =
           obstacleRadius(o, config.field.radius) + config.dynamic_collision_margin_m;
-      if ((p.head<2>() - c.head<2>()).norm() < radius) return true;
+      double d = (p.head<2>() - c.head<2>()).norm();
+      if (config.dynamic_check == DynamicCheckMode::kSwept) {
+        // Anywhere between where it is and where it would be at t: the nearest point of that
+        // segment (its current position when it does not move).
+        const Vec2 a = o.position.head<2>();
+        const Vec2 ab = c.head<2>() - a;
+        const double len2 = ab.squaredNorm();
+        const double u = len2 > 0.0 ? std::clamp((p.head<2>() - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+        d = (p.head<2>() - (a + u * ab)).norm();
+      }
+      if (d < radius) return true;
     }
   }
   return false;
@@ -325,6 +339,8 @@ class ReguideRun {
         return std::move(result_);
       }
     }
+    result_.trajectory = traj_;
+    result_.last_pass = true;
     result_.failure = std::string("optimizer: re-guide iterations exhausted with ") +
                       (sc_ && dc_ ? "static and dynamic collision"
                                   : (sc_ ? "static collision" : "dynamic collision"));

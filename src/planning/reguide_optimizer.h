@@ -25,6 +25,11 @@ enum class DynamicCheckMode {
   // Ours (vigo_plus): trajectory position at time t vs the obstacle's linear prediction at t
   // (t within the check horizon), what the receding-horizon field is for.
   kPredicted,
+  // Ours: trajectory position at time t vs every point between the obstacle's current position
+  // and its linear prediction at t, so that a person who slows, stops or turns in place (as
+  // people do at the ends of their walks) is not flown into where it would have left.
+  // Measured and not kept in vigo_plus: crowd.yaml 376 of 420 against 381 (results/vigo_plus.md).
+  kSwept,
 };
 
 // Form of C_control (paper Eqn. 4).
@@ -101,11 +106,15 @@ struct ReguideConfig {
 struct ReguideResult {
   bool success{false};
   std::string failure;           // why, when !success
-  BsplineTrajectory trajectory;  // time-scaled to the limits (valid on success)
-  double time_scale{1.0};        // final knot interval / initial knot interval
-  int reguide_iterations{0};     // passes of the Alg. 1 loop
-  int solver_iterations{0};      // L-BFGS iterations summed over the passes
-  int guide_assignments{0};      // runs that got new guide points
+  BsplineTrajectory trajectory;  // time-scaled to the limits (valid on success, or last_pass)
+  // On a failure after at least one complete pass (re-guide iterations exhausted): the
+  // trajectory is the last pass's curve, and static_collision / dynamic_collision say what it
+  // meets (for a caller that weighs a contingency).
+  bool last_pass{false};
+  double time_scale{1.0};     // final knot interval / initial knot interval
+  int reguide_iterations{0};  // passes of the Alg. 1 loop
+  int solver_iterations{0};   // L-BFGS iterations summed over the passes
+  int guide_assignments{0};   // runs that got new guide points
   int last_lbfgs_status{0};
   bool static_collision{false};  // state after the last pass
   bool dynamic_collision{false};
@@ -121,7 +130,8 @@ struct TrajectoryChecks {
   static bool staticCollision(const BsplineTrajectory& traj, const StaticMapView& map,
                               double step_m, double t_from, std::vector<bool>* flagged);
   // True if the trajectory from t_from on meets an obstacle within the check horizon;
-  // obstacle positions are predicted `t - t_from` ahead (kPredicted) or held (kCurrent).
+  // obstacle positions are predicted `t - t_from` ahead (kPredicted), held (kCurrent), or
+  // anywhere between the two (kSwept).
   static bool dynamicCollision(const BsplineTrajectory& traj,
                                const std::vector<DynamicObstacle>& obstacles,
                                const ReguideConfig& config, double t_from);

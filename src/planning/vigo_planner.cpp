@@ -37,6 +37,7 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
                     "escape_distance_m",
                     "escape_attempts",
                     "escape_max_bearing_deg",
+                    "contingency_clearance_m",
                     "obstacle_memory_s",
                     "obstacle_memory_growth_mps",
                     "yaw_to_goal",
@@ -70,6 +71,8 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
     c.escape_attempts = nav.getIntInRange("escape_attempts", 0, 64, c.escape_attempts);
     c.escape_max_bearing_deg =
         nav.getInRange("escape_max_bearing_deg", 0.0, 180.0, c.escape_max_bearing_deg);
+    c.contingency_clearance_m =
+        nav.getInRange("contingency_clearance_m", 0.0, 10.0, c.contingency_clearance_m);
     c.obstacle_memory_s = nav.getNonNegative("obstacle_memory_s", c.obstacle_memory_s);
     c.obstacle_memory_growth_mps =
         nav.getInRange("obstacle_memory_growth_mps", 0.0, 10.0, c.obstacle_memory_growth_mps);
@@ -512,12 +515,31 @@ std::optional<BsplineTrajectory> VigoPlanner::escape(
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const auto& a, const auto& b) { return a.first > b.first; });
   const int attempts = std::min<int>(config_.escape_attempts, static_cast<int>(candidates.size()));
+  std::optional<BsplineTrajectory> contingency;
+  double contingency_clearance = -std::numeric_limits<double>::infinity();
   for (int k = 0; k < attempts; ++k) {
     const auto initial =
         initialControlPoints(start, candidates[static_cast<std::size_t>(k)].second, config_);
     if (!initial) continue;
-    const ReguideResult r = optimizer_.optimize(*initial, config_.knot_interval_s, map, obstacles);
+    ReguideResult r = optimizer_.optimize(*initial, config_.knot_interval_s, map, obstacles);
     if (r.success) return r.trajectory;
+    if (config_.contingency_clearance_m > 0.0 && r.last_pass && !r.static_collision) {
+      const double c = predictedClearance(r.trajectory, obstacles, horizon);
+      if (c > contingency_clearance) {
+        contingency_clearance = c;
+        contingency = std::move(r.trajectory);
+      }
+    }
+  }
+  if (contingency) {
+    // Holding: the drone stays where it is while the obstacles walk on (the same sampling).
+    constexpr double kStep = 0.05;
+    const int steps = static_cast<int>(std::ceil(horizon / kStep));
+    const double hold = worstClearance(
+        steps, [&](int k) { return std::min(horizon, k * kStep); },
+        [&](double) { return start.position; }, obstacles);
+    if (hold < config_.contingency_clearance_m && contingency_clearance > hold + kContingencyGainM)
+      return contingency;
   }
   return std::nullopt;
 }

@@ -23,6 +23,10 @@
 
 namespace vigo {
 
+// How much clearer than holding a contingency must be predicted (VigoPlannerConfig::
+// contingency_clearance_m), so that noise in the predictions does not set the drone moving.
+inline constexpr double kContingencyGainM = 0.1;
+
 // Defaults are the paper's method as configs/vigo.yaml states it; the options of ours
 // (escape, obstacle memory, fallback path, yaw along the travel direction) are off.
 struct VigoPlannerConfig {
@@ -54,6 +58,14 @@ struct VigoPlannerConfig {
   // along the heading, so a person behind or beside the drone is not in the obstacle list and
   // a candidate there only looks clear. 180: every direction.
   double escape_max_bearing_deg{180.0};
+  // Contingency instead of a hold (ours): when no escape passes the checks and holding where
+  // the drone is would come within this predicted clearance of a moving obstacle (over the
+  // prediction horizon, time-aligned), fly the escape attempt whose last optimizer pass is
+  // statically collision-free and predicted clearest, if it is clearer than the hold by
+  // kContingencyGainM. It violates only the dynamic safety margin, which holding violates
+  // more. 0: off (hold). Measured and not kept in vigo_plus: crowd.yaml 381 of 420 with 0.8
+  // against 381 (with the rig 395 against 393; results/vigo_plus.md).
+  double contingency_clearance_m{0.0};
   // Obstacle memory (ours, not in the paper): a moving obstacle that left the camera's view
   // stays in the planner's obstacle list for this long, at its last estimate moved by its
   // last velocity (a constant-velocity track coasting without measurements). 0: off.

@@ -482,5 +482,28 @@ TEST(ProvisionalHold, ASingleFailedVoteDoesNotEndTheReport) {
   }
 }
 
+// report_largest_size (ours): a confirmed person walks up to the camera and its last boxes are
+// cut by the view (narrower and shorter). Reported with the largest size of its measured
+// boxes, it keeps its whole footprint and height; without the key, the last box's.
+TEST(ReportedSize, APersonCutByTheViewKeepsItsLargestSize) {
+  PerceptionConfig plus = test::plusPerceptionStruct();
+  for (const bool largest : {false, true}) {
+    plus.tracker.report_largest_size = largest;
+    DynamicObstacleTracker tracker(plus.tracker, plus.dynamic_filter);
+    const int whole = 30, cut = 3;
+    for (int i = 0; i < whole + cut; ++i) {
+      const double t = i * kDt;
+      const Vec3 size = i < whole ? Vec3(0.5, 0.5, 1.8) : Vec3(0.3, 0.5, 1.2);
+      tracker.update({test::personBox(3.0, 1.0 * t, size)}, t, Vec3::Zero());
+    }
+    const std::vector<DynamicObstacle> reported = tracker.dynamicObstacles();
+    ASSERT_EQ(reported.size(), 1u) << largest;
+    const Vec3 expected = largest ? Vec3(0.5, 0.5, 1.8) : Vec3(0.3, 0.5, 1.2);
+    EXPECT_NEAR((reported.front().size - expected).norm(), 0.0, 1e-9)
+        << largest << ": " << reported.front().size.transpose();
+    EXPECT_NEAR(reported.front().position.z(), 0.5 * expected.z(), 1e-9);
+  }
+}
+
 }  // namespace
 }  // namespace vigo

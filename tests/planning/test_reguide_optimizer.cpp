@@ -166,6 +166,33 @@ TEST(ReguideOptimizer, ControlCostKeepsTheLimitsWithoutSlowingDown) {
   }
 }
 
+// The drone flies along y = 0 at the cruise speed and a person stands on its line 1.5 m
+// ahead, just starting to walk away from it (+y, 1 m/s). Time-aligned, the person will have
+// left when the drone gets there; but a person may stop or turn in place at any moment, and
+// the swept check (ours) keeps every point between where it is and where it would be. A person
+// who walks away 1 m beside the line is clear in both (the check radius is 0.80 m here).
+TEST(TrajectoryChecks, TheSweptCheckKeepsWhereAPersonMayStop) {
+  VigoPlannerConfig cfg = plusConfig();
+  const BsplineTrajectory traj(initial(Vec3(0, 0, 1), Vec3(4, 0, 1), cfg), cfg.knot_interval_s);
+  DynamicObstacle on_line;
+  on_line.position = Vec3(1.5, 0.0, 0.9);
+  on_line.velocity = Vec3(0.0, 1.0, 0.0);
+  on_line.size = Vec3(0.5, 0.5, 1.8);
+  DynamicObstacle beside = on_line;
+  beside.position.y() = 1.0;
+  ReguideConfig c = cfg.optimizer;
+  c.dynamic_check_horizon_s = 3.0;
+  c.dynamic_check = DynamicCheckMode::kPredicted;
+  EXPECT_FALSE(TrajectoryChecks::dynamicCollision(traj, {on_line}, c, 0.0));
+  EXPECT_FALSE(TrajectoryChecks::dynamicCollision(traj, {beside}, c, 0.0));
+  c.dynamic_check = DynamicCheckMode::kSwept;
+  EXPECT_TRUE(TrajectoryChecks::dynamicCollision(traj, {on_line}, c, 0.0));
+  EXPECT_FALSE(TrajectoryChecks::dynamicCollision(traj, {beside}, c, 0.0));
+  // A person at rest: swept and current agree.
+  on_line.velocity.setZero();
+  EXPECT_TRUE(TrajectoryChecks::dynamicCollision(traj, {on_line}, c, 0.0));
+}
+
 TEST(ReguideOptimizer, BlockedProblemFailsWithAReason) {
   GridMap map(Vec3(-2, -6, 0), Vec3(16, 12, 3), 0.1, 0.3);
   map.addBox(Box3{Vec3(4, 0, 1.5), Vec3(0.4, 12.0, 3.0)});  // wall across the whole map

@@ -264,6 +264,28 @@ TEST(VigoPlanner, EscapesAPersonWalkingAtItWhenPlanningFails) {
   EXPECT_LT(h.min_person_distance, 0.2);
 }
 
+// The goal is walled off and a person walks at the drone from 1.8 m ahead at 1.5 m/s: no
+// escape keeps the 0.8 m safety distance within the second it has, so every escape fails its
+// dynamic check. Without the contingency (vigo_plus today) the drone holds and is walked into;
+// with it (ours, navigation.contingency_clearance_m) it flies the clearest escape attempt,
+// which passes closer than the safety distance but does not meet the person.
+TEST(VigoPlanner, FliesTheClearestEscapeInsteadOfHoldingWhenNoneIsSafe) {
+  GridMap map(Vec3(-6, -6, 0), Vec3(22, 12, 3), 0.1, 0.3);
+  map.addBox(Box3{Vec3(3, 0, 1.5), Vec3(0.4, 12.0, 3.0)});  // wall across the whole map
+  const DynamicObstacle walker = person(1, Vec3(1.8, 0.0, 0.9), Vec3(-1.5, 0.0, 0.0));
+  VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+  ASSERT_EQ(cfg.contingency_clearance_m, 0.0);
+  VigoPlanner holding(cfg);
+  const Outcome h = fly(holding, map, Vec3(0, 0, 1), Vec3(8, 0, 1), {walker}, 3.0);
+  EXPECT_LT(h.min_person_distance, 0.1);
+  cfg.contingency_clearance_m = 1.0;
+  VigoPlanner moving(cfg);
+  const Outcome m = fly(moving, map, Vec3(0, 0, 1), Vec3(8, 0, 1), {walker}, 3.0);
+  EXPECT_GT(m.min_person_distance, 0.5);  // centre to centre: the half widths are 0.25 each
+  EXPECT_GT(m.failures, 0);
+  std::printf("holding %.2f m, contingency %.2f m\n", h.min_person_distance, m.min_person_distance);
+}
+
 // The goal is walled off and two people walk at the drone from ahead, one on each side of
 // its way: the clearest escape by predicted clearance is straight back, where the camera does
 // not look (a person walking up from behind would not be in the obstacle list). With
