@@ -63,8 +63,11 @@ void addCheckCommand(CLI::App& app, Runner* run) {
       return 0;
     }
     const std::string dir = configsDirFor(*suite, *configs);
-    // Every method must resolve, with a valid rig if it has one.
-    for (const auto& m : s.methods) rigExtraYawsDeg(loadMethod(m, dir));
+    // Every method must resolve, and its planner, perception and rig must build.
+    for (const auto& m : s.methods) {
+      const MethodSpec spec = loadMethod(m, dir);
+      if (!s.environments.empty()) validateMethod(spec, s.environments.front().bounds());
+    }
     std::cout << "suite " << s.name << " (" << s.file << "): seed " << s.seed << ", " << s.runs
               << " runs\n";
     std::cout << "  moving: "

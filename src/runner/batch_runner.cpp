@@ -17,6 +17,7 @@
 
 #include "results/code_version.h"
 #include "results/episode_fields.h"
+#include "runner/method_registry.h"
 #include "runner/worker_pool.h"
 
 namespace vigo {
@@ -102,6 +103,10 @@ Experiment assembleExperiment(const EpisodeRunner& runner, const std::vector<std
   std::vector<std::string> settings;
   for (const auto& m : methods) {
     e.specs.push_back(runner.method(m));
+    // A bad key of a method is an error now, before the database is opened, not at its first
+    // episode.
+    if (!runner.suite().environments.empty())
+      validateMethod(e.specs.back(), runner.suite().environments.front().bounds());
     settings.push_back(m + "\n" + e.specs.back().settings());
   }
   e.info.suite_name = name;

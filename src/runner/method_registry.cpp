@@ -104,6 +104,12 @@ std::vector<double> rigExtraYawsDeg(const MethodSpec& method) {
   return yaws;
 }
 
+void validateMethod(const MethodSpec& method, const Box3& world_bounds) {
+  (void)makePlanner(method);
+  (void)makeMethodPerception(method, world_bounds);
+  (void)rigExtraYawsDeg(method);
+}
+
 std::string defaultConfigsDir(const std::string& suite_file) {
   // The nearest configs/ folder above the suite file (scenarios/ and configs/ are siblings in
   // the repository; test suites live deeper).

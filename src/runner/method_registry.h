@@ -35,6 +35,10 @@ std::unique_ptr<Perception> makeMethodPerception(const MethodSpec& method,
 inline constexpr std::size_t kMaxExtraCameras = 5;
 std::vector<double> rigExtraYawsDeg(const MethodSpec& method);
 
+// Builds the method's planner and perception (for a world of `world_bounds`) and reads its
+// rig, so that a bad key or value is a ConfigError before anything runs or is written.
+void validateMethod(const MethodSpec& method, const Box3& world_bounds);
+
 // Where configs/ is: next to the suite's scenarios/ folder if present, else the source tree.
 std::string defaultConfigsDir(const std::string& suite_file);
 

@@ -160,6 +160,21 @@ TEST(BenchCli, BadInputLeavesExistingDataUntouched) {
   EXPECT_NE(r.code, 0);
   r = sh("bench " + kTiny + " --methods straight --runs 1 --shard 3/2 --resume -q --db " + good);
   EXPECT_NE(r.code, 0);
+  // A method with a bad key is refused before anything runs: its key is named, the database
+  // is untouched, and a new one is not created.
+  const std::string cfg = dir() + "/bad_key_configs";
+  fs::create_directories(cfg);
+  fs::copy(std::string(VIGO_SOURCE_DIR) + "/configs", cfg,
+           fs::copy_options::overwrite_existing | fs::copy_options::recursive);
+  std::ofstream(cfg + "/straight_typo.yaml") << "base: straight\nplanner:\n  speed_typo: 1\n";
+  r = sh("bench " + kTiny + " --methods straight_typo --configs " + cfg + " --resume -q --db " +
+         good);
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("speed_typo"), std::string::npos) << r.out;
+  const std::string fresh = db("never_written.sqlite");
+  r = sh("bench " + kTiny + " --methods straight_typo --configs " + cfg + " -q --db " + fresh);
+  EXPECT_NE(r.code, 0);
+  EXPECT_FALSE(fs::exists(fresh));
   EXPECT_EQ(bytes(good), before);
 
   // Merging databases of different suites is refused.
