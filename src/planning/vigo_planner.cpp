@@ -391,13 +391,22 @@ void VigoPlanner::retryFromAstarPath(const BsplineState& start, const Vec3& loca
   }
 }
 
-double predictedClearance(const BsplineTrajectory& traj,
-                          const std::vector<DynamicObstacle>& obstacles, double horizon_s) {
+namespace {
+// worstClearance at samples 0.05 s apart over [0, horizon_s].
+template <typename PositionAt>
+double clearanceOverHorizon(double horizon_s, PositionAt position_at,
+                            const std::vector<DynamicObstacle>& obstacles) {
   constexpr double kStep = 0.05;
   const int steps = static_cast<int>(std::ceil(horizon_s / kStep));
   return worstClearance(
-      steps, [&](int k) { return std::min(horizon_s, k * kStep); },
-      [&](double t) { return traj.position(std::min(t, traj.duration())); }, obstacles);
+      steps, [&](int k) { return std::min(horizon_s, k * kStep); }, position_at, obstacles);
+}
+}  // namespace
+
+double predictedClearance(const BsplineTrajectory& traj,
+                          const std::vector<DynamicObstacle>& obstacles, double horizon_s) {
+  return clearanceOverHorizon(
+      horizon_s, [&](double t) { return traj.position(std::min(t, traj.duration())); }, obstacles);
 }
 
 void VigoPlanner::chooseCandidate(const BsplineState& start, const Vec3& local_goal,
@@ -532,12 +541,9 @@ std::optional<BsplineTrajectory> VigoPlanner::escape(
     }
   }
   if (contingency) {
-    // Holding: the drone stays where it is while the obstacles walk on (the same sampling).
-    constexpr double kStep = 0.05;
-    const int steps = static_cast<int>(std::ceil(horizon / kStep));
-    const double hold = worstClearance(
-        steps, [&](int k) { return std::min(horizon, k * kStep); },
-        [&](double) { return start.position; }, obstacles);
+    // Holding: the drone stays where it is while the obstacles walk on.
+    const double hold = clearanceOverHorizon(
+        horizon, [&](double) { return start.position; }, obstacles);
     if (hold < config_.contingency_clearance_m && contingency_clearance > hold + kContingencyGainM)
       return contingency;
   }
