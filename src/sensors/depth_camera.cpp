@@ -59,6 +59,44 @@ void ensureContext(int width, int height) {
     throw MujocoError("OSMesaMakeCurrent failed");
 }
 
+// Drop the scene's model geoms whose bounding sphere lies wholly outside the camera's view
+// (behind it or beyond a side plane), so that llvmpipe neither transforms nor clips them.
+// They would have drawn no pixel, so the depth image is the same bits. Geoms without a model
+// bound (the floor plane, decor) are always kept; the margin is far above float rounding.
+bool g_culling_allowed = true;
+
+// Returns the number of geoms dropped.
+int cullOutsideView(mjvScene* scn, double aspect) {
+  if (!g_culling_allowed) return 0;
+  const mjvGLCamera& c = scn->camera[0];
+  const double f[3] = {c.forward[0], c.forward[1], c.forward[2]};
+  const double u[3] = {c.up[0], c.up[1], c.up[2]};
+  const double r[3] = {f[1] * u[2] - f[2] * u[1], f[2] * u[0] - f[0] * u[2],
+                       f[0] * u[1] - f[1] * u[0]};
+  const double top = std::max(std::abs(c.frustum_top), std::abs(c.frustum_bottom));
+  const double tan_v = top / c.frustum_near;
+  const double tan_h = tan_v * aspect + std::abs(c.frustum_center) / c.frustum_near;
+  const double sec_v = std::sqrt(1.0 + tan_v * tan_v), sec_h = std::sqrt(1.0 + tan_h * tan_h);
+  int kept = 0;
+  for (int i = 0; i < scn->ngeom; ++i) {
+    const mjvGeom& g = scn->geoms[i];
+    if (g.modelrbound > 0.0f) {
+      const double p[3] = {g.pos[0] - c.pos[0], g.pos[1] - c.pos[1], g.pos[2] - c.pos[2]};
+      const double x = p[0] * r[0] + p[1] * r[1] + p[2] * r[2];
+      const double y = p[0] * u[0] + p[1] * u[1] + p[2] * u[2];
+      const double z = p[0] * f[0] + p[1] * f[1] + p[2] * f[2];
+      const double rb = 1.01 * g.modelrbound + 0.01;
+      if (z < -rb || std::abs(x) - z * tan_h > rb * sec_h || std::abs(y) - z * tan_v > rb * sec_v)
+        continue;
+    }
+    if (kept != i) scn->geoms[kept] = g;
+    ++kept;
+  }
+  const int culled = scn->ngeom - kept;
+  scn->ngeom = kept;
+  return culled;
+}
+
 }  // namespace
 
 DepthCamera::DepthCamera(World& world, const CameraSpec& spec, std::uint64_t noise_seed, int camera)
@@ -95,6 +133,8 @@ DepthCamera::DepthCamera(World& world, const CameraSpec& spec, std::uint64_t noi
 
 DepthCamera::~DepthCamera() = default;
 
+void DepthCamera::setCullingAllowed(bool allowed) { g_culling_allowed = allowed; }
+
 void DepthCamera::render(DepthFrame* frame) {
   const mjModel* m = world_.model();
   mjData* d = world_.data();
@@ -102,15 +142,23 @@ void DepthCamera::render(DepthFrame* frame) {
   OffscreenView& v = *view_;
   mjr_setBuffer(mjFB_OFFSCREEN, &v.con);
   mjv_updateScene(m, d, &v.opt, nullptr, &v.cam, mjCAT_STATIC | mjCAT_DYNAMIC, &v.scn);
+  last_culled_ = cullOutsideView(&v.scn, static_cast<double>(spec_.width) / spec_.height);
   const mjrRect vp{0, 0, spec_.width, spec_.height};
   // Depth only: the colour buffer is never read, so it is neither cleared nor written (a
   // quarter of llvmpipe's work). Depth values depend only on the geometry, so they are the
   // same bits as with colour on. The mask is restored for other cameras (the chase view).
   glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  // mjr_render clears depth but not stencil, which llvmpipe does as a read-modify-write of
+  // every depth-stencil word; a clear of both first, before anything is drawn, merges with
+  // it into one plain fill (bench_depth: -0.09 ms). Nothing uses the stencil.
+  glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
   mjr_render(vp, &v.scn, &v.con);
-  // The 24-bit buffer as integers (Mesa's copy path; mjr_readPixels asks for floats, which
-  // costs a second pass), converted exactly as the float read-back would be.
-  glReadPixels(0, 0, spec_.width, spec_.height, GL_DEPTH_COMPONENT, GL_UNSIGNED_INT, raw_.data());
+  // The 24-bit depth as integers in the high bits of each word, stencil in the low byte
+  // (GL_UNSIGNED_INT_24_8: Mesa copies the depth-stencil words, where GL_DEPTH_COMPONENT
+  // unpacks them; mjr_readPixels asks for floats, which costs a second pass), converted
+  // exactly as the float read-back would be.
+  glReadPixels(0, 0, spec_.width, spec_.height, GL_DEPTH_STENCIL, GL_UNSIGNED_INT_24_8,
+               raw_.data());
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
 
   frame->time_s = d->time;

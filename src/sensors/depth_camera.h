@@ -30,6 +30,11 @@ class DepthCamera {
   // Noise (if enabled) is drawn from this camera's own generator.
   void render(DepthFrame* frame);
   const CameraIntrinsics& intrinsics() const { return intr_; }
+  // Geoms left out of the last frame's draw because they lie wholly outside the view (the
+  // image is the same bits without them). setCullingAllowed(false) draws every geom (tests
+  // compare the two).
+  int lastCulledGeoms() const { return last_culled_; }
+  static void setCullingAllowed(bool allowed);
 
  private:
   World& world_;
@@ -40,6 +45,7 @@ class DepthCamera {
   Rng rng_;
   std::optional<OffscreenView> view_;  // made once the process's GL context exists
   std::vector<std::uint32_t> raw_;     // the depth buffer as read back (24-bit values)
+  int last_culled_{0};
 };
 
 // Write a depth frame as a 16-bit PNG in millimetres (0 = invalid).

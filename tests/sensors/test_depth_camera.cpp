@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "sensors/depth_camera.h"
 #include "sim/scenario.h"
@@ -138,6 +139,44 @@ TEST(DepthCamera, DroneGeomsAreInvisibleToItsCamera) {
   const SuiteSpec s = loadSuite(kData + "tiny_suite.yaml");
   const DepthFrame f = renderAt(s, "wall", Vec3(0, 0, 4), 0.0);
   for (float z : f.depth_m) ASSERT_GT(z, 4.0f);
+}
+
+TEST(DepthCamera, LeavingOutGeomsOutsideTheViewKeepsTheImageBitForBit) {
+  // The forest and the corridor of the paper suite, with their people, from every trajectory's
+  // start looking along it and turned by 60 and 150 degrees: the frame drawn without the geoms
+  // that lie wholly outside the view equals the frame drawn with every geom, bit for bit, and
+  // geoms were left out (else this would test nothing).
+  SuiteSpec s = loadSuite(std::string(VIGO_SOURCE_DIR) + "/scenarios/paper.yaml");
+  s.camera.noise = false;
+  long culled = 0;
+  for (const char* name : {"forest", "corridor"}) {
+    const EnvironmentSpec& env = s.environment(name);
+    auto movers =
+        instantiateMovingObstacles(env, runSeed(s.seed, env.name, 0), env.goals[0], 1.5, 40);
+    World world(env, std::move(movers), s.camera, s.episode, env.goals[0], 0.0);
+    DepthCamera cam(world, s.camera, 1);
+    for (int g = 0; g < env.numTrajectories(); ++g) {
+      for (const double turn : {0.0, 1.047, 2.618}) {
+        const Vec3 a = env.goals[g], b = env.goals[g + 1];
+        world.setVehiclePose(a, std::atan2(b.y() - a.y(), b.x() - a.x()) + turn);
+        world.placeMovers(1.7 * g);
+        world.updateKinematics();
+        DepthFrame with, without;
+        DepthCamera::setCullingAllowed(false);
+        cam.render(&without);
+        EXPECT_EQ(cam.lastCulledGeoms(), 0);
+        DepthCamera::setCullingAllowed(true);
+        cam.render(&with);
+        culled += cam.lastCulledGeoms();
+        ASSERT_EQ(with.depth_m.size(), without.depth_m.size());
+        long differ = 0;
+        for (std::size_t i = 0; i < with.depth_m.size(); ++i)
+          differ += std::memcmp(&with.depth_m[i], &without.depth_m[i], sizeof(float)) != 0;
+        EXPECT_EQ(differ, 0) << name << " trajectory " << g << " turned " << turn;
+      }
+    }
+  }
+  EXPECT_GT(culled, 0);
 }
 
 }  // namespace vigo
