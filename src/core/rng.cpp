@@ -25,28 +25,12 @@ std::uint64_t deriveSeed(std::uint64_t parent, std::uint64_t index) {
   return splitmix64(parent ^ splitmix64(index + 0x632BE59BD9B4E019ULL));
 }
 
-namespace {
-std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-}  // namespace
-
 Rng::Rng(std::uint64_t seed) {
   std::uint64_t x = seed;
   for (auto& s : s_) {
     x = splitmix64(x);
     s = x;
   }
-}
-
-std::uint64_t Rng::next() {
-  const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
-  const std::uint64_t t = s_[1] << 17;
-  s_[2] ^= s_[0];
-  s_[3] ^= s_[1];
-  s_[1] ^= s_[2];
-  s_[0] ^= s_[3];
-  s_[2] ^= t;
-  s_[3] = rotl(s_[3], 45);
-  return result;
 }
 
 double Rng::uniform01() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }

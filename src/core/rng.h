@@ -19,7 +19,17 @@ std::uint64_t deriveSeed(std::uint64_t parent, std::uint64_t index);
 class Rng {
  public:
   explicit Rng(std::uint64_t seed);
-  std::uint64_t next();
+  std::uint64_t next() {  // inline: the depth noise takes one word per five pixels
+    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
+    const std::uint64_t t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = rotl(s_[3], 45);
+    return result;
+  }
   double uniform01();                    // [0, 1)
   double uniform(double lo, double hi);  // [lo, hi)
   int uniformInt(int lo, int hi);        // [lo, hi] inclusive
@@ -27,6 +37,7 @@ class Rng {
   double normal(double mean, double stddev) { return mean + stddev * normal(); }
 
  private:
+  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   std::uint64_t s_[4];
   bool has_spare_{false};
   double spare_{0.0};

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstring>
+#include <limits>
 
 namespace vigo {
 
@@ -34,6 +35,46 @@ void convertScalar(const std::uint32_t* buffer, const DepthConversion& c, float*
     for (int col = 0; col < c.width; ++col)
       dst[col] = toMetres(bufferValue(src[col]), nf, f, fmn, c.min_range_m, c.max_range_m);
   }
+}
+
+// The 24-bit buffer values whose z-depth is valid form one interval [lo, hi]: the value to
+// z-depth map is monotone (each rounded step of it is), so binary search finds the ends on
+// the scalar conversion itself. lo > hi when no value is valid.
+struct ValidBufferRange {
+  std::int32_t lo{1}, hi{0};
+};
+ValidBufferRange validBufferRange(const DepthConversion& c) {
+  const double nf = c.near_m * c.far_m, f = c.far_m, fmn = c.far_m - c.near_m;
+  const auto z = [&](std::uint32_t d24) {
+    return toMetres(bufferValue(d24 << 8), nf, f, fmn, c.min_range_m, c.max_range_m);
+  };
+  // Below the range z is 0, then valid, then 0 again past max_range and at "nothing hit"
+  // (b = 1): the first value that reaches min_range, and the last that is not past max_range.
+  const auto zAt = [&](std::uint32_t d24) {
+    const float b = bufferValue(d24 << 8);
+    return b < 1.0f ? static_cast<float>(nf / (f - static_cast<double>(b) * fmn))
+                    : std::numeric_limits<float>::infinity();
+  };
+  // The first 24-bit value in [0, 2^24] for which `past` holds (past is monotone).
+  const auto firstWhere = [](auto past) {
+    std::uint32_t a = 0, b = 0x1000000;
+    while (a < b) {
+      const std::uint32_t m = a + (b - a) / 2;
+      if (past(m))
+        b = m;
+      else
+        a = m + 1;
+    }
+    return a;
+  };
+  const std::uint32_t first = firstWhere([&](std::uint32_t d) { return zAt(d) >= c.min_range_m; });
+  const std::uint32_t a = firstWhere([&](std::uint32_t d) { return zAt(d) > c.max_range_m; });
+  ValidBufferRange r;
+  if (first < a && z(first) != 0.0f && z(a - 1) != 0.0f) {
+    r.lo = static_cast<std::int32_t>(first);
+    r.hi = static_cast<std::int32_t>(a - 1);
+  }
+  return r;
 }
 
 // For a lane mask m of 8 pixels, lane i's rank among the set lanes (the expand permutation).
@@ -93,6 +134,10 @@ __attribute__((target("avx2,popcnt"))) void convertAvx2(const std::uint32_t* buf
   const __m256 zero = _mm256_setzero_ps(), kv = _mm256_set1_ps(k);
   const double nfs = c.near_m * c.far_m, fs = c.far_m, fmns = c.far_m - c.near_m;
   const ExpandTable& expand = expandTable();
+  // Eight pixels that all lie outside the valid buffer values (nothing hit, too near or too
+  // far) are 0 without the divisions.
+  const ValidBufferRange range = validBufferRange(c);
+  const __m256i range_lo = _mm256_set1_epi32(range.lo), range_hi = _mm256_set1_epi32(range.hi);
   long j = 0;  // valid pixels so far (noise draws used)
   for (int row = 0; row < c.height; ++row) {
     const std::uint32_t* src = buffer + static_cast<std::size_t>(c.height - 1 - row) * c.width;
@@ -102,6 +147,12 @@ __attribute__((target("avx2,popcnt"))) void convertAvx2(const std::uint32_t* buf
     for (; col + 8 <= c.width; col += 8) {
       const __m256i u =
           _mm256_srli_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(src + col)), 8);
+      const __m256i outside =
+          _mm256_or_si256(_mm256_cmpgt_epi32(range_lo, u), _mm256_cmpgt_epi32(u, range_hi));
+      if (_mm256_movemask_epi8(outside) == -1) {
+        _mm256_storeu_ps(dst + col, zero);
+        continue;
+      }
       const __m256 z = _mm256_set_m128(
           toMetres4(_mm256_extracti128_si256(u, 1), scale, nf, fv, fmn, one, zmin4, zmax4),
           toMetres4(_mm256_castsi256_si128(u), scale, nf, fv, fmn, one, zmin4, zmax4));

@@ -2,6 +2,7 @@
 // generator in the same state as the scalar reference (conversion, then applyDepthNoise).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "sensors/depth_convert.h"
@@ -66,6 +67,37 @@ TEST(DepthConvert, FastPathEqualsTheScalarPathBitForBit) {
       }
       EXPECT_EQ(ra.next(), rb.next());  // the same number of draws
     }
+  }
+}
+
+TEST(DepthConvert, TheFastPathKeepsTheEndsOfTheValidRangeBitForBit) {
+  // Every 24-bit value in a window around each end of the valid range (0.2 m and 10 m) and
+  // at "nothing hit", in runs of eight: the fast path leaves out the divisions where all
+  // eight values are invalid, and must find exactly the values the scalar path keeps.
+  const int w = 640, h = 480;
+  const DepthConversion c = conversion(w, h);
+  const auto d24At = [&](double z) {  // the buffer value of z-depth z
+    const double d = c.far_m * (z - c.near_m) / (z * (c.far_m - c.near_m));
+    return static_cast<std::int64_t>(d * 0xffffff);
+  };
+  for (const std::int64_t centre : {d24At(0.2), d24At(10.0), std::int64_t{0xffffff}}) {
+    std::vector<std::uint32_t> buf(static_cast<std::size_t>(w) * h);
+    for (std::size_t i = 0; i < buf.size(); ++i) {
+      const std::int64_t v =
+          centre - static_cast<std::int64_t>(buf.size() / 2) + static_cast<std::int64_t>(i);
+      const auto z = static_cast<std::uint32_t>(std::clamp<std::int64_t>(v, 0, 0xffffff));
+      buf[i] = (z << 8) | (z >> 16);
+    }
+    DepthNoiseConfig n;
+    n.enabled = false;
+    Rng ra(1), rb(1);
+    std::vector<float> fast, ref;
+    depthBufferToMetres(buf.data(), c, n, ra, fast);
+    depthBufferToMetresScalar(buf.data(), c, n, rb, ref);
+    expectSameBits(fast, ref);
+    const long valid = std::count_if(ref.begin(), ref.end(), [](float z) { return z > 0.0f; });
+    EXPECT_GT(valid, 0) << centre;  // the window holds both kinds of value
+    EXPECT_LT(valid, static_cast<long>(ref.size())) << centre;
   }
 }
 
