@@ -540,14 +540,10 @@ void OccupancyMap::integrateDepthFrame(const DepthFrame& frame) {
                   ray_kind_.data());
     else
       std::fill(ray_kind_.begin(), ray_kind_.end(), kRaySlow);
-    const int scratch_last = static_cast<int>(scratch_.size()) - 1;
+    // (Prefetching the scratch voxel of the ray 8 pixels ahead cost more than it saved: CI
+    // suite, perception 0.89 -> 0.82 ms per frame without it.)
     for (int ku = 0; ku < n_cols; ++ku) {
       const int j = reverse_cols ? n_cols - 1 - ku : ku;
-      if (avx2 && ku + 8 < n_cols) {  // the scratch voxel of the ray 8 pixels ahead
-        const int a = reverse_cols ? j - 8 : j + 8;
-        const int sa = voxel_x_[a] + voxel_y_[a] * s1 + voxel_z_[a] * s2 - so;
-        __builtin_prefetch(scratch + std::clamp(sa, 0, scratch_last), 1);
-      }
       std::uint8_t kind = ray_kind_[j];
       double end[3];
       int x, y, zi;
