@@ -1,5 +1,6 @@
 add_library(vigo_core
   config.cpp
+  order_statistics.cpp
   rng.cpp
   types.cpp
 )

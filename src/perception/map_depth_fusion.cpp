@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <limits>
 
+#include "core/order_statistics.h"
+
 namespace vigo {
 
 MapDepthFusionConfig MapDepthFusionConfig::fromConfig(const ConfigNode& node) {
@@ -366,12 +368,7 @@ void MapDepthFusion::refineFootprints(std::vector<FusedObstacle>& fused,
       const auto rank = [&a](double q) {
         return std::min(a.size() - 1, static_cast<std::size_t>(q * (a.size() - 1) + 0.5));
       };
-      const auto lo_it = a.begin() + static_cast<std::ptrdiff_t>(rank(t));
-      const auto hi_it = a.begin() + static_cast<std::ptrdiff_t>(rank(1.0 - t));
-      std::nth_element(a.begin(), lo_it, a.end());
-      lo_q = *lo_it;
-      if (hi_it > lo_it) std::nth_element(lo_it + 1, hi_it, a.end());
-      hi_q = *hi_it;
+      twoOrderStatistics(a, rank(t), rank(1.0 - t), lo_q, hi_q);
     };
     double x0, x1, y0, y1;
     extent(xs, x0, x1);
