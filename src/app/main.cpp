@@ -1,4 +1,6 @@
 // vigo: the ViGO bench command line.
+#include <malloc.h>
+
 #include <iostream>
 #include <map>
 
@@ -10,6 +12,13 @@
 #include "sim/mujoco_support.h"
 
 int main(int argc, char** argv) {
+  // An episode allocates its world-sized arrays (the occupancy map: tens of MB) and frees them
+  // at its end. By default glibc returns such blocks to the system, so every episode of a
+  // worker paid again for the fresh pages' faults (30 ms per forest episode, 6 % of its
+  // time). Kept in the heap instead, the next episode reuses the same pages. Blocks above
+  // 32 MB (glibc's bound for this setting) are still mapped apart.
+  mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
+  mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024);
   CLI::App app{
       "ViGO bench: a deterministic headless simulator and benchmark of vision-aided UAV "
       "navigation among static and moving obstacles (ViGO, ICRA 2023).\n"
