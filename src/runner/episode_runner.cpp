@@ -47,7 +47,15 @@ EpisodeRunner::EpisodeRunner(const SuiteSpec& suite, std::string configs_dir)
     : suite_(suite), configs_dir_(std::move(configs_dir)) {}
 
 MethodSpec EpisodeRunner::method(const std::string& name) const {
-  MethodSpec m = loadMethod(name, configs_dir_);
+  MethodSpec m;
+  {
+    const std::lock_guard<std::mutex> lock(loaded_mutex_);
+    auto it = loaded_.find(name);
+    if (it == loaded_.end()) it = loaded_.emplace(name, loadMethod(name, configs_dir_)).first;
+    m = it->second;
+  }
+  // A deep copy: YAML nodes share their data, and no caller may change the kept one.
+  m.resolved = YAML::Clone(m.resolved);
   if (override_.IsDefined() && override_.IsMap()) m.resolved = mergeYaml(m.resolved, override_);
   return m;
 }

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <functional>
+#include <map>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -61,6 +63,11 @@ class EpisodeRunner {
   void setMethodOverride(const YAML::Node& override_node) {
     override_ = YAML::Clone(override_node);
   }
+  // The method's configuration (with the override). A method's files are read at its first
+  // use and kept for the runner's life: `vigo bench` reads them before it records the
+  // experiment's settings and starts its workers, so an edit of a config file during a run
+  // cannot change later episodes of an experiment recorded with the old settings. A fresh
+  // runner reads the files again.
   MethodSpec method(const std::string& name) const;
   const std::string& configsDir() const { return configs_dir_; }
 
@@ -68,6 +75,8 @@ class EpisodeRunner {
   const SuiteSpec& suite_;
   std::string configs_dir_;
   YAML::Node override_;
+  mutable std::mutex loaded_mutex_;
+  mutable std::map<std::string, MethodSpec> loaded_;  // as read, before the override
 };
 
 // Digest of a flown trajectory: FNV-1a 64 over the odometry samples and the outcome.

@@ -178,4 +178,32 @@ TEST(Methods, ARigEpisodeIsDeterministicAndUsesItsCameras) {
   EXPECT_EQ(a.outcome, Outcome::Success) << a.reason;
 }
 
+TEST(Methods, ARunnerKeepsTheConfigurationItFirstReadAndHandsOutCopies) {
+  // A method file edited while a runner is in use (a long bench) does not change what the
+  // runner flies: the experiment's settings were recorded from the first read. A new runner
+  // reads the file again. What the runner hands out is a copy.
+  const SuiteSpec s = loadSuite(kData + "tiny_suite.yaml");
+  const std::string dir = ::testing::TempDir() + "/vigo_methods_kept";
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy(
+      kConfigs, dir,
+      std::filesystem::copy_options::overwrite_existing | std::filesystem::copy_options::recursive);
+  const auto write = [&](double horizon) {
+    std::ofstream(dir + "/vigo_edited.yaml")
+        << "base: vigo\nplanner:\n  dynamic_cost:\n    check_horizon_s: " << horizon << "\n";
+  };
+  const auto horizon = [](const MethodSpec& m) {
+    return m.resolved["planner"]["dynamic_cost"]["check_horizon_s"].as<double>();
+  };
+  write(1.5);
+  const EpisodeRunner runner(s, dir);
+  MethodSpec first = runner.method("vigo_edited");
+  EXPECT_EQ(horizon(first), 1.5);
+  write(2.5);
+  EXPECT_EQ(horizon(runner.method("vigo_edited")), 1.5);
+  EXPECT_EQ(horizon(EpisodeRunner(s, dir).method("vigo_edited")), 2.5);
+  first.resolved["planner"]["dynamic_cost"]["check_horizon_s"] = 9.0;
+  EXPECT_EQ(horizon(runner.method("vigo_edited")), 1.5);
+}
+
 }  // namespace vigo
