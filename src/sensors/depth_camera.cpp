@@ -59,12 +59,12 @@ void ensureContext(int width, int height) {
     throw MujocoError("OSMesaMakeCurrent failed");
 }
 
+bool g_culling_allowed = true;
+
 // Drop the scene's model geoms whose bounding sphere lies wholly outside the camera's view
 // (behind it or beyond a side plane), so that llvmpipe neither transforms nor clips them.
 // They would have drawn no pixel, so the depth image is the same bits. Geoms without a model
 // bound (the floor plane, decor) are always kept; the margin is far above float rounding.
-bool g_culling_allowed = true;
-
 // Returns the number of geoms dropped.
 int cullOutsideView(mjvScene* scn, double aspect) {
   if (!g_culling_allowed) return 0;

@@ -16,8 +16,9 @@ struct DepthConversion {
   double fx{0.0};                              // focal length (px), for the noise model
 };
 
-// `buffer`: width x height depth values as glReadPixels returns them for GL_UNSIGNED_INT from
-// a 24-bit depth buffer (rows bottom-up; the 24 bits in the high bits). Writes `depth_m`
+// `buffer`: width x height depth values as glReadPixels returns them for GL_UNSIGNED_INT or
+// GL_UNSIGNED_INT_24_8 from a 24-bit depth buffer (rows bottom-up; the 24 bits in the high
+// bits, the low byte ignored). Writes `depth_m`
 // (rows top-down) and applies the noise if enabled, drawing from `rng`.
 //
 // Bit for bit what the float read-back gives followed by the scalar conversion and
