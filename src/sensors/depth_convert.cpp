@@ -18,10 +18,15 @@ inline float bufferValue(std::uint32_t u) {
   return static_cast<float>((u >> 8) * scale);
 }
 
+// z-depth of a buffer value below 1 (1 means nothing was hit), before the range test.
+inline float zDepth(float b, double nf, double f, double fmn) {
+  return static_cast<float>(nf / (f - static_cast<double>(b) * fmn));
+}
+
 inline float toMetres(float b, double nf, double f, double fmn, float zmin, float zmax) {
   float z = 0.0f;
   if (b < 1.0f) {
-    z = static_cast<float>(nf / (f - static_cast<double>(b) * fmn));
+    z = zDepth(b, nf, f, fmn);
     if (z < zmin || z > zmax) z = 0.0f;
   }
   return z;
@@ -39,21 +44,17 @@ void convertScalar(const std::uint32_t* buffer, const DepthConversion& c, float*
 
 // The 24-bit buffer values whose z-depth is valid form one interval [lo, hi]: the value to
 // z-depth map is monotone (each rounded step of it is), so binary search finds the ends on
-// the scalar conversion itself. lo > hi when no value is valid.
+// the scalar conversion's own arithmetic. lo > hi when no value is valid.
 struct ValidBufferRange {
   std::int32_t lo{1}, hi{0};
 };
 ValidBufferRange validBufferRange(const DepthConversion& c) {
   const double nf = c.near_m * c.far_m, f = c.far_m, fmn = c.far_m - c.near_m;
-  const auto z = [&](std::uint32_t d24) {
-    return toMetres(bufferValue(d24 << 8), nf, f, fmn, c.min_range_m, c.max_range_m);
-  };
-  // Below the range z is 0, then valid, then 0 again past max_range and at "nothing hit"
-  // (b = 1): the first value that reaches min_range, and the last that is not past max_range.
+  // z-depth rising with the buffer value, "nothing hit" (b = 1) beyond every depth. Valid are
+  // the values from the first that reaches min_range to the last that is not past max_range.
   const auto zAt = [&](std::uint32_t d24) {
     const float b = bufferValue(d24 << 8);
-    return b < 1.0f ? static_cast<float>(nf / (f - static_cast<double>(b) * fmn))
-                    : std::numeric_limits<float>::infinity();
+    return b < 1.0f ? zDepth(b, nf, f, fmn) : std::numeric_limits<float>::infinity();
   };
   // The first 24-bit value in [0, 2^24] for which `past` holds (past is monotone).
   const auto firstWhere = [](auto past) {
@@ -70,7 +71,7 @@ ValidBufferRange validBufferRange(const DepthConversion& c) {
   const std::uint32_t first = firstWhere([&](std::uint32_t d) { return zAt(d) >= c.min_range_m; });
   const std::uint32_t a = firstWhere([&](std::uint32_t d) { return zAt(d) > c.max_range_m; });
   ValidBufferRange r;
-  if (first < a && z(first) != 0.0f && z(a - 1) != 0.0f) {
+  if (first < a) {  // zAt within [min_range, max_range], so finite: b < 1
     r.lo = static_cast<std::int32_t>(first);
     r.hi = static_cast<std::int32_t>(a - 1);
   }
