@@ -56,7 +56,7 @@ void addBenchCommand(CLI::App& app, Runner* run) {
       "interrupted run loses nothing and --resume finishes only the missing episodes.");
   struct Opts {
     std::string suite{"scenarios/paper.yaml"}, methods, db, shard{"1/1"}, check, configs;
-    int runs{-1};
+    int runs{-1}, first_run{0};
     double episode_timeout_s{0.0};
     int jobs{static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))};
     bool resume{false}, quiet{false};
@@ -67,6 +67,12 @@ void addBenchCommand(CLI::App& app, Runner* run) {
                   "Comma-separated method names (default: the suite's methods)");
   cmd->add_option("--runs", o->runs, "Number of runs (default: the suite's)")
       ->check(CLI::Range(1, 100000));
+  cmd->add_option("--first-run", o->first_run,
+                  "Index of the first run (default 0). Runs past the suite's own are drawn "
+                  "from the same suite seed: `--first-run 20 --runs 40` on a 20-run suite "
+                  "flies 40 runs that no choice made on the suite has seen (a held-out check)")
+      ->check(CLI::Range(0, 1000000))
+      ->capture_default_str();
   cmd->add_option("--jobs,-j", o->jobs, "Worker processes")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
@@ -112,7 +118,10 @@ void addBenchCommand(CLI::App& app, Runner* run) {
 
     EpisodeRunner runner(suite, configs);
     std::ostringstream cfg;
-    cfg << "suite: " << suite.file << "\nruns: " << runs << "\nshard: " << o->shard << "\nmethods:";
+    cfg << "suite: " << suite.file << "\nruns: " << runs;
+    // Only when set, so that a database of the default runs keeps its provenance (and resumes).
+    if (o->first_run != 0) cfg << "\nfirst_run: " << o->first_run;
+    cfg << "\nshard: " << o->shard << "\nmethods:";
     for (const auto& m : methods) cfg << " " << m;
     cfg << "\n";
     const Experiment experiment =
@@ -129,7 +138,8 @@ void addBenchCommand(CLI::App& app, Runner* run) {
                                   " does not exist");
     ResultStore store = openExperimentStore(db, experiment);
 
-    const std::vector<EpisodeTask> tasks = planEpisodes(suite, methods, runs, shard_k, shard_n);
+    const std::vector<EpisodeTask> tasks =
+        planEpisodes(suite, methods, runs, shard_k, shard_n, o->first_run);
     BatchOptions opts;
     opts.jobs = o->jobs;
     opts.episode_timeout_s = o->episode_timeout_s;

@@ -24,10 +24,10 @@ namespace vigo {
 
 std::vector<EpisodeTask> planEpisodes(const SuiteSpec& suite,
                                       const std::vector<std::string>& methods, int runs,
-                                      int shard_index, int shard_count) {
+                                      int shard_index, int shard_count, int first_run) {
   std::vector<EpisodeTask> all;
   for (const auto& env : suite.environments)
-    for (int run = 0; run < runs; ++run)
+    for (int run = first_run; run < first_run + runs; ++run)
       for (int goal = 1; goal <= env.numTrajectories(); ++goal)
         for (const auto& m : methods) all.push_back(EpisodeTask{m, env.name, run, goal});
   std::vector<EpisodeTask> mine;

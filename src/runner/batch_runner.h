@@ -21,11 +21,12 @@ struct EpisodeTask {
   int run{0}, goal{1};
 };
 
-// Every episode of the suite in a fixed order (environment, run, goal, method); shard K of N
-// (1-based) keeps the tasks whose index is K-1 modulo N.
+// Every episode of the suite in a fixed order (environment, run, goal, method), runs
+// first_run .. first_run + runs - 1; shard K of N (1-based) keeps the tasks whose index is K-1
+// modulo N.
 std::vector<EpisodeTask> planEpisodes(const SuiteSpec& suite,
                                       const std::vector<std::string>& methods, int runs,
-                                      int shard_index, int shard_count);
+                                      int shard_index, int shard_count, int first_run = 0);
 
 struct BatchProgress {
   std::size_t done{0}, total{0};

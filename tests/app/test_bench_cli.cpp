@@ -91,6 +91,21 @@ TEST(BenchCli, SameDatabaseForOneAndTwoJobsAndForMergedShards) {
   EXPECT_EQ(rows(m), ra);
 }
 
+// --first-run: runs 1..1 fly exactly the episodes that run 1 of a two-run database flew.
+TEST(BenchCli, FirstRunFliesTheSameEpisodesAsThoseRunsOfALongerBench) {
+  const std::string both = db("runs01.sqlite"), second = db("run1.sqlite");
+  ASSERT_EQ(sh("bench " + kTiny + " --methods straight --runs 2 -q --db " + both).code, 0);
+  const CmdResult r =
+      sh("bench " + kTiny + " --methods straight --first-run 1 --runs 1 -q --db " + second);
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::istringstream all(rows(both));
+  std::string line, run1;
+  while (std::getline(all, line))
+    if (line.find("/1/") != std::string::npos && line.find("straight/") == 0) run1 += line + "\n";
+  EXPECT_FALSE(run1.empty());
+  EXPECT_EQ(rows(second), run1);
+}
+
 TEST(BenchCli, KilledRunResumesToTheSameTable) {
   const std::string full = db("full.sqlite"), killed = db("killed.sqlite");
   ASSERT_EQ(sh("bench " + kTiny + " " + kMethods + " -q --jobs 1 --db " + full).code, 0);
