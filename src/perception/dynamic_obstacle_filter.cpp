@@ -30,9 +30,11 @@ DynamicObstacleFilterConfig DynamicObstacleFilterConfig::fromConfig(const Config
                    "height_limit_upper_m",
                    "lowest_point_limit_m",
                    "image_border_px",
-                   "view_cut_margin_px"});
+                   "view_cut_margin_px",
+                   "view_cut_sides"});
   c.image_border_px = node.getIntInRange("image_border_px", 0, 10000, c.image_border_px);
   c.view_cut_margin_px = node.getIntInRange("view_cut_margin_px", 0, 10000, c.view_cut_margin_px);
+  c.view_cut_sides = node.getBool("view_cut_sides", c.view_cut_sides);
   c.velocity_threshold_mps =
       node.getNonNegative("velocity_threshold_mps", c.velocity_threshold_mps);
   c.continuity_thresh = node.getInRange("continuity_thresh", -1.0, 1.0, c.continuity_thresh);
@@ -95,12 +97,16 @@ bool DynamicObstacleFilter::isPersonShaped(const Box3& box, const ViewCut& cut) 
   const int m = cfg_.view_cut_margin_px;
   // A hidden part can only add to what is seen: a cut height is a lower bound.
   const bool cut_bottom = cut.bottom < m, cut_height = cut.top < m || cut_bottom;
+  const bool cut_width = cfg_.view_cut_sides && std::min(cut.left, cut.right) < m;
   const double wx = box.size.x(), wy = box.size.y(), h = box.size.z();
   if ((!cut_height && h < cfg_.height_limit_lower_m) || h > cfg_.height_limit_upper_m) return false;
   const double rx = wx / h, ry = wy / h;
-  if (rx < cfg_.size_ratio_lower || (!cut_height && rx > cfg_.size_ratio_upper)) return false;
-  if (ry < cfg_.size_ratio_lower || (!cut_height && ry > cfg_.size_ratio_upper)) return false;
-  if (wx < cfg_.fused_box_width_limit_lower_m && wy < cfg_.fused_box_width_limit_lower_m)
+  const auto ratio_fails = [&](double r) {
+    return (!cut_width && r < cfg_.size_ratio_lower) || (!cut_height && r > cfg_.size_ratio_upper);
+  };
+  if (ratio_fails(rx) || ratio_fails(ry)) return false;
+  if (!cut_width && wx < cfg_.fused_box_width_limit_lower_m &&
+      wy < cfg_.fused_box_width_limit_lower_m)
     return false;
   if (wx > cfg_.fused_box_width_limit_upper_m && wy > cfg_.fused_box_width_limit_upper_m)
     return false;

@@ -76,6 +76,13 @@ struct DynamicObstacleFilterConfig {
   // top and bottom only), probably because the sliding visible part of a static object at the
   // image's side then passes the provisional report, which skips the border gate.
   int view_cut_margin_px{0};
+  // Ours: the same relief for a box cut at the image's left or right side (within
+  // view_cut_margin_px): its widths are lower bounds, so it fails only the bounds its hidden
+  // part cannot mend (too wide, too tall, too short while uncut at the top and bottom). A
+  // person walking into the view from beyond its side is a sliver of 0.1-0.2 m for its first
+  // frames. false: the widths take the whole test. Measured and not kept in vigo_plus: 366 of
+  // 420 on crowd.yaml against 381; it reports the slivers of walls too (results/vigo_plus.md).
+  bool view_cut_sides{false};
   // Person-shape test (metres).
   double size_ratio_lower{0.2};  // width / height and length / height
   double size_ratio_upper{0.7};

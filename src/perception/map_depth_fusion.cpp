@@ -12,11 +12,26 @@ namespace vigo {
 MapDepthFusionConfig MapDepthFusionConfig::fromConfig(const ConfigNode& node) {
   MapDepthFusionConfig c;
   if (!node.valid()) return c;
-  node.expectKeys({"raw_box_width_limit_upper_m", "raw_box_height_limit_upper_m",
-                   "raw_box_height_clamp_m", "inflate_coefficient", "map_refine_floor_m",
-                   "square_footprint", "voxels", "split_components", "component_gap_voxels", "hull",
-                   "column_min_fraction", "footprint", "point_skip_px", "point_margin_m",
-                   "point_trim_fraction", "point_min_count"});
+  node.expectKeys({"raw_box_width_limit_upper_m",
+                   "raw_box_height_limit_upper_m",
+                   "raw_box_height_clamp_m",
+                   "inflate_coefficient",
+                   "map_refine_floor_m",
+                   "square_footprint",
+                   "voxels",
+                   "split_components",
+                   "component_gap_voxels",
+                   "hull",
+                   "column_min_fraction",
+                   "footprint",
+                   "point_skip_px",
+                   "point_margin_m",
+                   "point_trim_fraction",
+                   "point_min_count",
+                   "side_cut_width_m",
+                   "side_cut_margin_px",
+                   "side_cut_edge_jump_m",
+                   "side_cut_edge_gap_px"});
   if (node.has("footprint")) {
     const std::string s = node.getString("footprint");
     if (s == "points")
@@ -26,6 +41,12 @@ MapDepthFusionConfig MapDepthFusionConfig::fromConfig(const ConfigNode& node) {
     else
       node.at("footprint").fail("expected 'voxels' or 'points', got '" + s + "'");
   }
+  c.side_cut_width_m = node.getInRange("side_cut_width_m", 0.0, 5.0, c.side_cut_width_m);
+  c.side_cut_margin_px = node.getIntInRange("side_cut_margin_px", 0, 10000, c.side_cut_margin_px);
+  c.side_cut_edge_jump_m =
+      node.getInRange("side_cut_edge_jump_m", 0.0, 100.0, c.side_cut_edge_jump_m);
+  c.side_cut_edge_gap_px =
+      node.getIntInRange("side_cut_edge_gap_px", 1, 1000, c.side_cut_edge_gap_px);
   c.point_skip_px = node.getIntInRange("point_skip_px", 1, 64, c.point_skip_px);
   c.point_margin_m = node.getNonNegative("point_margin_m", c.point_margin_m);
   c.point_trim_fraction = node.getInRange("point_trim_fraction", 0.0, 0.49, c.point_trim_fraction);
@@ -374,6 +395,106 @@ void MapDepthFusion::refineFootprints(std::vector<FusedObstacle>& fused,
     extent(xs, x0, x1);
     extent(ys, y0, y1);
     squareFootprint(x0, x1, y0, y1, cam, f.box);
+  }
+}
+
+bool MapDepthFusion::uncutEdgeIsSilhouette(const FusedObstacle& f, const DepthFrame& frame,
+                                           bool left_cut) const {
+  const CameraIntrinsics& in = frame.intrinsics;
+  const Mat3 r = frame.world_T_camera.linear();
+  const Vec3 cam = frame.world_T_camera.translation();
+  const Box3& b = f.box;
+  const Vec3 lo(b.min().x() - cfg_.point_margin_m, b.min().y() - cfg_.point_margin_m,
+                std::max(b.min().z(), cfg_.map_refine_floor_m));
+  const Vec3 hi(b.max().x() + cfg_.point_margin_m, b.max().y() + cfg_.point_margin_m, b.max().z());
+  const auto inside = [&](int u, int v, double d) {
+    const Vec3 q = cam + r * Vec3((u - in.cx) * d / in.fx, (v - in.cy) * d / in.fy, d);
+    return (q.array() >= lo.array()).all() && (q.array() <= hi.array()).all();
+  };
+  // From the cut side inward, across the proposal's columns (it holds the box's pixels).
+  const int step = left_cut ? 1 : -1;
+  const int u_from = left_cut ? 0 : in.width - 1;
+  const int u_to =
+      left_cut ? std::min(in.width - 1, f.proposal.u_max) : std::max(0, f.proposal.u_min);
+  const int v0 = std::max(0, f.proposal.v_min), v1 = std::min(in.height - 1, f.proposal.v_max);
+  int rows = 0, edges = 0;
+  for (int v = v0; v <= v1; v += 4) {
+    int edge = -1;
+    double edge_d = 0.0;
+    for (int u = u_from; u != u_to + step; u += step) {
+      const double d = frame.at(u, v);
+      if (d > 0.0 && inside(u, v, d)) {
+        edge = u;
+        edge_d = d;
+      }
+    }
+    if (edge < 0) continue;
+    ++rows;
+    bool jump = true;  // nothing valid beyond: open space behind the edge
+    for (int k = 1; k <= cfg_.side_cut_edge_gap_px; ++k) {
+      const int u = edge + k * step;
+      if (u < 0 || u >= in.width) break;
+      const double d = frame.at(u, v);
+      if (d > 0.0) {
+        jump = d >= edge_d + cfg_.side_cut_edge_jump_m;
+        break;
+      }
+    }
+    if (jump) ++edges;
+  }
+  return rows > 0 && 2 * edges >= rows;
+}
+
+void MapDepthFusion::completeSideCuts(std::vector<FusedObstacle>& fused,
+                                      const DepthFrame& frame) const {
+  const double w = cfg_.side_cut_width_m;
+  if (w <= 0.0) return;
+  const Mat3 r = frame.world_T_camera.linear();
+  // The image's right (optical x) and the view (optical z), level: the footprint is grown in
+  // this frame, then boxed in the world's axes again.
+  Vec2 right(r(0, 0), r(1, 0)), ahead(r(0, 2), r(1, 2));
+  if (right.norm() < 1e-6 || ahead.norm() < 1e-6) return;
+  right.normalize();
+  ahead = (ahead - ahead.dot(right) * right).normalized();
+  const CameraIntrinsics& in = frame.intrinsics;
+  const Iso3 camera_T_world = frame.world_T_camera.inverse();
+  const double m = cfg_.side_cut_margin_px, last_u = in.width - 1;
+  for (FusedObstacle& f : fused) {
+    Box3& b = f.box;
+    // Where the box's own footprint (not its proposal's, which may hold other parts) lies in
+    // the image's row, at its centre height.
+    constexpr double kFar = std::numeric_limits<double>::infinity();
+    double u_min = kFar, u_max = -kFar;
+    for (const double dx : {-0.5, 0.5})
+      for (const double dy : {-0.5, 0.5}) {
+        const Vec3 q = camera_T_world * Vec3(b.center.x() + dx * b.size.x(),
+                                             b.center.y() + dy * b.size.y(), b.center.z());
+        const double u =
+            q.z() > 1e-6 ? in.cx + in.fx * q.x() / q.z() : (q.x() < 0.0 ? -kFar : kFar);
+        u_min = std::min(u_min, u);
+        u_max = std::max(u_max, u);
+      }
+    const bool left_cut = u_min < m, right_cut = last_u - u_max < m;
+    if (left_cut == right_cut) continue;
+    if (cfg_.side_cut_edge_jump_m > 0.0 && !uncutEdgeIsSilhouette(f, frame, left_cut)) continue;
+    const Vec2 c = b.center.head<2>(), h = 0.5 * b.size.head<2>();
+    // The footprint's extents along the row and along the view.
+    const double hr = std::abs(right.x()) * h.x() + std::abs(right.y()) * h.y();
+    const double ha = std::abs(ahead.x()) * h.x() + std::abs(ahead.y()) * h.y();
+    double r0 = c.dot(right) - hr, r1 = c.dot(right) + hr;
+    double a0 = c.dot(ahead) - ha, a1 = c.dot(ahead) + ha;
+    if (r1 - r0 >= w) continue;
+    (left_cut ? r0 : r1) = left_cut ? r1 - w : r0 + w;  // past the cut edge
+    a1 = std::max(a1, a0 + w);                          // away from the camera
+    Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (const double u : {r0, r1})
+      for (const double v : {a0, a1}) {
+        const Vec2 p = u * right + v * ahead;
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+      }
+    b.center.head<2>() = 0.5 * (lo + hi);
+    b.size.head<2>() = hi - lo;
   }
 }
 

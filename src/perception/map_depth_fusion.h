@@ -77,6 +77,29 @@ struct MapDepthFusionConfig {
   double point_margin_m{0.1};
   double point_trim_fraction{0.05};
   int point_min_count{20};
+  // Ours: the completion of a box the image's side cuts. A person walking into the view from
+  // beyond its left or right edge (or out of it) shows only a sliver of itself, 0.1-0.2 m for
+  // its first frames; the sliver's centre lies beside the person's and moves at about half its
+  // speed while the person enters (the cut edge stays at the view's side), so the track's
+  // velocity, the shape test and the planner's circle are all wrong exactly while the person
+  // comes in. The edge the image does not cut is the person's own and moves with it. A box
+  // whose proposal reaches within side_cut_margin_px of the left or right edge (not both) and
+  // whose footprint is narrower than side_cut_width_m (a person's shoulder width) is grown to
+  // that width past the cut edge, out of the view, and away from the camera along the view,
+  // keeping its uncut edge and its near edge. A static object cut by the side keeps a still
+  // uncut edge, so its grown box stays still too. 0: off.
+  double side_cut_width_m{0.0};
+  int side_cut_margin_px{8};
+  // Ours: the completion only where the box's uncut edge is a silhouette: on at least half of
+  // the rows sampled, the first valid pixel within side_cut_edge_gap_px beyond the box's
+  // innermost pixel is at least side_cut_edge_jump_m farther (or there is none). A wall seen
+  // at a grazing angle at the view's side has no such edge: its piece ends where the detector
+  // cut the surface, which continues into the image, and that end slides with the camera. 0:
+  // no edge test. Measured and not kept in vigo_plus (0.5 m, with the edge test at 0.3 m): 364
+  // of 420 on crowd.yaml against 381, 710 against 723 on its held-out runs 20-59; 366 without
+  // the edge test (results/vigo_plus.md).
+  double side_cut_edge_jump_m{0.0};
+  int side_cut_edge_gap_px{6};
 
   static MapDepthFusionConfig fromConfig(const ConfigNode& node);
 };
@@ -98,10 +121,15 @@ class MapDepthFusion {
 
   // The footprint from the frame's depth points (footprint_from_points; a no-op when off).
   void refineFootprints(std::vector<FusedObstacle>& fused, const DepthFrame& frame) const;
+  // The completion of boxes the image's side cuts (side_cut_width_m; a no-op when off).
+  void completeSideCuts(std::vector<FusedObstacle>& fused, const DepthFrame& frame) const;
 
   const MapDepthFusionConfig& config() const { return cfg_; }
 
  private:
+  // Whether the uncut edge of a box the image's side cuts is a silhouette
+  // (side_cut_edge_jump_m).
+  bool uncutEdgeIsSilhouette(const FusedObstacle& f, const DepthFrame& frame, bool left_cut) const;
   void squareFootprint(double x0, double x1, double y0, double y1, const Vec3& camera_position,
                        Box3& box) const;
   MapDepthFusionConfig cfg_;

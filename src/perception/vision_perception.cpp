@@ -48,6 +48,7 @@ void VisionPerception::detectIn(const DepthFrame& frame, int camera, std::vector
   std::vector<FusedObstacle> fused =
       fusion_.refine(proposals, map_, &cleaner_, frame.world_T_camera.translation());
   fusion_.refineFootprints(fused, frame);
+  fusion_.completeSideCuts(fused, frame);
   for (const FusedObstacle& f : fused) {
     const RegionProposal& p = f.proposal;
     out->push_back({f.box,

@@ -46,6 +46,7 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
                     "look_range_m",
                     "scan_amplitude_deg",
                     "scan_period_s",
+                    "start_hold_s",
                     "fallback_path",
                     "fallback_clearance_m",
                     "candidate_clearance_m",
@@ -82,6 +83,7 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
     c.look_range_m = nav.getPositive("look_range_m", c.look_range_m);
     c.scan_amplitude_deg = nav.getInRange("scan_amplitude_deg", 0.0, 90.0, c.scan_amplitude_deg);
     c.scan_period_s = nav.getInRange("scan_period_s", 0.1, 100.0, c.scan_period_s);
+    c.start_hold_s = nav.getInRange("start_hold_s", 0.0, 60.0, c.start_hold_s);
     const std::string fallback =
         nav.getString("fallback_path", c.fallback_astar ? "astar" : "none");
     if (fallback != "astar" && fallback != "none")
@@ -275,6 +277,11 @@ void VigoPlanner::plan(const PlannerInput& input) {
   last_plan_.start = start;
   last_plan_.start_yaw = start_yaw;
   last_plan_.obstacles = input.obstacles;
+  if (now < config_.start_hold_s) {  // warm-up: hover while perception builds its tracks
+    setTrajectory(hoverTrajectory(start.position), now, start_yaw);
+    finishPlan(input, wall_start, true, "");
+    return;
+  }
   const Vec3 local_goal = freeLocalGoal(input.goal, start.position, map);
   last_plan_.local_goal = local_goal;
 

@@ -100,6 +100,15 @@ struct VigoPlannerConfig {
   // obstacle memory carry it between). 0: off.
   double scan_amplitude_deg{0.0};
   double scan_period_s{2.0};
+  // Warm-up (ours): for the first start_hold_s of the episode the drone hovers where it
+  // started, facing the way it started, while perception builds its map and its tracks. Each
+  // trajectory starts with an empty map and no tracks; a track needs about 20 frames (0.67 s
+  // at 30 Hz) before its velocity has converged and the vote confirms it, so a drone that
+  // leaves at once flies its first metre among people it cannot yet tell from pillars. 0: off
+  // (plan from the first tick). Measured and not kept in vigo_plus: 0.7 s scored 361 of 420 on
+  // crowd.yaml against 381, and 725 against 723 on its held-out runs 20-59 (results/vigo_plus.md):
+  // probably because people walk toward a hovering drone from any side, not from ahead.
+  double start_hold_s{0.0};
   // Fallback path: when the optimizer cannot bend the straight initial path around the
   // static obstacles (the re-guide loop ends in static collision), plan once more from an
   // A* path (shortcut) to the local goal. The released ICRA-era code falls back to an RRT

@@ -280,3 +280,41 @@ TEST(DynamicTracking, ShapeTestOfABoxCutByTheView) {
   pole.size = vigo::Vec3(0.2, 0.2, 1.2);
   EXPECT_FALSE(cut.isPersonShaped(pole, top_bottom));
 }
+
+// view_cut_sides: a person walking in from beyond the image's side is a sliver of itself; its
+// widths are then lower bounds, but too tall, too short (its top and bottom in view) and too
+// wide still fail.
+TEST(DynamicTracking, ShapeTestOfASliverCutByTheImagesSide) {
+  vigo::DynamicObstacleFilterConfig fc;
+  fc.view_cut_margin_px = 8;
+  vigo::Box3 sliver;  // 0.15 m of a 1.7 m person, its feet on the ground
+  sliver.center = vigo::Vec3(0.0, 0.0, 0.85);
+  sliver.size = vigo::Vec3(0.15, 0.12, 1.7);
+  vigo::ViewCut left;
+  left.left = 3;
+  vigo::ViewCut right;
+  right.right = 0;
+  vigo::ViewCut outside_margin;
+  outside_margin.left = 8;
+  EXPECT_FALSE(vigo::DynamicObstacleFilter(fc).isPersonShaped(sliver, left));
+  fc.view_cut_sides = true;
+  const vigo::DynamicObstacleFilter sides(fc);
+  EXPECT_TRUE(sides.isPersonShaped(sliver, left));
+  EXPECT_TRUE(sides.isPersonShaped(sliver, right));
+  EXPECT_FALSE(sides.isPersonShaped(sliver, outside_margin));
+  EXPECT_FALSE(sides.isPersonShaped(sliver));
+  vigo::Box3 tall = sliver;  // a pole or a tree trunk
+  tall.size.z() = 2.6;
+  tall.center.z() = 1.3;
+  EXPECT_FALSE(sides.isPersonShaped(tall, left));
+  vigo::Box3 low = sliver;  // a box's edge
+  low.size.z() = 0.9;
+  low.center.z() = 0.45;
+  EXPECT_FALSE(sides.isPersonShaped(low, left));
+  vigo::Box3 wall = sliver;  // too wide both ways
+  wall.size.x() = wall.size.y() = 1.5;
+  EXPECT_FALSE(sides.isPersonShaped(wall, left));
+  vigo::Box3 floating = sliver;  // does not reach the ground
+  floating.center.z() = 1.4;
+  EXPECT_FALSE(sides.isPersonShaped(floating, left));
+}

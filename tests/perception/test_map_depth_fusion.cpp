@@ -56,5 +56,72 @@ TEST(MapDepthFusion, SplittingFindsThePersonWithItsOwnHeight) {
   EXPECT_NEAR(b.center.z(), 0.9, 0.05);
 }
 
+// side_cut_width_m (ours): a person partly beyond the image's left edge (a level camera at the
+// origin looking along +x sees y <= 1.657 m at 2 m) is a 0.16 m sliver; the completion grows
+// it to the shoulder width past the cut edge and away from the camera, keeping the edge the
+// image does not cut. With the edge test, a surface that continues into the image past the
+// sliver's inner edge (a wall the detector cut) is left alone.
+struct SliverAtTheLeftEdge {
+  explicit SliverAtTheLeftEdge(bool wall) {
+    std::vector<Box3> scene{test::groundSlab(), test::makeBox(Vec3(6, -6, 0), Vec3(6.2, 6, 2.5))};
+    scene.push_back(wall ? test::makeBox(Vec3(2.0, 1.0, 0), Vec3(2.1, 4.0, 1.8))
+                         : test::personBox(2.25, 1.75));
+    frame = test::renderDepth(scene, test::levelCameraPose(Vec3(0, 0, 1), 0.0), 0.0);
+    // What the camera sees of each: the person's near face and its right side (up to its far
+    // corner, column 88); the wall's face, which goes on past the piece's column 30.
+    FusedObstacle f;
+    f.box = test::makeBox(Vec3(2.0, 1.5, 0.0), Vec3(wall ? 2.1 : 2.5, 1.657, 1.8));
+    f.proposal.u_min = 0;
+    f.proposal.u_max = wall ? 30 : 88;
+    f.proposal.v_min = 86;
+    f.proposal.v_max = 433;
+    fused.push_back(f);
+    FusedObstacle middle = f;  // a box well inside the view
+    middle.box = test::makeBox(Vec3(4.0, -0.1, 0.0), Vec3(4.1, 0.06, 1.8));
+    middle.proposal.u_min = 313;
+    middle.proposal.u_max = 330;
+    fused.push_back(middle);
+  }
+  std::vector<FusedObstacle> complete(double jump_m) const {
+    MapDepthFusionConfig c = test::plusPerceptionStruct().map_depth_fusion;
+    c.side_cut_width_m = 0.5;
+    c.side_cut_edge_jump_m = jump_m;
+    std::vector<FusedObstacle> out = fused;
+    MapDepthFusion(c).completeSideCuts(out, frame);
+    return out;
+  }
+  DepthFrame frame;
+  std::vector<FusedObstacle> fused;
+};
+
+TEST(MapDepthFusion, ASliverAtTheImagesSideIsGrownToAPersonsWidth) {
+  const SliverAtTheLeftEdge person(false);
+  for (const double jump : {0.0, 0.3}) {
+    const auto out = person.complete(jump);
+    ASSERT_EQ(out.size(), 2u);
+    const Box3& b = out[0].box;
+    EXPECT_NEAR(b.min().y(), 1.5, 1e-9);  // the uncut edge
+    EXPECT_NEAR(b.max().y(), 2.0, 1e-9);  // past the cut one, out of the view
+    EXPECT_NEAR(b.min().x(), 2.0, 1e-9);  // the near edge
+    EXPECT_NEAR(b.max().x(), 2.5, 1e-9);  // away from the camera
+    EXPECT_NEAR(b.size.z(), 1.8, 1e-9);
+    EXPECT_TRUE(out[1].box.center.isApprox(person.fused[1].box.center));
+    EXPECT_TRUE(out[1].box.size.isApprox(person.fused[1].box.size));
+  }
+  // Off: nothing changes.
+  MapDepthFusionConfig c = test::plusPerceptionStruct().map_depth_fusion;
+  std::vector<FusedObstacle> out = person.fused;
+  MapDepthFusion(c).completeSideCuts(out, person.frame);
+  EXPECT_TRUE(out[0].box.size.isApprox(person.fused[0].box.size));
+}
+
+TEST(MapDepthFusion, APieceOfAWallAtTheImagesSideIsNotCompletedWithTheEdgeTest) {
+  const SliverAtTheLeftEdge wall(true);
+  EXPECT_NEAR(wall.complete(0.0)[0].box.size.y(), 0.5, 1e-9);  // no test: grown like a person
+  const auto out = wall.complete(0.3);
+  EXPECT_TRUE(out[0].box.center.isApprox(wall.fused[0].box.center));
+  EXPECT_TRUE(out[0].box.size.isApprox(wall.fused[0].box.size));
+}
+
 }  // namespace
 }  // namespace vigo

@@ -548,6 +548,37 @@ TEST(VigoPlanner, LooksIntoTheTurnWithAYawLead) {
     EXPECT_NEAR(a->setpoint(t)->yaw, b->setpoint(t)->yaw, 1e-6);
 }
 
+// start_hold_s (ours): the drone hovers at its start for the warm-up, then flies its plan;
+// without the key it leaves from the first tick.
+TEST(VigoPlanner, HoversAtTheStartForTheWarmUp) {
+  const GridMap open = forestMap({});
+  const auto distance_after = [&](double hold, double t_end) {
+    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+    cfg.start_hold_s = hold;
+    VigoPlanner planner(cfg);
+    VehicleState s;
+    s.position = Vec3(0, 0, 1);
+    planner.reset(s, Vec3(8, 0, 1));
+    PlannerInput in;
+    in.state = s;
+    in.map = &open;
+    in.goal = Vec3(8, 0, 1);
+    double farthest = 0.0;
+    for (double t = 0.0; t <= t_end + 1e-9; t += 0.1) {
+      in.time_s = t;
+      planner.tick(in);
+      const auto sp = planner.setpoint(t);
+      EXPECT_TRUE(sp.has_value());
+      if (sp) farthest = std::max(farthest, (sp->position - s.position).norm());
+    }
+    EXPECT_EQ(planner.stats().failures, 0);
+    return farthest;
+  };
+  EXPECT_LT(distance_after(0.7, 0.6), 1e-6);  // still where it started
+  EXPECT_GT(distance_after(0.0, 0.6), 0.1);   // already on its way
+  EXPECT_GT(distance_after(0.7, 1.5), 0.1);   // on its way after the warm-up
+}
+
 TEST(VigoPlannerConfig, ShippedConfigParses) {
   const VigoPlannerConfig c = VigoPlannerConfig::fromConfig(vigoYaml());
   EXPECT_DOUBLE_EQ(c.v_max_mps, 1.5);
