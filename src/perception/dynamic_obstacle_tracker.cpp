@@ -27,6 +27,7 @@ DynamicObstacleTrackerConfig DynamicObstacleTrackerConfig::fromConfig(const Conf
                    "reacquire_speed_mps",
                    "provisional_segment_slope",
                    "report_largest_size",
+                   "sticky_report",
                    "ground_thickness_m",
                    "latency_compensation_s",
                    "surface_offset_m",
@@ -63,6 +64,7 @@ DynamicObstacleTrackerConfig DynamicObstacleTrackerConfig::fromConfig(const Conf
   c.provisional_segment_slope =
       node.getBool("provisional_segment_slope", c.provisional_segment_slope);
   c.report_largest_size = node.getBool("report_largest_size", c.report_largest_size);
+  c.sticky_report = node.getBool("sticky_report", c.sticky_report);
   c.ground_thickness_m = node.getDouble("ground_thickness_m", c.ground_thickness_m);
   c.latency_compensation_s =
       node.getNonNegative("latency_compensation_s", c.latency_compensation_s);
@@ -428,12 +430,15 @@ void DynamicObstacleTracker::updateMatched(Track& t, const Box3& m, double time_
   if (restarted || !sizeJumped(t)) t.reported_velocity = t.mean_velocity;
   t.cut_by_view = filter_.atImageBorder(cut);
   filter_.classify(t.mean_velocity.norm(), t.centers, t.box, t.vote, &t.measured_boxes, cut);
+  if (t.vote.dynamic) t.confirmed_once = true;
+  if (t.vote.dynamic || t.vote.provisional) t.reported_once = true;
 }
 
 std::vector<DynamicObstacle> DynamicObstacleTracker::dynamicObstacles() const {
   std::vector<DynamicObstacle> out;
   for (const Track& t : tracks_) {
-    if (!t.vote.dynamic && !t.vote.provisional) continue;
+    const bool sticky = cfg_.sticky_report && t.reported_once;
+    if (!t.vote.dynamic && !t.vote.provisional && !sticky) continue;
     DynamicObstacle o;
     o.id = t.id;
     // A provisional track is young: its filter velocity is still converging from rest, so
@@ -442,7 +447,8 @@ std::vector<DynamicObstacle> DynamicObstacleTracker::dynamicObstacles() const {
     const int size = static_cast<int>(t.centers.size());
     const int fitted =
         cfg_.provisional_segment_slope ? std::min(size, std::max(2, t.segment_frames)) : size;
-    const Vec2 v = t.vote.dynamic ? t.reported_velocity : recentSlope(t, fitted);
+    const bool filtered = t.vote.dynamic || (sticky && t.confirmed_once);
+    const Vec2 v = filtered ? t.reported_velocity : recentSlope(t, fitted);
     const Vec2 c = t.box.center.head<2>() + cfg_.latency_compensation_s * v;
     Vec3 size_m = t.box.size;
     if (cfg_.report_largest_size)

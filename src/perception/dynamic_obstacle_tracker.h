@@ -104,6 +104,14 @@ struct DynamicObstacleTrackerConfig {
   // when it comes so near that the view cuts it, which is when its size matters most.
   // Measured and not kept in vigo_plus: crowd.yaml 377 of 420 against 381 (results/vigo_plus.md).
   bool report_largest_size{false};
+  // Ours (off): a track once reported to the planner (confirmed or provisional) stays
+  // reported while the tracker keeps it, at its measured position and its velocity (the
+  // filter's once confirmed, else the slope of its centres), instead of dropping out of the
+  // list when a vote fails. A person seen close up or at the view's side fails a shape or
+  // edge test now and then; each lapse hands the planner's obstacle memory a coasting guess
+  // in place of a track the tracker still follows frame by frame. Measured and not kept in
+  // vigo_plus: crowd.yaml 372 of 420 against 381 (`lost` 14 -> 22; results/vigo_plus.md).
+  bool sticky_report{false};
   double ground_thickness_m{0.0};  // dynamic boxes stand on the ground: z = h/2 + this
   // Ours (released: none): corrections of two biases of a fused box, both measured on the
   // paper suite with `track-eval --samples` (results/track_eval.md):
@@ -141,14 +149,16 @@ struct Track {
   Vec2 mean_velocity{Vec2::Zero()};
   Vec2 reported_velocity{Vec2::Zero()};  // mean_velocity, held while the footprint's size jumps
   DynamicVoteState vote;
-  int turn_count{0};        // consecutive frames whose recent slope disagrees with the velocity
-  int segment_frames{0};    // detections since the last restart of the change detector's segment
-  int restarts{0};          // velocity restarts by the turn gate or the change detector
-  bool cut_by_view{false};  // the last detection's proposal was cut by the image's side
-  int age{0};               // frames with a detection
-  int missed{0};            // consecutive frames without one
-  double lost_s{0.0};       // time of the frame it died in (a lost track, reacquire_s)
-  int reacquired{0};        // times a re-acquisition resumed this track
+  int turn_count{0};           // consecutive frames whose recent slope disagrees with the velocity
+  int segment_frames{0};       // detections since the last restart of the change detector's segment
+  int restarts{0};             // velocity restarts by the turn gate or the change detector
+  bool cut_by_view{false};     // the last detection's proposal was cut by the image's side
+  int age{0};                  // frames with a detection
+  int missed{0};               // consecutive frames without one
+  double lost_s{0.0};          // time of the frame it died in (a lost track, reacquire_s)
+  int reacquired{0};           // times a re-acquisition resumed this track
+  bool reported_once{false};   // ever confirmed or provisional (sticky_report)
+  bool confirmed_once{false};  // ever confirmed (sticky_report)
 };
 
 class DynamicObstacleTracker {

@@ -482,6 +482,35 @@ TEST(ProvisionalHold, ASingleFailedVoteDoesNotEndTheReport) {
   }
 }
 
+// sticky_report (ours): a person reported provisionally whose box then fails the shape test
+// (a 0.2 m sliver) drops out of the list at once without the key; with it, the tracker keeps
+// reporting the person it still follows, where it is now and walking on.
+TEST(StickyReport, AReportedPersonStaysReportedWhileItIsTracked) {
+  PerceptionConfig plus = test::plusPerceptionStruct();
+  for (const bool sticky : {false, true}) {
+    plus.tracker.sticky_report = sticky;
+    DynamicObstacleTracker tracker(plus.tracker, plus.dynamic_filter);
+    const int whole = 15, sliver = 3;
+    double t = 0.0;
+    for (int i = 0; i < whole + sliver; ++i) {
+      t = i * kDt;
+      const Vec3 size = i < whole ? Vec3(0.5, 0.5, 1.8) : Vec3(0.2, 0.2, 1.8);
+      tracker.update({test::personBox(3.0, 1.0 * t, size)}, t, Vec3::Zero());
+      if (i == whole - 1) {
+        ASSERT_EQ(tracker.dynamicObstacles().size(), 1u) << sticky;
+      }
+    }
+    const std::vector<DynamicObstacle> reported = tracker.dynamicObstacles();
+    if (!sticky) {
+      EXPECT_TRUE(reported.empty());
+      continue;
+    }
+    ASSERT_EQ(reported.size(), 1u);
+    EXPECT_NEAR(reported.front().position.y(), 1.0 * t, 0.15);
+    EXPECT_GT(reported.front().velocity.y(), 0.5);
+  }
+}
+
 // report_largest_size (ours): a confirmed person walks up to the camera and its last boxes are
 // cut by the view (narrower and shorter). Reported with the largest size of its measured
 // boxes, it keeps its whole footprint and height; without the key, the last box's.
