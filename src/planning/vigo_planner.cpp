@@ -40,6 +40,7 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
                     "contingency_clearance_m",
                     "obstacle_memory_s",
                     "obstacle_memory_growth_mps",
+                    "obstacle_memory_min_report_s",
                     "yaw_to_goal",
                     "yaw_lead_s",
                     "look_offset_deg",
@@ -77,6 +78,8 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
     c.obstacle_memory_s = nav.getNonNegative("obstacle_memory_s", c.obstacle_memory_s);
     c.obstacle_memory_growth_mps =
         nav.getInRange("obstacle_memory_growth_mps", 0.0, 10.0, c.obstacle_memory_growth_mps);
+    c.obstacle_memory_min_report_s =
+        nav.getInRange("obstacle_memory_min_report_s", 0.0, 60.0, c.obstacle_memory_min_report_s);
     c.yaw_to_goal = nav.getBool("yaw_to_goal", c.yaw_to_goal);
     c.yaw_lead_s = nav.getInRange("yaw_lead_s", 0.0, 10.0, c.yaw_lead_s);
     c.look_offset_deg = nav.getInRange("look_offset_deg", 0.0, 180.0, c.look_offset_deg);
@@ -240,9 +243,9 @@ void VigoPlanner::tick(const PlannerInput& raw_input) {
       auto it = std::find_if(memory_.begin(), memory_.end(),
                              [&](const Remembered& r) { return r.obstacle.id == o.id; });
       if (it == memory_.end()) {
-        memory_.push_back(Remembered{o, raw_input.time_s});
+        memory_.push_back(Remembered{o, raw_input.time_s, raw_input.time_s});
       } else {
-        *it = Remembered{o, raw_input.time_s};
+        *it = Remembered{o, raw_input.time_s, it->first_s};
       }
     }
     std::erase_if(memory_, [&](const Remembered& r) {
@@ -250,6 +253,7 @@ void VigoPlanner::tick(const PlannerInput& raw_input) {
     });
     for (const Remembered& r : memory_) {
       if (r.seen_s >= raw_input.time_s) continue;  // seen now
+      if (r.seen_s - r.first_s < config_.obstacle_memory_min_report_s) continue;
       DynamicObstacle o = r.obstacle;
       const double unseen_s = raw_input.time_s - r.seen_s;
       o.position.head<2>() += unseen_s * o.velocity.head<2>();

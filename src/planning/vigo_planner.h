@@ -74,6 +74,12 @@ struct VigoPlannerConfig {
   // second unseen on every side, because where a person went after leaving the view is
   // known less and less well (it may turn or stop). 0: the last size, as coasted.
   double obstacle_memory_growth_mps{0.0};
+  // Ours (off): the memory keeps only obstacles that were reported for at least this long. A
+  // report of a few frames (a provisional track that lapsed at once) carries a velocity from a
+  // few centres, and coasting it for obstacle_memory_s puts a guess where nobody walks. 0:
+  // every reported obstacle is remembered. Measured and not kept in vigo_plus: 0.3 s scored
+  // 375 of 420 on crowd.yaml against 381, and 716 of 840 held out against 723.
+  double obstacle_memory_min_report_s{0.0};
   // Heading: toward the episode goal (true, as the authors' navigation does: "yaw fixed to
   // the goal direction", reference notes 6.1), so that the camera keeps looking at the region
   // the drone must cross while it detours; or toward the direction of travel (false, ours).
@@ -217,6 +223,7 @@ class VigoPlanner : public Planner {
   struct Remembered {
     DynamicObstacle obstacle;
     double seen_s{0.0};
+    double first_s{0.0};  // when it was first reported
   };
   std::vector<Remembered> memory_;       // last estimate of every obstacle id seen
   std::vector<DynamicObstacle> unseen_;  // the remembered ones not seen now, coasted to unseen_s_

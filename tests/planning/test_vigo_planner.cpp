@@ -342,6 +342,35 @@ TEST(VigoPlanner, RemembersAPersonThatLeftTheView) {
   EXPECT_LT(f.min_person_distance, 0.6);
 }
 
+// obstacle_memory_min_report_s (ours): a person reported for one planning call only is not
+// remembered once its report ends; one reported for 0.4 s is.
+TEST(VigoPlanner, RemembersOnlyObstaclesReportedLongEnough) {
+  const GridMap map = forestMap({});
+  const DynamicObstacle walker = person(1, Vec3(5.0, -3.5, 0.9), Vec3(0.0, 0.9, 0.0));
+  const auto remembered = [&](double min_report_s, double reported_s) {
+    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+    cfg.obstacle_memory_min_report_s = min_report_s;
+    VigoPlanner planner(cfg);
+    VehicleState s;
+    s.position = Vec3(0, 0, 1);
+    planner.reset(s, Vec3(10, 0, 1));
+    PlannerInput in;
+    in.state = s;
+    in.map = &map;
+    in.goal = Vec3(10, 0, 1);
+    for (double t = 0.0; t < reported_s + 0.25; t += 0.1) {
+      in.time_s = t;
+      in.obstacles.clear();
+      if (t <= reported_s + 1e-9) in.obstacles.push_back(walker);
+      planner.tick(in);
+    }
+    return planner.lastPlan().obstacles.size();
+  };
+  EXPECT_EQ(remembered(0.0, 0.0), 1u);
+  EXPECT_EQ(remembered(0.3, 0.0), 0u);
+  EXPECT_EQ(remembered(0.3, 0.4), 1u);
+}
+
 // Ticks `planner` every 0.01 s from (0, 0, 1) toward (10, 0, 1) along its own setpoints, with
 // `walker` (moving at constant velocity) in the obstacle list until visible_until_s; returns
 // the planner after until_s.
