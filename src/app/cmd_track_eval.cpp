@@ -19,7 +19,7 @@ void addTrackEvalCommand(CLI::App& app, Runner* run) {
       "of the true obstacles in view, and static objects called dynamic");
   struct Opts {
     std::string suite, env, format{"md"}, method{"vigo"}, configs, samples;
-    int runs{1};
+    int runs{1}, first_run{0};
     int jobs{static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))};
     double obstacle_speed{0.0}, turn_rate{-1.0};
   };
@@ -28,6 +28,11 @@ void addTrackEvalCommand(CLI::App& app, Runner* run) {
   cmd->add_option("--env", o->env, "Only this environment (default: all)");
   cmd->add_option("--runs", o->runs, "Runs per environment")
       ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  cmd->add_option("--first-run", o->first_run,
+                  "Index of the first run (as `vigo bench --first-run`: runs past the suite's "
+                  "own are a held-out check)")
+      ->check(CLI::Range(0, 1000000))
       ->capture_default_str();
   cmd->add_option("--jobs,-j", o->jobs,
                   "Worker processes flying the episodes (the output is the same for any number)")
@@ -63,6 +68,7 @@ void addTrackEvalCommand(CLI::App& app, Runner* run) {
     TrackEvalOptions opt;
     opt.method = o->method;
     opt.runs = o->runs;
+    opt.first_run = o->first_run;
     opt.jobs = o->jobs;
     if (!o->env.empty()) opt.envs = {suite.environment(o->env).name};
     std::ofstream samples;

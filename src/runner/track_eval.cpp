@@ -166,7 +166,7 @@ TrackEvalReport evaluateTracking(const EpisodeRunner& runner, const TrackEvalOpt
   std::vector<EpisodeTask> tasks;  // in the order their evaluations are pooled
   for (const auto& name : envs) {
     const EnvironmentSpec& env = suite.environment(name);
-    for (int run = 0; run < options.runs; ++run)
+    for (int run = options.first_run; run < options.first_run + options.runs; ++run)
       for (int goal = 1; goal <= env.numTrajectories(); ++goal)
         tasks.push_back(EpisodeTask{options.method, name, run, goal});
   }

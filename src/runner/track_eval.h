@@ -16,6 +16,7 @@ struct TrackEvalOptions {
   std::string method{"vigo"};
   std::vector<std::string> envs;  // empty = all of the suite's
   int runs{1};
+  int first_run{0};             // runs first_run .. first_run + runs - 1
   double visible_range_m{5.0};  // true obstacles farther than this count as not in view
   // Optional: one CSV line per matched track sample and per in-view true obstacle (for
   // breaking the errors down); null = none.

@@ -44,6 +44,20 @@ TEST(WorkersCli, TrackEvalGivesTheSameJsonAndSamplesForOneAndTwoJobs) {
   const std::string samples = bytes(d + "/s1.csv");
   EXPECT_NE(samples.find("\nM,crossing,1,"), std::string::npos);  // matched samples of run 1
   EXPECT_EQ(samples, bytes(d + "/s2.csv"));
+  // --first-run 1 --runs 1: the samples of run 1, and nothing else.
+  const CmdResult later = sh("track-eval " + kSuite + " --first-run 1 --runs 1 --format json " +
+                                 "--jobs 1 --samples " + d + "/s3.csv",
+                             d + "/e3.txt");
+  ASSERT_EQ(later.code, 0) << bytes(d + "/e3.txt");
+  EXPECT_NE(later.out.find("\"episodes\":2"), std::string::npos) << later.out;
+  std::istringstream all(samples);
+  std::string line, run1;
+  while (std::getline(all, line)) {
+    const std::size_t a = line.find(','), b = line.find(',', a + 1), c = line.find(',', b + 1);
+    if (c != std::string::npos && line.substr(b + 1, c - b - 1) == "1") run1 += line + "\n";
+  }
+  EXPECT_FALSE(run1.empty());
+  EXPECT_EQ(bytes(d + "/s3.csv"), run1);
 }
 
 TEST(WorkersCli, RecordProblemsWritesTheSameFileForOneAndTwoJobs) {
