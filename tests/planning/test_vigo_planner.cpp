@@ -342,6 +342,19 @@ TEST(VigoPlanner, RemembersAPersonThatLeftTheView) {
   EXPECT_LT(f.min_person_distance, 0.6);
 }
 
+// A planner of `cfg` reset at (0, 0, 1), level and facing +x, with its goal at (goal_x, 0, 1),
+// and the input that ticks it (the drone stays at its start).
+struct StartedPlanner {
+  StartedPlanner(const VigoPlannerConfig& cfg, const GridMap& map, double goal_x) : planner(cfg) {
+    in.state.position = Vec3(0, 0, 1);
+    in.goal = Vec3(goal_x, 0, 1);
+    in.map = &map;
+    planner.reset(in.state, in.goal);
+  }
+  VigoPlanner planner;
+  PlannerInput in;
+};
+
 // obstacle_memory_min_report_s (ours): a person reported for one planning call only is not
 // remembered once its report ends; one reported for 0.4 s is.
 TEST(VigoPlanner, RemembersOnlyObstaclesReportedLongEnough) {
@@ -350,14 +363,9 @@ TEST(VigoPlanner, RemembersOnlyObstaclesReportedLongEnough) {
   const auto remembered = [&](double min_report_s, double reported_s) {
     VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
     cfg.obstacle_memory_min_report_s = min_report_s;
-    VigoPlanner planner(cfg);
-    VehicleState s;
-    s.position = Vec3(0, 0, 1);
-    planner.reset(s, Vec3(10, 0, 1));
-    PlannerInput in;
-    in.state = s;
-    in.map = &map;
-    in.goal = Vec3(10, 0, 1);
+    StartedPlanner started(cfg, map, 10.0);
+    VigoPlanner& planner = started.planner;
+    PlannerInput& in = started.in;
     for (double t = 0.0; t < reported_s + 0.25; t += 0.1) {
       in.time_s = t;
       in.obstacles.clear();
@@ -584,21 +592,16 @@ TEST(VigoPlanner, HoversAtTheStartForTheWarmUp) {
   const auto distance_after = [&](double hold, double t_end) {
     VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
     cfg.start_hold_s = hold;
-    VigoPlanner planner(cfg);
-    VehicleState s;
-    s.position = Vec3(0, 0, 1);
-    planner.reset(s, Vec3(8, 0, 1));
-    PlannerInput in;
-    in.state = s;
-    in.map = &open;
-    in.goal = Vec3(8, 0, 1);
+    StartedPlanner started(cfg, open, 8.0);
+    VigoPlanner& planner = started.planner;
+    PlannerInput& in = started.in;
     double farthest = 0.0;
     for (double t = 0.0; t <= t_end + 1e-9; t += 0.1) {
       in.time_s = t;
       planner.tick(in);
       const auto sp = planner.setpoint(t);
       EXPECT_TRUE(sp.has_value());
-      if (sp) farthest = std::max(farthest, (sp->position - s.position).norm());
+      if (sp) farthest = std::max(farthest, (sp->position - in.state.position).norm());
     }
     EXPECT_EQ(planner.stats().failures, 0);
     return farthest;
