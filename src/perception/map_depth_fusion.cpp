@@ -126,6 +126,17 @@ int labelComponents(const std::vector<std::uint8_t>& marked, int w, int h, int r
   return n;
 }
 
+// The world point of pixel (u, v) at z-depth d.
+Vec3 pixelPoint(const DepthFrame& frame, int u, int v, double d) {
+  const CameraIntrinsics& in = frame.intrinsics;
+  return frame.world_T_camera.translation() +
+         frame.world_T_camera.linear() * Vec3((u - in.cx) * d / in.fx, (v - in.cy) * d / in.fy, d);
+}
+
+bool outside(const Vec3& q, const Vec3& lo, const Vec3& hi) {
+  return (q.array() < lo.array()).any() || (q.array() > hi.array()).any();
+}
+
 }  // namespace
 
 std::vector<FusedObstacle> MapDepthFusion::refine(const std::vector<RegionProposal>& proposals,
@@ -332,11 +343,8 @@ void MapDepthFusion::refineFootprints(std::vector<FusedObstacle>& fused,
   const int step = cfg_.point_skip_px;
   std::vector<double> xs, ys;
   for (FusedObstacle& f : fused) {
-    const Box3& b = f.box;
-    const Vec3 lo(b.min().x() - cfg_.point_margin_m, b.min().y() - cfg_.point_margin_m,
-                  std::max(b.min().z(), cfg_.map_refine_floor_m));
-    const Vec3 hi(b.max().x() + cfg_.point_margin_m, b.max().y() + cfg_.point_margin_m,
-                  b.max().z());
+    Vec3 lo, hi;
+    pointRegion(f.box, lo, hi);
     xs.clear();
     ys.clear();
     // The proposal's pixels, within the image of the region (a part split off a wide
@@ -376,8 +384,8 @@ void MapDepthFusion::refineFootprints(std::vector<FusedObstacle>& fused,
       for (int u = u0; u <= u1; u += step) {
         const double d = frame.at(u, v);
         if (!(d >= z0 && d <= z1)) continue;
-        const Vec3 q = cam + r * Vec3((u - in.cx) * d / in.fx, (v - in.cy) * d / in.fy, d);
-        if ((q.array() < lo.array()).any() || (q.array() > hi.array()).any()) continue;
+        const Vec3 q = pixelPoint(frame, u, v, d);
+        if (outside(q, lo, hi)) continue;
         xs.push_back(q.x());
         ys.push_back(q.y());
       }
@@ -398,19 +406,17 @@ void MapDepthFusion::refineFootprints(std::vector<FusedObstacle>& fused,
   }
 }
 
+void MapDepthFusion::pointRegion(const Box3& b, Vec3& lo, Vec3& hi) const {
+  lo = Vec3(b.min().x() - cfg_.point_margin_m, b.min().y() - cfg_.point_margin_m,
+            std::max(b.min().z(), cfg_.map_refine_floor_m));
+  hi = Vec3(b.max().x() + cfg_.point_margin_m, b.max().y() + cfg_.point_margin_m, b.max().z());
+}
+
 bool MapDepthFusion::uncutEdgeIsSilhouette(const FusedObstacle& f, const DepthFrame& frame,
                                            bool left_cut) const {
   const CameraIntrinsics& in = frame.intrinsics;
-  const Mat3 r = frame.world_T_camera.linear();
-  const Vec3 cam = frame.world_T_camera.translation();
-  const Box3& b = f.box;
-  const Vec3 lo(b.min().x() - cfg_.point_margin_m, b.min().y() - cfg_.point_margin_m,
-                std::max(b.min().z(), cfg_.map_refine_floor_m));
-  const Vec3 hi(b.max().x() + cfg_.point_margin_m, b.max().y() + cfg_.point_margin_m, b.max().z());
-  const auto inside = [&](int u, int v, double d) {
-    const Vec3 q = cam + r * Vec3((u - in.cx) * d / in.fx, (v - in.cy) * d / in.fy, d);
-    return (q.array() >= lo.array()).all() && (q.array() <= hi.array()).all();
-  };
+  Vec3 lo, hi;
+  pointRegion(f.box, lo, hi);
   // From the cut side inward, across the proposal's columns (it holds the box's pixels).
   const int step = left_cut ? 1 : -1;
   const int u_from = left_cut ? 0 : in.width - 1;
@@ -423,7 +429,7 @@ bool MapDepthFusion::uncutEdgeIsSilhouette(const FusedObstacle& f, const DepthFr
     double edge_d = 0.0;
     for (int u = u_from; u != u_to + step; u += step) {
       const double d = frame.at(u, v);
-      if (d > 0.0 && inside(u, v, d)) {
+      if (d > 0.0 && !outside(pixelPoint(frame, u, v, d), lo, hi)) {
         edge = u;
         edge_d = d;
       }
@@ -486,7 +492,7 @@ void MapDepthFusion::completeSideCuts(std::vector<FusedObstacle>& fused,
     if (r1 - r0 >= w) continue;
     (left_cut ? r0 : r1) = left_cut ? r1 - w : r0 + w;  // past the cut edge
     a1 = std::max(a1, a0 + w);                          // away from the camera
-    Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    Vec2 lo = Vec2::Constant(kFar), hi = -lo;
     for (const double u : {r0, r1})
       for (const double v : {a0, a1}) {
         const Vec2 p = u * right + v * ahead;

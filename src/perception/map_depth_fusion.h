@@ -83,11 +83,11 @@ struct MapDepthFusionConfig {
   // speed while the person enters (the cut edge stays at the view's side), so the track's
   // velocity, the shape test and the planner's circle are all wrong exactly while the person
   // comes in. The edge the image does not cut is the person's own and moves with it. A box
-  // whose proposal reaches within side_cut_margin_px of the left or right edge (not both) and
-  // whose footprint is narrower than side_cut_width_m (a person's shoulder width) is grown to
-  // that width past the cut edge, out of the view, and away from the camera along the view,
-  // keeping its uncut edge and its near edge. A static object cut by the side keeps a still
-  // uncut edge, so its grown box stays still too. 0: off.
+  // whose own footprint (at its centre height) reaches within side_cut_margin_px of the left
+  // or right edge of the image (not both), and which is narrower than side_cut_width_m (a
+  // person's shoulder width), is grown to that width past the cut edge, out of the view, and
+  // away from the camera along the view, keeping its uncut edge and its near edge. A static object
+  // cut by the side keeps a still uncut edge, so its grown box stays still too. 0: off.
   double side_cut_width_m{0.0};
   int side_cut_margin_px{8};
   // Ours: the completion only where the box's uncut edge is a silhouette: on at least half of
@@ -127,6 +127,9 @@ class MapDepthFusion {
   const MapDepthFusionConfig& config() const { return cfg_; }
 
  private:
+  // The region whose depth points belong to fused box `b`: its footprint grown by
+  // point_margin_m, from map_refine_floor_m (or its bottom) to its top.
+  void pointRegion(const Box3& b, Vec3& lo, Vec3& hi) const;
   // Whether the uncut edge of a box the image's side cuts is a silhouette
   // (side_cut_edge_jump_m).
   bool uncutEdgeIsSilhouette(const FusedObstacle& f, const DepthFrame& frame, bool left_cut) const;
