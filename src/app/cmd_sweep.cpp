@@ -25,6 +25,7 @@ void addSweepCommand(CLI::App& app, Runner* run) {
   struct Opts {
     std::string sweep, out, configs;
     int jobs{static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))};
+    int first_run{0};
     bool resume{false};
   };
   auto o = std::make_shared<Opts>();
@@ -33,6 +34,12 @@ void addSweepCommand(CLI::App& app, Runner* run) {
   cmd->add_option("--out", o->out, "Output directory (default: results/sweeps/<name>)");
   cmd->add_option("--jobs,-j", o->jobs, "Worker processes")
       ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  cmd->add_option("--first-run", o->first_run,
+                  "Index of the first run (default 0), as `vigo bench --first-run`: each value "
+                  "flies runs K .. K + runs - 1 of its suite, drawn from the same suite seed "
+                  "(a held-out check of a sweep)")
+      ->check(CLI::Range(0, 1000000))
       ->capture_default_str();
   cmd->add_flag("--resume", o->resume, "Continue the databases of an interrupted sweep");
   cmd->add_option("--configs", o->configs, "Directory of method configs");
@@ -57,10 +64,13 @@ void addSweepCommand(CLI::App& app, Runner* run) {
       const YAML::Node over = sweepOverride(sweep, i);
       runner.setMethodOverride(over);
       const std::string value = sweepValueText(sweep, i);
+      // first_run only when set, so that a sweep of the default runs keeps its provenance.
+      const std::string first =
+          o->first_run != 0 ? "first_run: " + std::to_string(o->first_run) + "\n" : "";
       const Experiment experiment = assembleExperiment(
           runner, methods, suite.name + "@" + sweep.name + "=" + value, "",
           "sweep: " + sweep.file + "\nparameter: " + summary["parameter"].get<std::string>() +
-              "\nvalue: " + value + "\n");
+              "\nvalue: " + value + "\n" + first);
       const fs::path db = out / (sweep.name + "_" + std::to_string(i) + ".sqlite");
       if (fs::exists(db) && !o->resume)
         throw std::invalid_argument(
@@ -68,7 +78,7 @@ void addSweepCommand(CLI::App& app, Runner* run) {
       ResultStore store = openExperimentStore(db.string(), experiment);
       BatchOptions opts;
       opts.jobs = o->jobs;
-      runBatch(runner, planEpisodes(suite, methods, runs, 1, 1), store, opts);
+      runBatch(runner, planEpisodes(suite, methods, runs, 1, 1, o->first_run), store, opts);
       for (const auto& l : store.lostEpisodes())
         lost.push_back(db.string() + ": " + toString(l.id) + ": " + l.cause);
       const ResultsTable table = computeResultsTable(store.episodes(false), false);

@@ -249,6 +249,31 @@ TEST(BenchCli, SweepWritesOneTablePerValue) {
   EXPECT_NE(r.out.find("parameter"), std::string::npos) << r.out;
 }
 
+// sweep --first-run: each value flies runs K.. (here run 1 of a 1-run sweep), whose people walk
+// elsewhere than in the default sweep's run 0.
+TEST(BenchCli, SweepFirstRunFliesLaterRuns) {
+  const std::string sweep = std::string(VIGO_SOURCE_DIR) + "/tests/data/sweep_speed.yaml";
+  const std::string first = dir() + "/sweep_first0", later = dir() + "/sweep_first1";
+  fs::remove_all(first);
+  fs::remove_all(later);
+  ASSERT_EQ(sh("sweep " + sweep + " --out " + first).code, 0);
+  const CmdResult r = sh("sweep " + sweep + " --first-run 1 --out " + later);
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* value : {"_0", "_1"}) {
+    const auto a =
+        vigo::ResultStore::openReadOnly(first + "/test_speed" + value + ".sqlite").episodes(false);
+    const auto b =
+        vigo::ResultStore::openReadOnly(later + "/test_speed" + value + ".sqlite").episodes(false);
+    ASSERT_EQ(a.size(), 2u);
+    ASSERT_EQ(b.size(), 2u);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].key.run, 0);
+      EXPECT_EQ(b[i].key.run, 1);
+      EXPECT_NE(a[i].min_clearance_dynamic_m, b[i].min_clearance_dynamic_m);
+    }
+  }
+}
+
 // A worker killed by a signal and a worker that hangs past --episode-timeout cost only their
 // episodes: both are recorded as lost with their cause, the rest of the batch runs, vigo exits
 // 5 naming them, `vigo table` says they are missing, and --resume retries them into the same
