@@ -93,9 +93,11 @@ struct VigoPlannerConfig {
   double yaw_lead_s{0.0};
   // Looking for a person who left the view (ours): while the obstacle memory holds a person
   // not seen now whose coasted position is within look_range_m of the drone, the heading
-  // turns from the travel direction toward it by at most look_offset_deg (the camera sees
-  // +-40 deg, so the way ahead stays in view), so that the camera finds it again instead of
-  // the drone flying on with a guess. 0: off (the heading follows the travel direction).
+  // turns from the travel direction toward it by at most look_offset_deg, so that the camera
+  // finds it again instead of the drone flying on with a guess. The camera sees +-39.6 deg:
+  // beyond that offset the way ahead itself leaves the view while the look lasts (vigo_plus
+  // turns up to 60 deg; 30 deg, which keeps the way ahead in view, measured no better:
+  // results/vigo_plus.md). 0: off (the heading follows the travel direction).
   double look_offset_deg{0.0};
   double look_range_m{4.0};
   // Scanning (ours): the heading sweeps scan_amplitude_deg to either side of the travel

@@ -54,6 +54,29 @@ TEST(FusionBias, HitVoxelsFollowAPersonThatJustMoved) {
   EXPECT_LT(o[0].box.center.y(), 0.62);  // lags behind by at least the new voxels
 }
 
+// A person walking straight at the camera, its face 0.1 m (a voxel) nearer every frame (1.5 m/s
+// toward a drone flying 1.5 m/s, at 30 Hz): each voxel its face enters is hit in one frame
+// only, and the voxels it left are hidden behind it, still occupied. "observed" (hit and
+// occupied) then finds nothing of the person; "hit" finds its face where it is now. This is
+// how vigo_plus (observed) loses a person walking up to the drone within about 1.5 m
+// (results/vigo_plus.md).
+TEST(FusionBias, HitVoxelsKeepAPersonWalkingAtTheCamera) {
+  OccupancyMap map(test::plusPerceptionStruct().occupancy_map, test::testWorld());
+  const Iso3 pose = test::levelCameraPose(kCamera, 0.0);
+  double x = 4.0;
+  for (int i = 0; i < 12; ++i, x -= 0.1)
+    map.integrateDepthFrame(
+        test::renderDepth({test::groundSlab(), test::personBox(x, 0.0)}, pose, i / 30.0));
+  x += 0.1;  // where the person stood in the last frame
+  MapDepthFusionConfig observed = plusFusion(), hit = plusFusion();
+  observed.voxels = MapDepthFusionConfig::Voxels::Observed;
+  hit.voxels = MapDepthFusionConfig::Voxels::Hit;
+  const auto h = fuse(hit, map, Vec3(x, 0.0, 0.9));
+  ASSERT_EQ(h.size(), 1u);
+  EXPECT_NEAR(h[0].box.min().x(), x - 0.25, 0.1);  // the face seen now
+  EXPECT_TRUE(fuse(observed, map, Vec3(x, 0.0, 0.9)).empty());
+}
+
 // A person whose footprint edges are off the voxel grid: y in [-0.15, 0.35], straight ahead
 // (only its front face is seen). The outer voxel faces give [-0.2, 0.4], 0.6 m wide; the
 // centres [-0.15, 0.35] give the true width.
