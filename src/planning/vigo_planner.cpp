@@ -41,6 +41,7 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
                     "obstacle_memory_s",
                     "obstacle_memory_growth_mps",
                     "obstacle_memory_min_report_s",
+                    "trail_ghost_s",
                     "yaw_to_goal",
                     "yaw_lead_s",
                     "look_offset_deg",
@@ -80,6 +81,7 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
         nav.getInRange("obstacle_memory_growth_mps", 0.0, 10.0, c.obstacle_memory_growth_mps);
     c.obstacle_memory_min_report_s =
         nav.getInRange("obstacle_memory_min_report_s", 0.0, 60.0, c.obstacle_memory_min_report_s);
+    c.trail_ghost_s = nav.getInRange("trail_ghost_s", 0.0, 10.0, c.trail_ghost_s);
     c.yaw_to_goal = nav.getBool("yaw_to_goal", c.yaw_to_goal);
     c.yaw_lead_s = nav.getInRange("yaw_lead_s", 0.0, 10.0, c.yaw_lead_s);
     c.look_offset_deg = nav.getInRange("look_offset_deg", 0.0, 180.0, c.look_offset_deg);
@@ -262,11 +264,24 @@ void VigoPlanner::tick(const PlannerInput& raw_input) {
       unseen_.push_back(o);
     }
   }
+  if (config_.trail_ghost_s > 0.0) addTrailingCopies(input.obstacles);
   bool replan = input.time_s >= next_replan_s_;
   if (!replan && trajectory_ && currentTrajectoryCollides(input)) replan = true;
   if (!replan) return;
   next_replan_s_ = input.time_s + config_.replan_period_s;
   plan(input);
+}
+
+void VigoPlanner::addTrailingCopies(std::vector<DynamicObstacle>& obstacles) const {
+  constexpr double kMinSpeedMps = 0.3;  // standing people and static objects get no trail
+  const std::size_t n = obstacles.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const DynamicObstacle& o = obstacles[i];
+    if (o.velocity.head<2>().norm() < kMinSpeedMps) continue;
+    DynamicObstacle copy = o;
+    copy.position.head<2>() -= config_.trail_ghost_s * o.velocity.head<2>();
+    obstacles.push_back(copy);
+  }
 }
 
 void VigoPlanner::plan(const PlannerInput& input) {

@@ -80,6 +80,14 @@ struct VigoPlannerConfig {
   // every reported obstacle is remembered. Measured and not kept in vigo_plus: 0.3 s scored
   // 375 of 420 on crowd.yaml against 381, and 716 of 840 held out against 723.
   double obstacle_memory_min_report_s{0.0};
+  // The ground a person just walked (ours, off): each moving obstacle (seen or remembered) also
+  // stands, for the planner, where it was this many seconds ago, walking on at the same
+  // velocity (a trailing copy). A person may turn back at any moment (people reverse at the
+  // ends of their walks at once in the crowd suite; real people stop and turn), and a drone
+  // that crosses a person's line just behind it has no time left when it does: the copy keeps
+  // the strip of trail_ghost_s x the person's speed behind the person clear by the dynamic
+  // safety distance. Obstacles slower than 0.3 m/s get none. 0: off.
+  double trail_ghost_s{0.0};
   // Heading: toward the episode goal (true, as the authors' navigation does: "yaw fixed to
   // the goal direction", reference notes 6.1), so that the camera keeps looking at the region
   // the drone must cross while it detours; or toward the direction of travel (false, ours).
@@ -207,6 +215,8 @@ class VigoPlanner : public Planner {
   double yawAt(double time_s) const;
   // The heading toward the nearest remembered obstacle not seen now (look_offset_deg), or
   // `heading` when none is within look_range_m of the trajectory at tau.
+  // trail_ghost_s: a trailing copy of every moving obstacle, appended to `obstacles`.
+  void addTrailingCopies(std::vector<DynamicObstacle>& obstacles) const;
   double lookTowardUnseen(const BsplineTrajectory& traj, double tau, double start_s,
                           double heading) const;
 

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <string>
 #include <utility>
@@ -382,8 +383,10 @@ TEST(VigoPlanner, RemembersOnlyObstaclesReportedLongEnough) {
 // Ticks `planner` every 0.01 s from (0, 0, 1) toward (10, 0, 1) along its own setpoints, with
 // `walker` (moving at constant velocity) in the obstacle list until visible_until_s; returns
 // the planner after until_s.
+// `each` (if any) sees every flown state.
 void flyWithWalker(VigoPlanner& planner, const GridMap& map, const DynamicObstacle& walker,
-                   double visible_until_s, double until_s) {
+                   double visible_until_s, double until_s,
+                   const std::function<void(double, const VehicleState&)>& each = nullptr) {
   VehicleState state;
   state.position = Vec3(0, 0, 1);
   planner.reset(state, Vec3(10, 0, 1));
@@ -405,7 +408,37 @@ void flyWithWalker(VigoPlanner& planner, const GridMap& map, const DynamicObstac
       state.velocity = sp->velocity;
       state.attitude = Quat(Eigen::AngleAxisd(sp->yaw, Vec3::UnitZ()));
     }
+    if (each) each(t, state);
   }
+}
+
+// trail_ghost_s (ours): a person walking across the way ahead also stands, for the planner,
+// where it was 0.5 s ago. The plan keeps the ground it just walked clear: the drone passes
+// farther from where a person turning back would be, and a standing obstacle gets no copy.
+TEST(VigoPlanner, KeepsTheGroundAPersonJustWalkedClear) {
+  const GridMap map = forestMap({});
+  const DynamicObstacle walker = person(1, Vec3(2.5, -1.0, 0.9), Vec3(0.0, 1.0, 0.0));
+  auto fly = [&](double trail_s, double* nearest_trail) {
+    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+    cfg.trail_ghost_s = trail_s;
+    VigoPlanner planner(cfg);
+    *nearest_trail = 1e9;
+    flyWithWalker(planner, map, walker, 10.0, 4.0, [&](double t, const VehicleState& s) {
+      const Vec3 trail = walker.position + (t - 0.5) * walker.velocity;
+      *nearest_trail = std::min(*nearest_trail, (s.position - trail).head<2>().norm());
+    });
+    return planner.lastPlan().obstacles.size();
+  };
+  double with = 0.0, without = 0.0;
+  EXPECT_EQ(fly(0.5, &with), 2u);
+  EXPECT_EQ(fly(0.0, &without), 1u);
+  EXPECT_GT(with, without + 0.3);  // 2.0 m against 1.4 m
+  VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+  cfg.trail_ghost_s = 0.5;
+  StartedPlanner standing(cfg, map, 10.0);
+  standing.in.obstacles.push_back(person(2, Vec3(4.0, 1.0, 0.9), Vec3(0.1, 0.0, 0.0)));
+  standing.planner.tick(standing.in);
+  EXPECT_EQ(standing.planner.lastPlan().obstacles.size(), 1u);
 }
 
 // obstacle_memory_growth_mps (ours): a remembered person's footprint grows on every side by
