@@ -24,15 +24,6 @@ namespace {
 std::atomic<bool> g_interrupted{false};
 void onSigint(int) { g_interrupted = true; }
 
-std::vector<std::string> splitList(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
 std::string hostName() {
   char buf[256] = {0};
   gethostname(buf, sizeof(buf) - 1);
@@ -47,6 +38,15 @@ std::string formatDuration(double s) {
   return o.str();
 }
 }  // namespace
+
+std::vector<std::string> splitList(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
 
 void addBenchCommand(CLI::App& app, Runner* run) {
   auto* cmd = app.add_subcommand(

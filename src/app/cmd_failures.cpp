@@ -29,12 +29,13 @@ std::string classesHelp() {
   return s + "Successes have no class. Each listed episode comes with the command that replays it.";
 }
 
+}  // namespace
+
 std::string joined(const std::set<std::string>& names) {
   std::string s;
   for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
   return s.empty() ? "none" : s;
 }
-}  // namespace
 
 void addFailuresCommand(CLI::App& app, Runner* run) {
   auto* cmd = app.add_subcommand(

@@ -4,7 +4,9 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <set>
 #include <string>
+#include <vector>
 
 namespace vigo::app {
 
@@ -16,6 +18,7 @@ void addRenderCommand(CLI::App& app, Runner* run);
 void addEpisodeCommand(CLI::App& app, Runner* run);
 void addBenchCommand(CLI::App& app, Runner* run);
 void addTableCommand(CLI::App& app, Runner* run);
+void addCompareCommand(CLI::App& app, Runner* run);
 void addFailuresCommand(CLI::App& app, Runner* run);
 void addMergeCommand(CLI::App& app, Runner* run);
 void addTrackEvalCommand(CLI::App& app, Runner* run);
@@ -25,5 +28,11 @@ void addReportCommand(CLI::App& app, Runner* run);
 
 // Suite path and configs directory, shared by several commands.
 std::string configsDirFor(const std::string& suite_file, const std::string& override_dir);
+
+// {a, b} -> "a, b" (sorted, as the set is); "none" when empty. For error messages.
+std::string joined(const std::set<std::string>& names);
+
+// "a,b,,c" -> {a, b, c}: a comma-separated list of names, empty items left out.
+std::vector<std::string> splitList(const std::string& s);
 
 }  // namespace vigo::app

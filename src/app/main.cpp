@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   vigo::app::addEpisodeCommand(app, &runners["episode"]);
   vigo::app::addBenchCommand(app, &runners["bench"]);
   vigo::app::addTableCommand(app, &runners["table"]);
+  vigo::app::addCompareCommand(app, &runners["compare"]);
   vigo::app::addFailuresCommand(app, &runners["failures"]);
   vigo::app::addMergeCommand(app, &runners["merge"]);
   vigo::app::addTrackEvalCommand(app, &runners["track-eval"]);

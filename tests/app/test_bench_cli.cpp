@@ -274,6 +274,39 @@ TEST(BenchCli, SweepFirstRunFliesLaterRuns) {
   }
 }
 
+// vigo compare: the same episodes of two methods paired; straight flies 3 of the 4 tiny
+// trajectories and straight_silent none (it never plans), so straight_silent is worse
+// (McNemar p = 0.25): --fail-if-worse exits 4 at a level above p, 0 below it and 0 the other
+// way round; databases of another suite, and unknown methods, are refused naming them.
+TEST(BenchCli, CompareFindsTheFlipsAndChecksForARegression) {
+  const std::string both = db("compare.sqlite"), other = db("compare_other.sqlite");
+  ASSERT_EQ(sh("bench " + kTiny + " " + kMethods + " -q --db " + both).code, 0);
+  CmdResult r = sh("compare " + both + " " + both + " --methods straight,straight_silent");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("| all | 4 | 3 (75.00 %) | 0 (0.00 %) | 3 | 0 | 0.250 |"), std::string::npos)
+      << r.out;
+  r = sh("compare " + both + " " + both + " --methods straight,straight_silent --format json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("\"only_a\": 3"), std::string::npos) << r.out;
+  const std::string pair = " --methods straight,straight_silent --fail-if-worse ";
+  r = sh("compare " + both + " " + both + pair + "0.5");
+  EXPECT_EQ(r.code, 4) << r.out;
+  EXPECT_NE(r.out.find("B is worse"), std::string::npos) << r.out;
+  EXPECT_EQ(sh("compare " + both + " " + both + pair + "0.1").code, 0);
+  EXPECT_EQ(
+      sh("compare " + both + " " + both + " --methods straight_silent,straight --fail-if-worse 0.5")
+          .code,
+      0);
+  r = sh("compare " + both + " " + both + " --methods nobody");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("unknown method 'nobody'"), std::string::npos) << r.out;
+  const std::string noisy = std::string(VIGO_SOURCE_DIR) + "/tests/data/noisy_suite.yaml";
+  ASSERT_EQ(sh("bench " + noisy + " --methods straight --runs 1 -q --db " + other).code, 0);
+  r = sh("compare " + both + " " + other);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("different suite_name"), std::string::npos) << r.out;
+}
+
 // A worker killed by a signal and a worker that hangs past --episode-timeout cost only their
 // episodes: both are recorded as lost with their cause, the rest of the batch runs, vigo exits
 // 5 naming them, `vigo table` says they are missing, and --resume retries them into the same
