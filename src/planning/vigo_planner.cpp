@@ -46,6 +46,7 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
                     "yaw_lead_s",
                     "look_offset_deg",
                     "look_range_m",
+                    "look_only_approaching",
                     "scan_amplitude_deg",
                     "scan_period_s",
                     "start_hold_s",
@@ -86,6 +87,7 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
     c.yaw_lead_s = nav.getInRange("yaw_lead_s", 0.0, 10.0, c.yaw_lead_s);
     c.look_offset_deg = nav.getInRange("look_offset_deg", 0.0, 180.0, c.look_offset_deg);
     c.look_range_m = nav.getPositive("look_range_m", c.look_range_m);
+    c.look_only_approaching = nav.getBool("look_only_approaching", c.look_only_approaching);
     c.scan_amplitude_deg = nav.getInRange("scan_amplitude_deg", 0.0, 90.0, c.scan_amplitude_deg);
     c.scan_period_s = nav.getInRange("scan_period_s", 0.1, 100.0, c.scan_period_s);
     c.start_hold_s = nav.getInRange("start_hold_s", 0.0, 60.0, c.start_hold_s);
@@ -613,6 +615,7 @@ double VigoPlanner::lookTowardUnseen(const BsplineTrajectory& traj, double tau, 
   std::optional<double> bearing;
   for (const DynamicObstacle& o : unseen_) {
     const Vec2 d = (o.position + t * o.velocity - p).head<2>();
+    if (config_.look_only_approaching && o.velocity.head<2>().dot(d) >= 0.0) continue;
     if (d.norm() < nearest) {
       nearest = d.norm();
       bearing = std::atan2(d.y(), d.x());

@@ -108,6 +108,10 @@ struct VigoPlannerConfig {
   // results/vigo_plus.md). 0: off (the heading follows the travel direction).
   double look_offset_deg{0.0};
   double look_range_m{4.0};
+  // Ours (off): the look turns only toward a remembered person whose coasted motion closes on
+  // the drone (its velocity has a component toward the drone's position on the trajectory).
+  // A person walking away is no threat, and looking at it turns the camera off the way ahead.
+  bool look_only_approaching{false};
   // Scanning (ours): the heading sweeps scan_amplitude_deg to either side of the travel
   // direction, a sine of period scan_period_s in the episode's time. A person on a collision
   // course keeps a constant bearing atan(v_person / v_drone) (for a crossing at right angles),

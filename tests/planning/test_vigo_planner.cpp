@@ -481,6 +481,25 @@ TEST(VigoPlanner, LooksTowardARememberedPersonThatLeftTheView) {
   EXPECT_LT(std::abs(not_looking), 10.0);
 }
 
+// look_only_approaching (ours): the look turns toward a remembered person walking toward the
+// drone, not toward one walking away (the heading then stays along the way).
+TEST(VigoPlanner, LooksOnlyTowardARememberedPersonThatApproaches) {
+  const GridMap map = forestMap({});
+  auto yawAfter = [&](const DynamicObstacle& walker, bool only_approaching) {
+    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+    cfg.look_offset_deg = 60.0;
+    cfg.look_only_approaching = only_approaching;
+    VigoPlanner planner(cfg);
+    flyWithWalker(planner, map, walker, 0.5, 1.5);
+    return planner.setpoint(1.5)->yaw * 180.0 / M_PI;
+  };
+  const DynamicObstacle away = person(1, Vec3(2.5, 1.2, 0.9), Vec3(0.0, 0.8, 0.0));
+  const DynamicObstacle toward = person(1, Vec3(3.0, 2.6, 0.9), Vec3(0.0, -0.5, 0.0));
+  EXPECT_GT(yawAfter(away, false), 25.0);
+  EXPECT_LT(std::abs(yawAfter(away, true)), 10.0);
+  EXPECT_GT(yawAfter(toward, true), 25.0);
+}
+
 // scan_amplitude_deg (ours): in free space the heading sweeps to both sides of the travel
 // direction (+x) by about the amplitude, within the yaw-rate limit; off, it stays on +x.
 TEST(VigoPlanner, ScanningSweepsTheHeadingToBothSides) {
