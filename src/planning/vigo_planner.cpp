@@ -277,6 +277,7 @@ void VigoPlanner::tick(const PlannerInput& raw_input) {
 void VigoPlanner::addTrailingCopies(std::vector<DynamicObstacle>& obstacles) const {
   constexpr double kMinSpeedMps = 0.3;  // standing people and static objects get no trail
   const std::size_t n = obstacles.size();
+  obstacles.reserve(2 * n);  // the references below stay valid while copies are appended
   for (std::size_t i = 0; i < n; ++i) {
     const DynamicObstacle& o = obstacles[i];
     if (o.velocity.head<2>().norm() < kMinSpeedMps) continue;

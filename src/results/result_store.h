@@ -58,8 +58,9 @@ class StoreError : public std::runtime_error {
 // resume or a merge requires them equal); host, date and config_text are metadata.
 struct ExperimentInfo {
   std::string suite_name;
-  std::string suite_digest;  // digest of the suite file
-  std::uint64_t seed{0};     // suite seed
+  // Digest of the suite file, its environment files and the methods' settings.
+  std::string suite_digest;
+  std::uint64_t seed{0};  // suite seed
   std::string code_version;
   std::string host;
   std::string date;         // ISO 8601 UTC; filled with the current time at creation if empty
