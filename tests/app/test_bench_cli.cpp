@@ -307,6 +307,44 @@ TEST(BenchCli, CompareFindsTheFlipsAndChecksForARegression) {
   EXPECT_NE(r.out.find("different suite_name"), std::string::npos) << r.out;
 }
 
+// vigo report with two databases of the same suite and seed judges the success rate by the
+// paired test of vigo compare. Method "straight" flies 3 of the 4 tiny trajectories in A and
+// none in B (there it is straight_silent's settings under the same name): the two-proportion
+// z-test calls 75 % against 0 % significant (|z| = 2.19), McNemar's exact test on the 3 flips
+// does not (p = 0.25). The freezes (0 of 4 against 4 of 4) stay judged by the z-test.
+TEST(BenchCli, ReportJudgesPairedSuccessRatesByMcNemar) {
+  const std::string root = dir() + "/report_paired";
+  fs::remove_all(root);
+  for (const char* side : {"/a", "/b"}) fs::create_directories(root + side);
+  const std::string configs = std::string(VIGO_SOURCE_DIR) + "/configs/";
+  fs::copy_file(configs + "straight.yaml", root + "/a/straight.yaml");
+  fs::copy_file(configs + "straight.yaml", root + "/b/straight_base.yaml");
+  std::ofstream(root + "/b/straight.yaml") << "base: straight_base\nplanner:\n  answers: false\n";
+  for (const char* side : {"a", "b"})
+    ASSERT_EQ(sh("bench " + kTiny + " --methods straight --runs 1 -q --configs " + root + "/" +
+                 side + " --db " + root + "/" + side + ".sqlite")
+                  .code,
+              0);
+  const CmdResult r = sh("report --db " + root + "/a.sqlite --db " + root + "/b.sqlite --out " +
+                         root + "/out --maps-per-class 0");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string page = bytes(root + "/out/index.html");
+  const std::size_t table = page.find("id=\"comparison-table\"");
+  ASSERT_NE(table, std::string::npos);
+  const std::size_t row = page.find("<td class=\"name\">straight</td>", table);
+  ASSERT_NE(row, std::string::npos) << page.substr(table, 2000);
+  const std::string cells = page.substr(row, page.find("</tr>", row) - row);
+  // The cells of B: success, collision, freeze, after A's three.
+  std::vector<std::string> b;
+  for (std::size_t at = cells.find("<td class=\""); at != std::string::npos;
+       at = cells.find("<td class=\"", at + 1))
+    b.push_back(cells.substr(at, cells.find('>', at) - at));
+  ASSERT_EQ(b.size(), 4u) << cells;  // the name cell and B's three
+  EXPECT_NE(b[1].find("down"), std::string::npos) << b[1];
+  EXPECT_EQ(b[1].find("sig"), std::string::npos) << b[1];
+  EXPECT_NE(b[3].find("sig"), std::string::npos) << b[3];
+}
+
 // A worker killed by a signal and a worker that hangs past --episode-timeout cost only their
 // episodes: both are recorded as lost with their cause, the rest of the batch runs, vigo exits
 // 5 naming them, `vigo table` says they are missing, and --resume retries them into the same

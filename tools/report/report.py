@@ -13,7 +13,9 @@ distributions of flight time, path length and replanning time, the failure break
 top-down map of each failed episode (a thumbnail linking to the full picture) and the command
 that replays it, and the provenance (suite digest, seed, code version, host, date, every
 method's settings). With several databases, the tables side by side with every difference
-marked, and marked significant where a two-proportion z-test gives |z| > 1.96.
+marked, and marked significant where a two-proportion z-test gives |z| > 1.96; the success
+rates of two databases of the same suite and seed, by McNemar's exact test on the paired
+episodes instead (`vigo compare`, p < 0.05).
 
 Everything the page shows comes from the databases and from `vigo table`, `vigo failures` and
 `vigo episode --map` (the same code as the command line): nothing here re-derives a rate's
@@ -259,8 +261,18 @@ def make_map(vigo, out_dir, key, argv, cwd):
 
 # ---------------------------------------------------------------------------------------------
 
-def comparison(dbs):
-    """Per method present in every database: each later database's rates against the first."""
+def paired(a, b):
+    """Whether two databases fly the same episodes (one suite and seed): then `vigo compare`
+    pairs them episode by episode."""
+    ea, eb = a["experiments"][0], b["experiments"][0]
+    return ea["suite"] == eb["suite"] and ea["seed"] == eb["seed"]
+
+
+def comparison(dbs, vigo):
+    """Per method present in every database: each later database's rates against the first.
+    The success rate of two databases of the same suite and seed is judged by McNemar's exact
+    test on the paired episodes (`vigo compare`); every other difference by the two-proportion
+    z-test."""
     first = dbs[0]
     rows = []
     for name in first["order"]:
@@ -278,6 +290,11 @@ def comparison(dbs):
                 cell[o] = {"pct": other["cells"][o]["pct"],
                            "delta": other["cells"][o]["pct"] - base["cells"][o]["pct"],
                            "significant": abs(z) > Z95, "z": z}
+            if paired(first, db):
+                p = run_vigo(vigo, ["compare", first["path"], db["path"], "--methods", name,
+                                    "--format", "json"])[0]["all"]["p_value"]
+                cell["success"]["significant"] = p < 0.05
+                cell["success"]["p"] = p
             cols.append(cell)
         rows.append({"name": name, "base": base, "cols": cols})
     return rows
@@ -331,7 +348,7 @@ def main(argv):
                              autoescape=True, trim_blocks=True, lstrip_blocks=True,
                              undefined=jinja2.StrictUndefined)
     page = env.get_template(os.path.basename(a.template)).render(
-        dbs=dbs, comparison=comparison(dbs) if len(dbs) > 1 else None, outcomes=OUTCOMES,
+        dbs=dbs, comparison=comparison(dbs, a.vigo) if len(dbs) > 1 else None, outcomes=OUTCOMES,
         classes=dbs[0]["failures"]["classes"])
     with open(os.path.join(a.out, "index.html"), "w") as f:
         f.write(page)
