@@ -268,17 +268,28 @@ def paired(a, b):
     return ea["suite"] == eb["suite"] and ea["seed"] == eb["seed"]
 
 
+def paired_p_values(first, db, vigo):
+    """McNemar's p of every method name in both databases, from one `vigo compare` call; empty
+    when the databases do not fly the same episodes or share no method."""
+    common = set(first["order"]) & {m["name"] for m in db["overall"]}
+    if not common or not paired(first, db):
+        return {}
+    compared = run_vigo(vigo, ["compare", first["path"], db["path"], "--format", "json"])
+    return {c["method_a"]: c["all"]["p_value"] for c in compared}
+
+
 def comparison(dbs, vigo):
     """Per method present in every database: each later database's rates against the first.
     The success rate of two databases of the same suite and seed is judged by McNemar's exact
     test on the paired episodes (`vigo compare`); every other difference by the two-proportion
     z-test."""
     first = dbs[0]
+    p_values = [paired_p_values(first, db, vigo) for db in dbs[1:]]
     rows = []
     for name in first["order"]:
         base = next(m for m in first["overall"] if m["name"] == name)
         cols = []
-        for db in dbs[1:]:
+        for db, ps in zip(dbs[1:], p_values):
             other = next((m for m in db["overall"] if m["name"] == name), None)
             if other is None:
                 cols.append(None)
@@ -290,11 +301,9 @@ def comparison(dbs, vigo):
                 cell[o] = {"pct": other["cells"][o]["pct"],
                            "delta": other["cells"][o]["pct"] - base["cells"][o]["pct"],
                            "significant": abs(z) > Z95, "z": z}
-            if paired(first, db):
-                p = run_vigo(vigo, ["compare", first["path"], db["path"], "--methods", name,
-                                    "--format", "json"])[0]["all"]["p_value"]
-                cell["success"]["significant"] = p < 0.05
-                cell["success"]["p"] = p
+            if name in ps:
+                cell["success"]["significant"] = ps[name] < 0.05
+                cell["success"]["p"] = ps[name]
             cols.append(cell)
         rows.append({"name": name, "base": base, "cols": cols})
     return rows
