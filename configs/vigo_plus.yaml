@@ -48,7 +48,12 @@ perception:
     drop_ground: true             # the floor stays out of the u-depth map
   map_depth_fusion:
     square_footprint: max
-    voxels: observed              # only the voxels the current frame hits (no trail)
+    # The voxels the current frame hits, occupied or not yet (map_depth_fusion.h). With
+    # `observed` (hit now and occupied) a person walking at the camera vanishes: its face
+    # enters a new voxel every 1-2 frames and the map needs 4 hits to turn one occupied.
+    # Table I better on every figure (recall 0.53 -> 0.62, false dynamic tracks 12 -> 8);
+    # flights: -5 on the suite's runs, +20 over crowd runs 20-139 (results/vigo_plus.md).
+    voxels: hit
     column_min_fraction: 0.5      # sparse noise columns and layers stay out of the hull
     footprint: points             # the footprint from this frame's depth points
     split_components: true        # a proposal splits into its connected voxel columns

@@ -42,6 +42,7 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
                     "obstacle_memory_growth_mps",
                     "obstacle_memory_min_report_s",
                     "trail_ghost_s",
+                    "turn_back_copy_range_m",
                     "yaw_to_goal",
                     "yaw_lead_s",
                     "look_offset_deg",
@@ -83,6 +84,8 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
     c.obstacle_memory_min_report_s =
         nav.getInRange("obstacle_memory_min_report_s", 0.0, 60.0, c.obstacle_memory_min_report_s);
     c.trail_ghost_s = nav.getInRange("trail_ghost_s", 0.0, 10.0, c.trail_ghost_s);
+    c.turn_back_copy_range_m =
+        nav.getInRange("turn_back_copy_range_m", 0.0, 100.0, c.turn_back_copy_range_m);
     c.yaw_to_goal = nav.getBool("yaw_to_goal", c.yaw_to_goal);
     c.yaw_lead_s = nav.getInRange("yaw_lead_s", 0.0, 10.0, c.yaw_lead_s);
     c.look_offset_deg = nav.getInRange("look_offset_deg", 0.0, 180.0, c.look_offset_deg);
@@ -267,6 +270,8 @@ void VigoPlanner::tick(const PlannerInput& raw_input) {
     }
   }
   if (config_.trail_ghost_s > 0.0) addTrailingCopies(input.obstacles);
+  if (config_.turn_back_copy_range_m > 0.0)
+    addTurnedBackCopies(input.state.position, input.obstacles);
   bool replan = input.time_s >= next_replan_s_;
   if (!replan && trajectory_ && currentTrajectoryCollides(input)) replan = true;
   if (!replan) return;
@@ -283,6 +288,23 @@ void VigoPlanner::addTrailingCopies(std::vector<DynamicObstacle>& obstacles) con
     if (o.velocity.head<2>().norm() < kMinSpeedMps) continue;
     DynamicObstacle copy = o;
     copy.position.head<2>() -= config_.trail_ghost_s * o.velocity.head<2>();
+    obstacles.push_back(copy);
+  }
+}
+
+void VigoPlanner::addTurnedBackCopies(const Vec3& drone,
+                                      std::vector<DynamicObstacle>& obstacles) const {
+  constexpr double kMinSpeedMps = 0.3;  // as the trailing copies
+  const std::size_t n = obstacles.size();
+  obstacles.reserve(2 * n);  // the references below stay valid while copies are appended
+  for (std::size_t i = 0; i < n; ++i) {
+    const DynamicObstacle& o = obstacles[i];
+    const Eigen::Vector2d away = (o.position - drone).head<2>();
+    if (o.velocity.head<2>().norm() < kMinSpeedMps) continue;
+    if (away.norm() > config_.turn_back_copy_range_m) continue;
+    if (o.velocity.head<2>().dot(away) <= 0.0) continue;  // walking toward the drone
+    DynamicObstacle copy = o;
+    copy.velocity.head<2>() = -o.velocity.head<2>();
     obstacles.push_back(copy);
   }
 }

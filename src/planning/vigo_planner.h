@@ -88,6 +88,15 @@ struct VigoPlannerConfig {
   // the strip of trail_ghost_s x the person's speed behind the person clear by the dynamic
   // safety distance. Obstacles slower than 0.3 m/s get none. 0: off.
   double trail_ghost_s{0.0};
+  // A person turning back (ours, off): each moving obstacle within this range of the drone
+  // that walks away from it also stands, for the planner, where it is now, walking back the
+  // way it came at the same speed (a turned-back copy). People turn back at once at the ends
+  // of their walks in the crowd suite, and real people stop and turn; a drone that follows or
+  // passes close behind a person on the constant-velocity prediction has no time left when
+  // it does. Obstacles slower than 0.3 m/s, or walking toward the drone, get none. 0: off.
+  // Measured and not kept in vigo_plus: 3 m flew 1061 of 1260 crowd trajectories (runs 0-59)
+  // against 1107; it dodges the copies into walls (results/vigo_plus.md).
+  double turn_back_copy_range_m{0.0};
   // Heading: toward the episode goal (true, as the authors' navigation does: "yaw fixed to
   // the goal direction", reference notes 6.1), so that the camera keeps looking at the region
   // the drone must cross while it detours; or toward the direction of travel (false, ours).
@@ -221,6 +230,8 @@ class VigoPlanner : public Planner {
   // `heading` when none is within look_range_m of the trajectory at tau.
   // trail_ghost_s: a trailing copy of every moving obstacle, appended to `obstacles`.
   void addTrailingCopies(std::vector<DynamicObstacle>& obstacles) const;
+  // turn_back_copy_range_m: a turned-back copy of every receding obstacle near `drone`.
+  void addTurnedBackCopies(const Vec3& drone, std::vector<DynamicObstacle>& obstacles) const;
   double lookTowardUnseen(const BsplineTrajectory& traj, double tau, double start_s,
                           double heading) const;
 

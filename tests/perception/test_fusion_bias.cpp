@@ -143,8 +143,9 @@ namespace vigo {
 namespace {
 
 // footprint: points. A person off the voxel grid (x in [4.28, 4.78]) walks along y at
-// 1 m/s: the voxel hull is quantised and lags; the footprint from the frame's points is where
-// the person is now, its near edge on the visible face.
+// 1 m/s: the hull of the observed voxels is quantised and lags (the hit voxels, vigo_plus's,
+// lag less: 0.037 m here); the footprint from the frame's points is where the person is now,
+// its near edge on the visible face.
 TEST(FusionBias, PointFootprintIsWhereThePersonIsNow) {
   OccupancyMap map(test::plusPerceptionStruct().occupancy_map, test::testWorld());
   const Iso3 pose = test::levelCameraPose(kCamera, 0.0);
@@ -160,6 +161,7 @@ TEST(FusionBias, PointFootprintIsWhereThePersonIsNow) {
   p.u_min = 0, p.u_max = now.intrinsics.width - 1, p.v_min = 0, p.v_max = now.intrinsics.height - 1;
   MapDepthFusionConfig voxels = plusFusion(), points = plusFusion();
   voxels.footprint_from_points = false;
+  voxels.voxels = MapDepthFusionConfig::Voxels::Observed;
   points.footprint_from_points = true;
   const MapDepthFusion vf(voxels), pf(points);
   std::vector<FusedObstacle> v = vf.refine({p}, map, nullptr, kCamera);

@@ -384,8 +384,10 @@ TEST(VigoPlanner, RemembersOnlyObstaclesReportedLongEnough) {
 // `walker` (moving at constant velocity) in the obstacle list until visible_until_s; returns
 // the planner after until_s.
 // `each` (if any) sees every flown state.
-void flyWithWalker(VigoPlanner& planner, const GridMap& map, const DynamicObstacle& walker,
-                   double visible_until_s, double until_s,
+// The same with a walker whose state at time t is walkerAt(t) (it may turn).
+void flyWithMotion(VigoPlanner& planner, const GridMap& map,
+                   const std::function<DynamicObstacle(double)>& walkerAt, double visible_until_s,
+                   double until_s,
                    const std::function<void(double, const VehicleState&)>& each = nullptr) {
   VehicleState state;
   state.position = Vec3(0, 0, 1);
@@ -397,11 +399,7 @@ void flyWithWalker(VigoPlanner& planner, const GridMap& map, const DynamicObstac
     in.state = state;
     in.map = &map;
     in.goal = Vec3(10, 0, 1);
-    if (t < visible_until_s) {
-      DynamicObstacle o = walker;
-      o.position += o.velocity * t;
-      in.obstacles.push_back(o);
-    }
+    if (t < visible_until_s) in.obstacles.push_back(walkerAt(t));
     planner.tick(in);
     if (const auto sp = planner.setpoint(t + 0.01)) {
       state.position = sp->position;
@@ -410,6 +408,17 @@ void flyWithWalker(VigoPlanner& planner, const GridMap& map, const DynamicObstac
     }
     if (each) each(t, state);
   }
+}
+
+void flyWithWalker(VigoPlanner& planner, const GridMap& map, const DynamicObstacle& walker,
+                   double visible_until_s, double until_s,
+                   const std::function<void(double, const VehicleState&)>& each = nullptr) {
+  const auto at = [&](double t) {
+    DynamicObstacle o = walker;
+    o.position += o.velocity * t;
+    return o;
+  };
+  flyWithMotion(planner, map, at, visible_until_s, until_s, each);
 }
 
 // trail_ghost_s (ours): a person walking across the way ahead also stands, for the planner,
@@ -439,6 +448,38 @@ TEST(VigoPlanner, KeepsTheGroundAPersonJustWalkedClear) {
   standing.in.obstacles.push_back(person(2, Vec3(4.0, 1.0, 0.9), Vec3(0.1, 0.0, 0.0)));
   standing.planner.tick(standing.in);
   EXPECT_EQ(standing.planner.lastPlan().obstacles.size(), 1u);
+}
+
+// turn_back_copy_range_m (ours): a person walks across the way 3 m ahead, crosses it and
+// turns back at once at 2 s, as people do at the ends of their walks, while the drone passes
+// behind it. With the turned-back copy the plan keeps clear of where it would walk back, and
+// the drone keeps farther from it; a person walking toward the drone gets no copy.
+TEST(VigoPlanner, KeepsClearOfAPersonWhoMayTurnBack) {
+  const GridMap map = forestMap({});
+  const auto walkerAt = [](double t) {
+    constexpr double kTurnS = 2.0;
+    const double along = t < kTurnS ? t : 2.0 * kTurnS - t;
+    return person(1, Vec3(3.0, -0.5 + 1.0 * along, 0.9), Vec3(0.0, t < kTurnS ? 1.0 : -1.0, 0.0));
+  };
+  auto nearest = [&](double range_m) {
+    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+    cfg.turn_back_copy_range_m = range_m;
+    VigoPlanner planner(cfg);
+    double d = 1e9;
+    flyWithMotion(planner, map, walkerAt, 10.0, 5.0, [&](double t, const VehicleState& s) {
+      d = std::min(d, (s.position - walkerAt(t).position).head<2>().norm());
+    });
+    return d;
+  };
+  const double with = nearest(3.0), without = nearest(0.0);
+  EXPECT_GT(with, without + 0.5);  // 1.92 m against 0.93 m centre to centre
+  VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+  cfg.turn_back_copy_range_m = 3.0;
+  StartedPlanner approaching(cfg, map, 10.0);
+  approaching.in.obstacles.push_back(person(2, Vec3(2.5, 0.5, 0.9), Vec3(-0.8, 0.0, 0.0)));
+  approaching.in.obstacles.push_back(person(3, Vec3(2.5, -0.8, 0.9), Vec3(0.0, -0.8, 0.0)));
+  approaching.planner.tick(approaching.in);
+  EXPECT_EQ(approaching.planner.lastPlan().obstacles.size(), 3u);  // person 3 recedes
 }
 
 // obstacle_memory_growth_mps (ours): a remembered person's footprint grows on every side by

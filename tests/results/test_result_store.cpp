@@ -476,11 +476,12 @@ TEST_F(result_store, KillDuringWritesLeavesWholeEpisodes) {
     }
     _exit(3);
   }
-  // Kill once some episodes are committed, at whatever point of a transaction the child is.
-  for (int i = 0; i < 500; ++i) {
+  // Kill once some episodes are committed (the database file grows at a commit; on a loaded
+  // machine the child may take a while to start), at whatever point of a transaction the
+  // child is.
+  const auto empty_size = fs::file_size(p);
+  for (int i = 0; i < 1000 && fs::file_size(p) <= empty_size; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    if (fs::exists(p.string() + "-journal") || i > 20) break;
-  }
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   ASSERT_EQ(kill(child, SIGKILL), 0);
   int status = 0;
@@ -489,7 +490,7 @@ TEST_F(result_store, KillDuringWritesLeavesWholeEpisodes) {
 
   ResultStore store = ResultStore::createOrOpen(p, experiment());  // rolls back a hot journal
   std::vector<EpisodeResult> stored = store.episodes(true);
-  EXPECT_GT(stored.size(), 0u);
+  ASSERT_GT(stored.size(), 0u);
   for (std::size_t i = 0; i < stored.size(); ++i) {
     EXPECT_EQ(deterministicDifference(stored[i], episode("vigo", "forest", stored[i].key.run, 1)),
               "");
