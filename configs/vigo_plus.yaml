@@ -67,8 +67,9 @@ perception:
     surface_offset_per_m2: 0.0052
   dynamic_filter:
     # No confirmation before 20 votes. Faster confirmation (8 votes, 0.27 s) was tried and
-    # dropped: with the provisional report below it scored the same on crowd.yaml (366 of 420
-    # both ways), so it adds nothing (configs/vigo_plus_votes8.yaml, results/vigo_plus.md).
+    # dropped twice (configs/vigo_plus_votes8.yaml, results/vigo_plus.md): with the provisional
+    # report below it scored the same on crowd.yaml (366 of 420 both ways); with the hit voxels
+    # 388 against 376 on the suite's runs, but 1481 against 1484 on held-out runs 20-99.
     min_votes_dynamic: 20
     # The provisional report to the planner (dynamic_obstacle_filter.h): after 4 consistent
     # "moving" votes, before confirmation, without the image-border gate (a person walking in
