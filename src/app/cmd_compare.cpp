@@ -1,7 +1,9 @@
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <tuple>
 
 #include "app/commands.h"
 #include "results/paired_comparison.h"
@@ -13,10 +15,48 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::set<std::string> methodNames(const ResultStore& store) {
-  std::set<std::string> names;
-  for (const auto& m : store.methods()) names.insert(m.name);
-  return names;
+// One side of the comparison: one database, or several of the same suite and seed whose
+// episodes are pooled (for example held-out runs flown in separate windows).
+struct Side {
+  std::string label;  // as given on the command line
+  std::set<std::string> methods;
+  std::vector<EpisodeResult> episodes;
+  ExperimentInfo experiment;
+  std::string first_db;
+};
+
+Side loadSide(const std::string& list) {
+  Side side;
+  side.label = list;
+  const std::vector<std::string> dbs = splitList(list);
+  if (dbs.empty()) throw std::invalid_argument("expected a results database, got '" + list + "'");
+  // Where each (method, environment, run, goal) came from: the pooled databases must not fly
+  // the same episode twice, or it would count twice.
+  std::map<std::tuple<std::string, std::string, int, int>, std::string> origin;
+  for (const std::string& db : dbs) {
+    if (!fs::exists(db)) throw std::invalid_argument(db + ": no such database");
+    const ResultStore store = ResultStore::openReadOnly(db);
+    const ExperimentInfo info = store.experiment();
+    if (side.first_db.empty()) {
+      side.first_db = db;
+      side.experiment = info;
+    } else if (info.suite_name != side.experiment.suite_name || info.seed != side.experiment.seed) {
+      throw std::invalid_argument(db + " and " + side.first_db +
+                                  ": different suite or seed, so their episodes cannot be pooled");
+    }
+    for (const auto& m : store.methods()) side.methods.insert(m.name);
+    for (EpisodeResult& r : store.episodes(false)) {
+      const auto key = std::make_tuple(r.key.method, r.key.env, r.key.run, r.key.goal);
+      const auto [it, fresh] = origin.emplace(key, db);
+      if (!fresh)
+        throw std::invalid_argument(db + " and " + it->second + " both hold " + r.key.method +
+                                    ", " + r.key.env + ", run " + std::to_string(r.key.run) +
+                                    ", goal " + std::to_string(r.key.goal) +
+                                    ": pooled databases must hold different episodes");
+      side.episodes.push_back(std::move(r));
+    }
+  }
+  return side;
 }
 
 // The pairs of method names to compare (A's name, B's name).
@@ -63,15 +103,23 @@ void addCompareCommand(CLI::App& app, Runner* run) {
       "side flies, and McNemar's exact test of whether the difference is more than the flips\n"
       "that any two close variants show:\n"
       "  vigo compare old.sqlite new.sqlite                       (every method in both)\n"
-      "  vigo compare base.sqlite var.sqlite --methods vigo_plus,vp_variant");
+      "  vigo compare base.sqlite var.sqlite --methods vigo_plus,vp_variant\n"
+      "Either side may pool several databases of the same suite and seed, comma-separated\n"
+      "(runs flown in separate windows):\n"
+      "  vigo compare base_20.sqlite,base_60.sqlite var_20_99.sqlite --methods vigo_plus,vp_x");
   struct Opts {
     std::string a, b, methods, format{"md"};
     int first_run{0}, runs{-1};
     double fail_if_worse{0.0};
   };
   auto o = std::make_shared<Opts>();
-  cmd->add_option("a", o->a, "Results database A (the reference)")->required();
-  cmd->add_option("b", o->b, "Results database B (the candidate; may be A itself)")->required();
+  cmd->add_option("a", o->a,
+                  "Results database A (the reference), or several of the same suite and seed, "
+                  "comma-separated, whose episodes are pooled")
+      ->required();
+  cmd->add_option("b", o->b,
+                  "Results database B (the candidate; may be A itself), or several, as A")
+      ->required();
   cmd->add_option("--methods", o->methods,
                   "NAME (the same method on both sides) or NAME_A,NAME_B (default: every method "
                   "name found in both; with one method on each side, those two)");
@@ -88,14 +136,11 @@ void addCompareCommand(CLI::App& app, Runner* run) {
                   "level (for example 0.05): a regression check that ignores the flips of noise")
       ->check(CLI::Range(0.0, 1.0));
   *run = [=] {
-    for (const std::string& db : {o->a, o->b})
-      if (!fs::exists(db)) throw std::invalid_argument(db + ": no such database");
-    const ResultStore a = ResultStore::openReadOnly(o->a);
-    const ResultStore b = ResultStore::openReadOnly(o->b);
+    const Side a = loadSide(o->a), b = loadSide(o->b);
     // Pairs mean the same people and noise only within one suite and seed (each pair's
     // episode seeds must match too); the methods and the code version may differ: comparing
     // them is what this is for. (The stored suite digest covers the methods' settings.)
-    const ExperimentInfo ia = a.experiment(), ib = b.experiment();
+    const ExperimentInfo &ia = a.experiment, &ib = b.experiment;
     std::string differs;
     if (ia.suite_name != ib.suite_name)
       differs = "suite_name ('" + ia.suite_name + "' vs '" + ib.suite_name + "')";
@@ -105,8 +150,8 @@ void addCompareCommand(CLI::App& app, Runner* run) {
       throw std::invalid_argument(o->a + " and " + o->b + ": different " + differs +
                                   ", so their episodes are not the same trajectories and "
                                   "cannot be paired");
-    const auto pairs = methodPairs(o->methods, o->a, methodNames(a), o->b, methodNames(b));
-    const std::vector<EpisodeResult> ea = a.episodes(false), eb = b.episodes(false);
+    const auto pairs = methodPairs(o->methods, o->a, a.methods, o->b, b.methods);
+    const std::vector<EpisodeResult>&ea = a.episodes, &eb = b.episodes;
     nlohmann::ordered_json all = nlohmann::json::array();
     std::vector<std::string> worse;
     for (const auto& [ma, mb] : pairs) {

@@ -307,6 +307,40 @@ TEST(BenchCli, CompareFindsTheFlipsAndChecksForARegression) {
   EXPECT_NE(r.out.find("different suite_name"), std::string::npos) << r.out;
 }
 
+// vigo compare pools several databases on a side: runs 0 and 1 flown separately pair with the
+// same runs flown together, episode for episode; a database given twice, or one of another
+// suite, is refused by name.
+TEST(BenchCli, ComparePoolsDatabasesOfSeparateRuns) {
+  const std::string run0 = db("pool_run0.sqlite"), run1 = db("pool_run1.sqlite"),
+                    both = db("pool_both.sqlite"), other = db("pool_other.sqlite");
+  const std::string bench = "bench " + kTiny + " --methods straight -q ";
+  ASSERT_EQ(sh(bench + "--runs 1 --db " + run0).code, 0);
+  ASSERT_EQ(sh(bench + "--first-run 1 --runs 1 --db " + run1).code, 0);
+  ASSERT_EQ(sh(bench + "--runs 2 --db " + both).code, 0);
+  CmdResult r = sh("compare " + run0 + "," + run1 + " " + both + " --format json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("\"unpaired_a\": 0"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"unpaired_b\": 0"), std::string::npos) << r.out;
+  r = sh("compare " + run0 + "," + run1 + " " + both);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::size_t all = r.out.find("| all | 8 |");  // 4 trajectories x 2 runs
+  ASSERT_NE(all, std::string::npos) << r.out;
+  const std::string line = r.out.substr(all, r.out.find('\n', all) - all);
+  EXPECT_NE(line.find("| 0 | 0 | 1.000 |"), std::string::npos) << line;  // no flips
+  r = sh("compare " + run0 + " " + both + " --format json");  // one run only: half unpaired
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("\"unpaired_b\": 4"), std::string::npos) << r.out;
+  r = sh("compare " + run0 + "," + run0 + " " + both);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("pooled databases must hold different episodes"), std::string::npos)
+      << r.out;
+  const std::string noisy = std::string(VIGO_SOURCE_DIR) + "/tests/data/noisy_suite.yaml";
+  ASSERT_EQ(sh("bench " + noisy + " --methods straight --runs 1 -q --db " + other).code, 0);
+  r = sh("compare " + run0 + "," + other + " " + both);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("cannot be pooled"), std::string::npos) << r.out;
+}
+
 // vigo report with two databases of the same suite and seed judges the success rate by the
 // paired test of vigo compare. Method "straight" flies 3 of the 4 tiny trajectories in A and
 // none in B (there it is straight_silent's settings under the same name): the two-proportion
