@@ -3,9 +3,10 @@
 # one-line override away (for example `vigo sweep` over a key, or a method file with
 # `base: vigo_plus` that sets one key back to vigo's value). The same single D435i camera,
 # limits, time limit and freeze timeout as every other method; no ground truth.
-# Until the ViGO+ issue re-measures them, these are the settings that the `vigo` row used
-# before the fidelity change (commit b6051e5), where each was measured better on the crowd
-# conditions (people at 0.5-1.5 m/s), as the comments and results/track_eval.md say.
+# It began as the settings that the `vigo` row used before the fidelity change (commit
+# b6051e5); the ViGO+ issue's ideas were added since, each measured on crowd.yaml and on
+# held-out runs of it. results/vigo_plus.md has what each key measured, the ablation of the
+# kept ones, and the ideas that were dropped (their keys stay, off).
 base: vigo
 description: ViGO+ (ours), ViGO with our planning and perception additions, one key each
 
