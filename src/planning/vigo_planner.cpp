@@ -279,34 +279,42 @@ void VigoPlanner::tick(const PlannerInput& raw_input) {
   plan(input);
 }
 
-void VigoPlanner::addTrailingCopies(std::vector<DynamicObstacle>& obstacles) const {
-  constexpr double kMinSpeedMps = 0.3;  // standing people and static objects get no trail
+namespace {
+
+// Appends to `obstacles` the copy that copyOf(o, copy) makes of each obstacle o moving at
+// 0.3 m/s or more (standing people and static objects get none); copyOf starts from `copy`
+// equal to o and returns false to make none.
+template <class CopyOf>
+void appendCopiesOfMovers(std::vector<DynamicObstacle>& obstacles, CopyOf copyOf) {
+  constexpr double kMinSpeedMps = 0.3;
   const std::size_t n = obstacles.size();
   obstacles.reserve(2 * n);  // the references below stay valid while copies are appended
   for (std::size_t i = 0; i < n; ++i) {
     const DynamicObstacle& o = obstacles[i];
     if (o.velocity.head<2>().norm() < kMinSpeedMps) continue;
     DynamicObstacle copy = o;
-    copy.position.head<2>() -= config_.trail_ghost_s * o.velocity.head<2>();
-    obstacles.push_back(copy);
+    if (copyOf(o, copy)) obstacles.push_back(copy);
   }
+}
+
+}  // namespace
+
+void VigoPlanner::addTrailingCopies(std::vector<DynamicObstacle>& obstacles) const {
+  appendCopiesOfMovers(obstacles, [&](const DynamicObstacle& o, DynamicObstacle& copy) {
+    copy.position.head<2>() -= config_.trail_ghost_s * o.velocity.head<2>();
+    return true;
+  });
 }
 
 void VigoPlanner::addTurnedBackCopies(const Vec3& drone,
                                       std::vector<DynamicObstacle>& obstacles) const {
-  constexpr double kMinSpeedMps = 0.3;  // as the trailing copies
-  const std::size_t n = obstacles.size();
-  obstacles.reserve(2 * n);  // the references below stay valid while copies are appended
-  for (std::size_t i = 0; i < n; ++i) {
-    const DynamicObstacle& o = obstacles[i];
+  appendCopiesOfMovers(obstacles, [&](const DynamicObstacle& o, DynamicObstacle& copy) {
     const Eigen::Vector2d away = (o.position - drone).head<2>();
-    if (o.velocity.head<2>().norm() < kMinSpeedMps) continue;
-    if (away.norm() > config_.turn_back_copy_range_m) continue;
-    if (o.velocity.head<2>().dot(away) <= 0.0) continue;  // walking toward the drone
-    DynamicObstacle copy = o;
+    if (away.norm() > config_.turn_back_copy_range_m) return false;
+    if (o.velocity.head<2>().dot(away) <= 0.0) return false;  // walking toward the drone
     copy.velocity.head<2>() = -o.velocity.head<2>();
-    obstacles.push_back(copy);
-  }
+    return true;
+  });
 }
 
 void VigoPlanner::plan(const PlannerInput& input) {

@@ -226,12 +226,12 @@ class VigoPlanner : public Planner {
                                           const std::vector<DynamicObstacle>& obstacles) const;
   void setTrajectory(const BsplineTrajectory& traj, double start_s, double start_yaw);
   double yawAt(double time_s) const;
-  // The heading toward the nearest remembered obstacle not seen now (look_offset_deg), or
-  // `heading` when none is within look_range_m of the trajectory at tau.
   // trail_ghost_s: a trailing copy of every moving obstacle, appended to `obstacles`.
   void addTrailingCopies(std::vector<DynamicObstacle>& obstacles) const;
   // turn_back_copy_range_m: a turned-back copy of every receding obstacle near `drone`.
   void addTurnedBackCopies(const Vec3& drone, std::vector<DynamicObstacle>& obstacles) const;
+  // The heading toward the nearest remembered obstacle not seen now (look_offset_deg), or
+  // `heading` when none is within look_range_m of the trajectory at tau.
   double lookTowardUnseen(const BsplineTrajectory& traj, double tau, double start_s,
                           double heading) const;
 
