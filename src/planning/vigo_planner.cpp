@@ -41,12 +41,14 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
                     "obstacle_memory_s",
                     "obstacle_memory_growth_mps",
                     "obstacle_memory_min_report_s",
+                    "obstacle_memory_turns_at_walls",
                     "trail_ghost_s",
                     "turn_back_copy_range_m",
                     "yaw_to_goal",
                     "yaw_lead_s",
                     "look_offset_deg",
                     "look_range_m",
+                    "keep_in_view_deg",
                     "look_only_approaching",
                     "scan_amplitude_deg",
                     "scan_period_s",
@@ -83,6 +85,8 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
         nav.getInRange("obstacle_memory_growth_mps", 0.0, 10.0, c.obstacle_memory_growth_mps);
     c.obstacle_memory_min_report_s =
         nav.getInRange("obstacle_memory_min_report_s", 0.0, 60.0, c.obstacle_memory_min_report_s);
+    c.obstacle_memory_turns_at_walls =
+        nav.getBool("obstacle_memory_turns_at_walls", c.obstacle_memory_turns_at_walls);
     c.trail_ghost_s = nav.getInRange("trail_ghost_s", 0.0, 10.0, c.trail_ghost_s);
     c.turn_back_copy_range_m =
         nav.getInRange("turn_back_copy_range_m", 0.0, 100.0, c.turn_back_copy_range_m);
@@ -90,6 +94,7 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
     c.yaw_lead_s = nav.getInRange("yaw_lead_s", 0.0, 10.0, c.yaw_lead_s);
     c.look_offset_deg = nav.getInRange("look_offset_deg", 0.0, 180.0, c.look_offset_deg);
     c.look_range_m = nav.getPositive("look_range_m", c.look_range_m);
+    c.keep_in_view_deg = nav.getInRange("keep_in_view_deg", 0.0, 180.0, c.keep_in_view_deg);
     c.look_only_approaching = nav.getBool("look_only_approaching", c.look_only_approaching);
     c.scan_amplitude_deg = nav.getInRange("scan_amplitude_deg", 0.0, 90.0, c.scan_amplitude_deg);
     c.scan_period_s = nav.getInRange("scan_period_s", 0.1, 100.0, c.scan_period_s);
@@ -225,6 +230,7 @@ void VigoPlanner::reset(const VehicleState& start, const Vec3& goal) {
   yaw_profile_.clear();
   memory_.clear();
   unseen_.clear();
+  seen_.clear();
 }
 
 bool VigoPlanner::currentTrajectoryCollides(const PlannerInput& input) const {
@@ -245,6 +251,7 @@ void VigoPlanner::tick(const PlannerInput& raw_input) {
   PlannerInput input = raw_input;
   unseen_.clear();
   unseen_s_ = raw_input.time_s;
+  seen_ = raw_input.obstacles;
   if (config_.obstacle_memory_s > 0.0) {
     for (const DynamicObstacle& o : raw_input.obstacles) {
       auto it = std::find_if(memory_.begin(), memory_.end(),
@@ -263,10 +270,20 @@ void VigoPlanner::tick(const PlannerInput& raw_input) {
       if (r.seen_s - r.first_s < config_.obstacle_memory_min_report_s) continue;
       DynamicObstacle o = r.obstacle;
       const double unseen_s = raw_input.time_s - r.seen_s;
-      o.position.head<2>() += unseen_s * o.velocity.head<2>();
+      std::optional<DynamicObstacle> mirror;
+      if (config_.obstacle_memory_turns_at_walls) {
+        const double ahead_s = config_.obstacle_memory_s - unseen_s;
+        mirror = coastTurningAtWalls(*raw_input.map, unseen_s, ahead_s, o);
+      } else {
+        o.position.head<2>() += unseen_s * o.velocity.head<2>();
+      }
       o.size.head<2>().array() += 2.0 * config_.obstacle_memory_growth_mps * unseen_s;
       input.obstacles.push_back(o);
       unseen_.push_back(o);
+      if (mirror) {
+        mirror->size = o.size;
+        input.obstacles.push_back(*mirror);
+      }
     }
   }
   if (config_.trail_ghost_s > 0.0) addTrailingCopies(input.obstacles);
@@ -277,6 +294,59 @@ void VigoPlanner::tick(const PlannerInput& raw_input) {
   if (!replan) return;
   next_replan_s_ = input.time_s + config_.replan_period_s;
   plan(input);
+}
+
+namespace {
+
+// The distance (m) a person at `from` walking along the unit vector `dir` covers before its
+// leading side (the footprint's half-extent along `dir` ahead of its centre) reaches an
+// occupied voxel of `map` at the person's centre height, searched up to `range_m`; nullopt if
+// none is reached. Sampled at the map's resolution from kOwnReachM ahead of the leading side:
+// the person's own voxels are nearer (the map keeps a track's voxels until it is confirmed, and
+// the body leads a lagging estimate, or is wider than a box the view cut), and would turn it
+// back at once.
+std::optional<double> distanceToWall(const StaticMapView& map, const Vec3& from, const Vec2& dir,
+                                     const Vec3& size, double range_m) {
+  constexpr double kOwnReachM = 0.5;
+  const double lead = 0.5 * (std::abs(dir.x()) * size.x() + std::abs(dir.y()) * size.y());
+  const double step = map.resolution();
+  for (double s = kOwnReachM; s <= range_m + step + 1e-9; s += step) {
+    Vec3 q = from;
+    q.head<2>() += (s + lead) * dir;
+    if (map.isOccupied(q)) return std::min(s - step, range_m);
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<DynamicObstacle> coastTurningAtWalls(const StaticMapView& map, double unseen_s,
+                                                   double ahead_s, DynamicObstacle& o) {
+  constexpr double kMinSpeedMps = 0.3;  // slower: coasts as is (a guess of a few centimetres)
+  const Vec2 v = o.velocity.head<2>();
+  const double speed = v.norm();
+  const double walk_m = unseen_s * speed;
+  const std::optional<double> wall = speed < kMinSpeedMps
+                                         ? std::nullopt
+                                         : distanceToWall(map, o.position, v / speed, o.size,
+                                                          walk_m + std::max(0.0, ahead_s) * speed);
+  if (!wall) {
+    o.position.head<2>() += unseen_s * v;
+    return std::nullopt;
+  }
+  const Vec2 dir = v / speed;
+  if (*wall < walk_m) {
+    // Turned back at the wall; once only (walking back, it crosses its own trail, whose voxels
+    // the map may still hold where the camera has not looked since).
+    o.position.head<2>() += (2.0 * *wall - walk_m) * dir;
+    o.velocity.head<2>() = -v;
+    return std::nullopt;
+  }
+  o.position.head<2>() += walk_m * dir;
+  DynamicObstacle mirror = o;
+  mirror.position.head<2>() += 2.0 * (*wall - walk_m) * dir;
+  mirror.velocity.head<2>() = -v;
+  return mirror;
 }
 
 namespace {
@@ -652,9 +722,25 @@ double VigoPlanner::lookTowardUnseen(const BsplineTrajectory& traj, double tau, 
       bearing = std::atan2(d.y(), d.x());
     }
   }
-  if (!bearing) return heading;
   const double max_offset = config_.look_offset_deg * M_PI / 180.0;
-  return heading + std::clamp(wrapAngle(*bearing - heading), -max_offset, max_offset);
+  if (bearing) return heading + std::clamp(wrapAngle(*bearing - heading), -max_offset, max_offset);
+  if (config_.keep_in_view_deg <= 0.0) return heading;
+  // Keep the nearest moving person seen now within keep_in_view_deg of the heading.
+  constexpr double kMinSpeedMps = 0.3;
+  nearest = config_.look_range_m;
+  for (const DynamicObstacle& o : seen_) {
+    if (o.velocity.head<2>().norm() < kMinSpeedMps) continue;
+    const Vec2 d = (o.position + t * o.velocity - p).head<2>();
+    if (d.norm() < nearest) {
+      nearest = d.norm();
+      bearing = std::atan2(d.y(), d.x());
+    }
+  }
+  if (!bearing) return heading;
+  const double keep = config_.keep_in_view_deg * M_PI / 180.0;
+  const double off = wrapAngle(*bearing - heading);
+  const double turn = off > keep ? off - keep : (off < -keep ? off + keep : 0.0);
+  return heading + std::clamp(turn, -max_offset, max_offset);
 }
 
 double VigoPlanner::yawAt(double time_s) const {

@@ -80,6 +80,16 @@ struct VigoPlannerConfig {
   // every reported obstacle is remembered. Measured and not kept in vigo_plus: 0.3 s scored
   // 375 of 420 on crowd.yaml against 381, and 716 of 840 held out against 723.
   double obstacle_memory_min_report_s{0.0};
+  // Walls turn remembered people back (ours): a remembered person coasts at its last
+  // velocity until its leading side reaches static occupancy in the map (nobody walks through
+  // a wall, a shelf or a tree), and there turns back the way it came at the same speed (once).
+  // Where the turn is still ahead (before the memory forgets the person) the planner also gets the
+  // mirror copy: a person beyond the wall walking back toward it, who steps out of it where
+  // and when the coasted one steps in, so that the constant-velocity predictions the planner
+  // works with carry the turn. People walking across a corridor or an aisle turn at its side,
+  // and a drone that lost such a person near the camera otherwise avoids a guess walking on
+  // through the wall while the person comes back. false: coast through (as before).
+  bool obstacle_memory_turns_at_walls{false};
   // The ground a person just walked (ours, off): each moving obstacle (seen or remembered) also
   // stands, for the planner, where it was this many seconds ago, walking on at the same
   // velocity (a trailing copy). A person may turn back at any moment (people reverse at the
@@ -117,6 +127,13 @@ struct VigoPlannerConfig {
   // results/vigo_plus.md). 0: off (the heading follows the travel direction).
   double look_offset_deg{0.0};
   double look_range_m{4.0};
+  // Keeping a person in view (ours, off; with look_offset_deg): while no remembered person
+  // draws the look, a moving person seen now within look_range_m of the trajectory whose
+  // bearing from the heading exceeds keep_in_view_deg turns the heading just enough to keep
+  // it at that bearing (by at most look_offset_deg from the travel direction). A person the
+  // drone passes close by otherwise slides to the image's side, where the view cuts it into a
+  // sliver that fails the person-shape test, and its track dies while it is near. 0: off.
+  double keep_in_view_deg{0.0};
   // Ours (off): the look turns only toward a remembered person whose coasted motion closes on
   // the drone (its velocity has a component toward the drone's position on the trajectory).
   // A person walking away is no threat, and looking at it turns the camera off the way ahead.
@@ -254,8 +271,15 @@ class VigoPlanner : public Planner {
   };
   std::vector<Remembered> memory_;       // last estimate of every obstacle id seen
   std::vector<DynamicObstacle> unseen_;  // the remembered ones not seen now, coasted to unseen_s_
+  std::vector<DynamicObstacle> seen_;    // the moving obstacles reported now (at unseen_s_)
   double unseen_s_{0.0};
 };
+
+// obstacle_memory_turns_at_walls: moves the remembered `o` (as last reported) on by its
+// velocity for unseen_s, turning it back where its leading side meets static occupancy of
+// `map`, and returns the mirror copy of a turn still ahead within ahead_s (nullopt if none).
+std::optional<DynamicObstacle> coastTurningAtWalls(const StaticMapView& map, double unseen_s,
+                                                   double ahead_s, DynamicObstacle& o);
 
 // The initial trajectory of one planning call: a straight path from the start state to the
 // (local) goal with a speed profile up to the cruise speed, fitted by least squares, with

@@ -503,6 +503,65 @@ TEST(VigoPlanner, RememberedObstacleGrowsWhileUnseen) {
   }
 }
 
+// obstacle_memory_turns_at_walls (ours): a remembered person walking at a wall turns back
+// where its leading side meets it, and before the turn the planner also gets its mirror copy
+// beyond the wall, walking back toward it. The wall's face is at y = 3, the person (0.5 m wide)
+// starts at y = 1 walking +y at 1 m/s, so its centre turns at y = 2.75 after 1.75 m (to the
+// map's 0.1 m).
+TEST(VigoPlanner, RememberedPersonTurnsBackAtAWall) {
+  GridMap map = forestMap({});
+  map.addBox(Box3{Vec3(8.0, 3.15, 1.5), Vec3(20.0, 0.3, 3.0)});
+  const DynamicObstacle seen = person(1, Vec3(5.0, 1.0, 0.9), Vec3(0.0, 1.0, 0.0));
+  // Before the turn: coasted, and the mirror copy steps out of the wall as it steps in.
+  DynamicObstacle before = seen;
+  const std::optional<DynamicObstacle> mirror = coastTurningAtWalls(map, 1.0, 2.0, before);
+  EXPECT_NEAR(before.position.y(), 2.0, 1e-9);
+  EXPECT_NEAR(before.velocity.y(), 1.0, 1e-9);
+  ASSERT_TRUE(mirror.has_value());
+  EXPECT_NEAR(mirror->position.y(), 3.5, 0.21);  // 2.75 + (2.75 - 2.0)
+  EXPECT_NEAR(mirror->velocity.y(), -1.0, 1e-9);
+  EXPECT_NEAR(mirror->position.x(), 5.0, 1e-9);
+  // The two meet at the turn: after the 0.75 s to it, the mirror is where the person is.
+  EXPECT_NEAR(mirror->position.y() + 0.75 * mirror->velocity.y(),
+              before.position.y() + 0.75 * before.velocity.y(), 0.41);
+  // After the turn: walking back, no copy.
+  DynamicObstacle after = seen;
+  EXPECT_FALSE(coastTurningAtWalls(map, 2.5, 0.5, after).has_value());
+  EXPECT_NEAR(after.position.y(), 2.0, 0.21);  // 2.75 - (2.5 - 1.75)
+  EXPECT_NEAR(after.velocity.y(), -1.0, 1e-9);
+  // No wall within reach, or too slow to reach it: coasts through.
+  DynamicObstacle far = seen;
+  EXPECT_FALSE(coastTurningAtWalls(map, 0.5, 0.5, far).has_value());
+  EXPECT_NEAR(far.position.y(), 1.5, 1e-9);
+  DynamicObstacle slow = person(2, Vec3(5.0, 2.0, 0.9), Vec3(0.0, 0.2, 0.0));
+  EXPECT_FALSE(coastTurningAtWalls(map, 5.0, 0.0, slow).has_value());
+  EXPECT_NEAR(slow.position.y(), 3.0, 1e-9);
+
+  // In the planner: seen until 0.5 s, planned against at 2.6 s, the turn is there with the key
+  // and not without it.
+  const auto plannedY = [&](bool turns) {
+    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+    cfg.obstacle_memory_turns_at_walls = turns;
+    StartedPlanner started(cfg, map, 10.0);
+    for (double t = 0.0; t < 2.65; t += 0.1) {
+      started.in.time_s = t;
+      started.in.obstacles.clear();
+      if (t < 0.55) {
+        DynamicObstacle o = seen;
+        o.position += t * o.velocity;
+        started.in.obstacles.push_back(o);
+      }
+      started.planner.tick(started.in);
+    }
+    const auto& obstacles = started.planner.lastPlan().obstacles;
+    EXPECT_EQ(obstacles.size(), 1u);
+    return obstacles.empty() ? 0.0 : obstacles[0].position.y() * obstacles[0].velocity.y();
+  };
+  EXPECT_LT(plannedY(true), 0.0);   // walking back (-y) at y > 0
+  EXPECT_GT(plannedY(false), 3.0);  // through the wall
+  EXPECT_FALSE(VigoPlannerConfig::fromConfig(vigoYaml()).obstacle_memory_turns_at_walls);
+}
+
 // look_offset_deg (ours): a person seen walking away to the left of the way leaves the view;
 // while the memory holds it within look_range_m, the heading turns toward it (at most the
 // offset from the travel direction). Without it the heading stays along the way.
@@ -520,6 +579,28 @@ TEST(VigoPlanner, LooksTowardARememberedPersonThatLeftTheView) {
   EXPECT_GT(looking, 25.0);
   EXPECT_LE(looking, 60.0 + 1e-6);
   EXPECT_LT(std::abs(not_looking), 10.0);
+}
+
+// keep_in_view_deg (ours): a person seen all the time walks away to the left of the way; its
+// bearing grows past 25 deg and the heading turns to keep it there (at most look_offset_deg
+// from the travel direction), where without the key it follows the way and the person slides
+// out of the +-39.6 deg view. A standing person draws no turn.
+TEST(VigoPlanner, KeepsAPersonSeenCloseByInView) {
+  const GridMap map = forestMap({});
+  const auto yawAfter = [&](const DynamicObstacle& walker, double keep_deg) {
+    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+    cfg.keep_in_view_deg = keep_deg;
+    VigoPlanner planner(cfg);
+    flyWithWalker(planner, map, walker, 10.0, 1.5);
+    return planner.setpoint(1.5)->yaw * 180.0 / M_PI;
+  };
+  const DynamicObstacle walker = person(1, Vec3(2.5, 1.2, 0.9), Vec3(0.0, 0.8, 0.0));
+  const double keeping = yawAfter(walker, 25.0), not_keeping = yawAfter(walker, 0.0);
+  EXPECT_GT(keeping, 15.0);
+  EXPECT_LE(keeping, VigoPlannerConfig::fromConfig(vigoPlusYaml()).look_offset_deg + 1e-6);
+  EXPECT_LT(std::abs(not_keeping), 10.0);
+  const DynamicObstacle standing = person(2, Vec3(2.5, 1.2, 0.9), Vec3(0.0, 0.0, 0.0));
+  EXPECT_LT(std::abs(yawAfter(standing, 25.0)), 10.0);
 }
 
 // look_only_approaching (ours): the look turns toward a remembered person walking toward the
