@@ -24,6 +24,14 @@ planner:
     # 4 m, the heading turns from the travel direction toward it by at most 60 deg, so that
     # the camera finds it again (crowd.yaml: 381 of 420 against 373 without, results/vigo_plus.md).
     look_offset_deg: 60
+    # Keeping a person in view (vigo_planner.h): while no remembered person draws the look,
+    # the heading keeps the nearest moving person seen now within 25 deg of the camera's axis
+    # (at most keep_in_view_max_deg, 60 deg, off the way), so that a person the drone passes
+    # close by does not slide to the image's side, where the view cuts it into a sliver that
+    # fails the shape test and its track dies while it is near. Crowd runs 0-59: 1135 of 1260
+    # against 1107 (lost 80 -> 56); fresh runs 180-219: 759 of 840 against 752
+    # (results/vigo_plus.md).
+    keep_in_view_deg: 25
     yaw_to_goal: false            # face the travel direction (facing the goal measured worse)
     fallback_path: astar          # re-plan from an A* path when the straight path ends in static collision
   optimizer:

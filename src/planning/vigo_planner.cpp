@@ -49,6 +49,7 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
                     "look_offset_deg",
                     "look_range_m",
                     "keep_in_view_deg",
+                    "keep_in_view_max_deg",
                     "look_only_approaching",
                     "scan_amplitude_deg",
                     "scan_period_s",
@@ -95,6 +96,8 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
     c.look_offset_deg = nav.getInRange("look_offset_deg", 0.0, 180.0, c.look_offset_deg);
     c.look_range_m = nav.getPositive("look_range_m", c.look_range_m);
     c.keep_in_view_deg = nav.getInRange("keep_in_view_deg", 0.0, 180.0, c.keep_in_view_deg);
+    c.keep_in_view_max_deg =
+        nav.getInRange("keep_in_view_max_deg", 0.0, 180.0, c.keep_in_view_max_deg);
     c.look_only_approaching = nav.getBool("look_only_approaching", c.look_only_approaching);
     c.scan_amplitude_deg = nav.getInRange("scan_amplitude_deg", 0.0, 90.0, c.scan_amplitude_deg);
     c.scan_period_s = nav.getInRange("scan_period_s", 0.1, 100.0, c.scan_period_s);
@@ -698,7 +701,7 @@ void VigoPlanner::setTrajectory(const BsplineTrajectory& traj, double start_s, d
       if (chord.head<2>().norm() > 0.05) dir = chord;
     }
     double target = std::atan2(dir.y(), dir.x());
-    if (config_.look_offset_deg > 0.0) target = lookTowardUnseen(traj, t, start_s, target);
+    target = lookAround(traj, t, start_s, target);
     if (config_.scan_amplitude_deg > 0.0)
       target += config_.scan_amplitude_deg * M_PI / 180.0 *
                 std::sin(2.0 * M_PI * (start_s + t) / config_.scan_period_s);
@@ -708,39 +711,54 @@ void VigoPlanner::setTrajectory(const BsplineTrajectory& traj, double start_s, d
                             start_yaw, heading);
 }
 
-double VigoPlanner::lookTowardUnseen(const BsplineTrajectory& traj, double tau, double start_s,
-                                     double heading) const {
-  const Vec3 p = traj.position(tau);
-  const double t = start_s + tau - unseen_s_;  // time since the coasted estimates
-  double nearest = config_.look_range_m;
+namespace {
+
+// The bearing from p to the nearest obstacle of `obstacles` within range_m, each moved on by
+// its velocity for t, among those accept(o, offset) lets through; nullopt if none.
+template <class Accept>
+std::optional<double> nearestBearing(const std::vector<DynamicObstacle>& obstacles, const Vec3& p,
+                                     double t, double range_m, Accept accept) {
+  double nearest = range_m;
   std::optional<double> bearing;
-  for (const DynamicObstacle& o : unseen_) {
+  for (const DynamicObstacle& o : obstacles) {
     const Vec2 d = (o.position + t * o.velocity - p).head<2>();
-    if (config_.look_only_approaching && o.velocity.head<2>().dot(d) >= 0.0) continue;
-    if (d.norm() < nearest) {
+    if (d.norm() < nearest && accept(o, d)) {
       nearest = d.norm();
       bearing = std::atan2(d.y(), d.x());
     }
   }
-  const double max_offset = config_.look_offset_deg * M_PI / 180.0;
-  if (bearing) return heading + std::clamp(wrapAngle(*bearing - heading), -max_offset, max_offset);
-  if (config_.keep_in_view_deg <= 0.0) return heading;
-  // Keep the nearest moving person seen now within keep_in_view_deg of the heading.
-  constexpr double kMinSpeedMps = 0.3;
-  nearest = config_.look_range_m;
-  for (const DynamicObstacle& o : seen_) {
-    if (o.velocity.head<2>().norm() < kMinSpeedMps) continue;
-    const Vec2 d = (o.position + t * o.velocity - p).head<2>();
-    if (d.norm() < nearest) {
-      nearest = d.norm();
-      bearing = std::atan2(d.y(), d.x());
+  return bearing;
+}
+
+}  // namespace
+
+double VigoPlanner::lookAround(const BsplineTrajectory& traj, double tau, double start_s,
+                               double heading) const {
+  const Vec3 p = traj.position(tau);
+  const double t = start_s + tau - unseen_s_;  // time since the estimates
+  if (config_.look_offset_deg > 0.0) {
+    const auto unseen = nearestBearing(
+        unseen_, p, t, config_.look_range_m, [&](const DynamicObstacle& o, const Vec2& d) {
+          return !config_.look_only_approaching || o.velocity.head<2>().dot(d) < 0.0;
+        });
+    const double max_offset = config_.look_offset_deg * M_PI / 180.0;
+    if (unseen) return heading + std::clamp(wrapAngle(*unseen - heading), -max_offset, max_offset);
+  }
+  if (config_.keep_in_view_deg > 0.0) {
+    constexpr double kMinSpeedMps = 0.3;  // standing people and static objects draw no turn
+    const auto seen = nearestBearing(seen_, p, t, config_.look_range_m,
+                                     [&](const DynamicObstacle& o, const Vec2&) {
+                                       return o.velocity.head<2>().norm() >= kMinSpeedMps;
+                                     });
+    if (seen) {
+      const double keep = config_.keep_in_view_deg * M_PI / 180.0;
+      const double max_turn = config_.keep_in_view_max_deg * M_PI / 180.0;
+      const double off = wrapAngle(*seen - heading);
+      const double turn = off > keep ? off - keep : (off < -keep ? off + keep : 0.0);
+      return heading + std::clamp(turn, -max_turn, max_turn);
     }
   }
-  if (!bearing) return heading;
-  const double keep = config_.keep_in_view_deg * M_PI / 180.0;
-  const double off = wrapAngle(*bearing - heading);
-  const double turn = off > keep ? off - keep : (off < -keep ? off + keep : 0.0);
-  return heading + std::clamp(turn, -max_offset, max_offset);
+  return heading;
 }
 
 double VigoPlanner::yawAt(double time_s) const {

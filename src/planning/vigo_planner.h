@@ -127,13 +127,14 @@ struct VigoPlannerConfig {
   // results/vigo_plus.md). 0: off (the heading follows the travel direction).
   double look_offset_deg{0.0};
   double look_range_m{4.0};
-  // Keeping a person in view (ours, off; with look_offset_deg): while no remembered person
-  // draws the look, a moving person seen now within look_range_m of the trajectory whose
-  // bearing from the heading exceeds keep_in_view_deg turns the heading just enough to keep
-  // it at that bearing (by at most look_offset_deg from the travel direction). A person the
-  // drone passes close by otherwise slides to the image's side, where the view cuts it into a
-  // sliver that fails the person-shape test, and its track dies while it is near. 0: off.
+  // Keeping a person in view (ours): while no remembered person draws the look, the nearest
+  // moving person seen now within look_range_m of the trajectory whose bearing from the
+  // heading exceeds keep_in_view_deg turns the heading just enough to keep it at that bearing
+  // (by at most keep_in_view_max_deg from the travel direction). A person the drone passes
+  // close by otherwise slides to the image's side, where the view cuts it into a sliver that
+  // fails the person-shape test, and its track dies while it is near. 0: off.
   double keep_in_view_deg{0.0};
+  double keep_in_view_max_deg{60.0};
   // Ours (off): the look turns only toward a remembered person whose coasted motion closes on
   // the drone (its velocity has a component toward the drone's position on the trajectory).
   // A person walking away is no threat, and looking at it turns the camera off the way ahead.
@@ -247,10 +248,11 @@ class VigoPlanner : public Planner {
   void addTrailingCopies(std::vector<DynamicObstacle>& obstacles) const;
   // turn_back_copy_range_m: a turned-back copy of every receding obstacle near `drone`.
   void addTurnedBackCopies(const Vec3& drone, std::vector<DynamicObstacle>& obstacles) const;
-  // The heading toward the nearest remembered obstacle not seen now (look_offset_deg), or
+  // The heading toward the nearest remembered obstacle not seen now (look_offset_deg), else
+  // the heading that keeps the nearest moving one seen now in view (keep_in_view_deg), or
   // `heading` when none is within look_range_m of the trajectory at tau.
-  double lookTowardUnseen(const BsplineTrajectory& traj, double tau, double start_s,
-                          double heading) const;
+  double lookAround(const BsplineTrajectory& traj, double tau, double start_s,
+                    double heading) const;
 
   VigoPlannerConfig config_;
   ReguideOptimizer optimizer_;

@@ -430,6 +430,7 @@ TEST(VigoPlanner, KeepsTheGroundAPersonJustWalkedClear) {
   auto fly = [&](double trail_s, double* nearest_trail) {
     VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
     cfg.trail_ghost_s = trail_s;
+    cfg.keep_in_view_deg = 0.0;  // the heading along the way: the copies alone make the difference
     VigoPlanner planner(cfg);
     *nearest_trail = 1e9;
     flyWithWalker(planner, map, walker, 10.0, 4.0, [&](double t, const VehicleState& s) {
@@ -464,6 +465,7 @@ TEST(VigoPlanner, KeepsClearOfAPersonWhoMayTurnBack) {
   auto nearest = [&](double range_m) {
     VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
     cfg.turn_back_copy_range_m = range_m;
+    cfg.keep_in_view_deg = 0.0;  // the heading along the way: the copies alone make the difference
     VigoPlanner planner(cfg);
     double d = 1e9;
     flyWithMotion(planner, map, walkerAt, 10.0, 5.0, [&](double t, const VehicleState& s) {
@@ -582,14 +584,16 @@ TEST(VigoPlanner, LooksTowardARememberedPersonThatLeftTheView) {
 }
 
 // keep_in_view_deg (ours): a person seen all the time walks away to the left of the way; its
-// bearing grows past 25 deg and the heading turns to keep it there (at most look_offset_deg
-// from the travel direction), where without the key it follows the way and the person slides
-// out of the +-39.6 deg view. A standing person draws no turn.
+// bearing grows past 25 deg and the heading turns to keep it there (at most
+// keep_in_view_max_deg from the travel direction), where without the key it follows the way
+// and the person slides out of the +-39.6 deg view. A standing person draws no turn, and the
+// keep does not need the look (look_offset_deg 0).
 TEST(VigoPlanner, KeepsAPersonSeenCloseByInView) {
   const GridMap map = forestMap({});
   const auto yawAfter = [&](const DynamicObstacle& walker, double keep_deg) {
     VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
     cfg.keep_in_view_deg = keep_deg;
+    cfg.look_offset_deg = 0.0;
     VigoPlanner planner(cfg);
     flyWithWalker(planner, map, walker, 10.0, 1.5);
     return planner.setpoint(1.5)->yaw * 180.0 / M_PI;
@@ -597,7 +601,7 @@ TEST(VigoPlanner, KeepsAPersonSeenCloseByInView) {
   const DynamicObstacle walker = person(1, Vec3(2.5, 1.2, 0.9), Vec3(0.0, 0.8, 0.0));
   const double keeping = yawAfter(walker, 25.0), not_keeping = yawAfter(walker, 0.0);
   EXPECT_GT(keeping, 15.0);
-  EXPECT_LE(keeping, VigoPlannerConfig::fromConfig(vigoPlusYaml()).look_offset_deg + 1e-6);
+  EXPECT_LE(keeping, VigoPlannerConfig::fromConfig(vigoPlusYaml()).keep_in_view_max_deg + 1e-6);
   EXPECT_LT(std::abs(not_keeping), 10.0);
   const DynamicObstacle standing = person(2, Vec3(2.5, 1.2, 0.9), Vec3(0.0, 0.0, 0.0));
   EXPECT_LT(std::abs(yawAfter(standing, 25.0)), 10.0);
