@@ -254,7 +254,6 @@ void VigoPlanner::tick(const PlannerInput& raw_input) {
   PlannerInput input = raw_input;
   unseen_.clear();
   unseen_s_ = raw_input.time_s;
-  seen_ = raw_input.obstacles;
   if (config_.obstacle_memory_s > 0.0) {
     for (const DynamicObstacle& o : raw_input.obstacles) {
       auto it = std::find_if(memory_.begin(), memory_.end(),
@@ -296,10 +295,17 @@ void VigoPlanner::tick(const PlannerInput& raw_input) {
   if (!replan && trajectory_ && currentTrajectoryCollides(input)) replan = true;
   if (!replan) return;
   next_replan_s_ = input.time_s + config_.replan_period_s;
+  if (config_.keep_in_view_deg > 0.0) seen_ = raw_input.obstacles;  // read by setTrajectory
   plan(input);
 }
 
 namespace {
+
+// Below this speed an obstacle counts as standing for the planner's copies, turns and looks
+// (a standing person or a static object the tracker reports: its velocity is noise).
+constexpr double kMinMoverSpeedMps = 0.3;
+
+bool isMover(const DynamicObstacle& o) { return o.velocity.head<2>().norm() >= kMinMoverSpeedMps; }
 
 // The distance (m) a person at `from` walking along the unit vector `dir` covers before its
 // leading side (the footprint's half-extent along `dir` ahead of its centre) reaches an
@@ -325,19 +331,19 @@ std::optional<double> distanceToWall(const StaticMapView& map, const Vec3& from,
 
 std::optional<DynamicObstacle> coastTurningAtWalls(const StaticMapView& map, double unseen_s,
                                                    double ahead_s, DynamicObstacle& o) {
-  constexpr double kMinSpeedMps = 0.3;  // slower: coasts as is (a guess of a few centimetres)
   const Vec2 v = o.velocity.head<2>();
   const double speed = v.norm();
   const double walk_m = unseen_s * speed;
-  const std::optional<double> wall = speed < kMinSpeedMps
-                                         ? std::nullopt
-                                         : distanceToWall(map, o.position, v / speed, o.size,
-                                                          walk_m + std::max(0.0, ahead_s) * speed);
+  const Vec2 dir = isMover(o) ? Vec2(v / speed) : Vec2::Zero();
+  // A standing one coasts as is (a guess of a few centimetres).
+  const std::optional<double> wall =
+      isMover(o)
+          ? distanceToWall(map, o.position, dir, o.size, walk_m + std::max(0.0, ahead_s) * speed)
+          : std::nullopt;
   if (!wall) {
     o.position.head<2>() += unseen_s * v;
     return std::nullopt;
   }
-  const Vec2 dir = v / speed;
   if (*wall < walk_m) {
     // Turned back at the wall; once only (walking back, it crosses its own trail, whose voxels
     // the map may still hold where the camera has not looked since).
@@ -359,12 +365,11 @@ namespace {
 // equal to o and returns false to make none.
 template <class CopyOf>
 void appendCopiesOfMovers(std::vector<DynamicObstacle>& obstacles, CopyOf copyOf) {
-  constexpr double kMinSpeedMps = 0.3;
   const std::size_t n = obstacles.size();
   obstacles.reserve(2 * n);  // the references below stay valid while copies are appended
   for (std::size_t i = 0; i < n; ++i) {
     const DynamicObstacle& o = obstacles[i];
-    if (o.velocity.head<2>().norm() < kMinSpeedMps) continue;
+    if (!isMover(o)) continue;
     DynamicObstacle copy = o;
     if (copyOf(o, copy)) obstacles.push_back(copy);
   }
@@ -745,11 +750,10 @@ double VigoPlanner::lookAround(const BsplineTrajectory& traj, double tau, double
     if (unseen) return heading + std::clamp(wrapAngle(*unseen - heading), -max_offset, max_offset);
   }
   if (config_.keep_in_view_deg > 0.0) {
-    constexpr double kMinSpeedMps = 0.3;  // standing people and static objects draw no turn
-    const auto seen = nearestBearing(seen_, p, t, config_.look_range_m,
-                                     [&](const DynamicObstacle& o, const Vec2&) {
-                                       return o.velocity.head<2>().norm() >= kMinSpeedMps;
-                                     });
+    // Standing people and static objects draw no turn.
+    const auto seen =
+        nearestBearing(seen_, p, t, config_.look_range_m,
+                       [](const DynamicObstacle& o, const Vec2&) { return isMover(o); });
     if (seen) {
       const double keep = config_.keep_in_view_deg * M_PI / 180.0;
       const double max_turn = config_.keep_in_view_max_deg * M_PI / 180.0;

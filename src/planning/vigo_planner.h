@@ -273,7 +273,7 @@ class VigoPlanner : public Planner {
   };
   std::vector<Remembered> memory_;       // last estimate of every obstacle id seen
   std::vector<DynamicObstacle> unseen_;  // the remembered ones not seen now, coasted to unseen_s_
-  std::vector<DynamicObstacle> seen_;    // the moving obstacles reported now (at unseen_s_)
+  std::vector<DynamicObstacle> seen_;    // the obstacles reported at the last planning call
   double unseen_s_{0.0};
 };
 
