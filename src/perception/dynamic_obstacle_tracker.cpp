@@ -434,6 +434,22 @@ void DynamicObstacleTracker::updateMatched(Track& t, const Box3& m, double time_
   if (t.vote.dynamic || t.vote.provisional) t.reported_once = true;
 }
 
+std::vector<DynamicObstacle> DynamicObstacleTracker::sideCutMovers() const {
+  std::vector<DynamicObstacle> out;
+  for (const Track& t : tracks_) {
+    if (t.missed > 0 || !t.cut_by_view || t.age < kSideCutMinAge) continue;
+    if (t.vote.dynamic || t.vote.provisional) continue;
+    if (!(t.mean_velocity.norm() > filter_.config().velocity_threshold_mps)) continue;
+    DynamicObstacle o;
+    o.id = t.id;
+    o.position = t.box.center;
+    o.velocity = Vec3(t.mean_velocity.x(), t.mean_velocity.y(), 0.0);
+    o.size = t.box.size;
+    out.push_back(o);
+  }
+  return out;
+}
+
 std::vector<DynamicObstacle> DynamicObstacleTracker::dynamicObstacles() const {
   std::vector<DynamicObstacle> out;
   for (const Track& t : tracks_) {

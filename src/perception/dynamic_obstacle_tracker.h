@@ -177,6 +177,15 @@ class DynamicObstacleTracker {
   // Confirmed moving obstacles, and the provisional ones (DynamicObstacleFilterConfig::
   // provisional_votes) (position = box centre on the ground plane convention).
   std::vector<DynamicObstacle> dynamicObstacles() const;
+  // Ours: the moving tracks that the view cuts at its side and that are not reported (neither
+  // confirmed nor provisional): seen in this frame, at least kSideCutMinAge frames old, with a
+  // mean speed above the filter's velocity threshold. Such a track is what a person at the
+  // edge of the view looks like (its box a sliver, cut by the image's side, so it fails the
+  // person-shape test and the border gate), and also what the sliding visible part of a wall
+  // or shelf looks like; the planner may only look at them (the keep in view), never avoid
+  // them. Position: the box centre; velocity: the mean velocity.
+  static constexpr int kSideCutMinAge = 3;
+  std::vector<DynamicObstacle> sideCutMovers() const;
 
   const DynamicObstacleTrackerConfig& config() const { return cfg_; }
   const DynamicObstacleFilter& filter() const { return filter_; }

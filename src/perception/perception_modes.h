@@ -95,6 +95,7 @@ class VisionPerception : public Perception {
   std::vector<DynamicObstacle> dynamicObstacles() const override {
     return tracker_.dynamicObstacles();
   }
+  std::vector<DynamicObstacle> sideCutMovers() const override { return tracker_.sideCutMovers(); }
   PerceptionDiagnostics diagnostics() const override;
 
   // Intermediate results of the last frame, for tests, benchmarks and visualisation; the

@@ -19,6 +19,10 @@ struct PlannerInput {
   const StaticMapView* map{nullptr};       // static map from perception (never null)
   std::vector<DynamicObstacle> obstacles;  // moving obstacles from perception
   Vec3 goal{Vec3::Zero()};                 // episode goal
+  // Moving tracks cut by the view's side that perception does not report (Perception::
+  // sideCutMovers): only the heading may turn toward them (VigoPlanner's keep in view); no
+  // planner avoids them. Not in recorded problems, since they change no trajectory.
+  std::vector<DynamicObstacle> side_cut_movers;
 };
 
 // Counters that the benchmark stores per episode.

@@ -50,6 +50,10 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
                     "look_range_m",
                     "keep_in_view_deg",
                     "keep_in_view_max_deg",
+                    "keep_side_cut_in_view",
+                    "avoid_side_cut_movers",
+                    "hull_margin_m",
+                    "escape_seen_first",
                     "look_only_approaching",
                     "scan_amplitude_deg",
                     "scan_period_s",
@@ -98,6 +102,10 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
     c.keep_in_view_deg = nav.getInRange("keep_in_view_deg", 0.0, 180.0, c.keep_in_view_deg);
     c.keep_in_view_max_deg =
         nav.getInRange("keep_in_view_max_deg", 0.0, 180.0, c.keep_in_view_max_deg);
+    c.keep_side_cut_in_view = nav.getBool("keep_side_cut_in_view", c.keep_side_cut_in_view);
+    c.avoid_side_cut_movers = nav.getBool("avoid_side_cut_movers", c.avoid_side_cut_movers);
+    c.hull_margin_m = nav.getInRange("hull_margin_m", 0.0, 1.0, c.hull_margin_m);
+    c.escape_seen_first = nav.getBool("escape_seen_first", c.escape_seen_first);
     c.look_only_approaching = nav.getBool("look_only_approaching", c.look_only_approaching);
     c.scan_amplitude_deg = nav.getInRange("scan_amplitude_deg", 0.0, 90.0, c.scan_amplitude_deg);
     c.scan_period_s = nav.getInRange("scan_period_s", 0.1, 100.0, c.scan_period_s);
@@ -234,6 +242,7 @@ void VigoPlanner::reset(const VehicleState& start, const Vec3& goal) {
   memory_.clear();
   unseen_.clear();
   seen_.clear();
+  side_cut_.clear();
 }
 
 bool VigoPlanner::currentTrajectoryCollides(const PlannerInput& input) const {
@@ -250,8 +259,13 @@ void VigoPlanner::tick(const PlannerInput& raw_input) {
     last_failure_ = "no map";
     return;
   }
-  // Obstacle memory: refresh what is seen, coast what was seen recently and is not seen now.
   PlannerInput input = raw_input;
+  std::optional<ClearanceMapView> hull;  // hull_margin_m: every query of this tick sees it
+  if (config_.hull_margin_m > 0.0) {
+    hull.emplace(*raw_input.map, config_.hull_margin_m);
+    input.map = &*hull;
+  }
+  // Obstacle memory: refresh what is seen, coast what was seen recently and is not seen now.
   unseen_.clear();
   unseen_s_ = raw_input.time_s;
   if (config_.obstacle_memory_s > 0.0) {
@@ -288,6 +302,7 @@ void VigoPlanner::tick(const PlannerInput& raw_input) {
       }
     }
   }
+  if (config_.avoid_side_cut_movers) addClosingSideCutMovers(input);
   if (config_.trail_ghost_s > 0.0) addTrailingCopies(input.obstacles);
   if (config_.turn_back_copy_range_m > 0.0)
     addTurnedBackCopies(input.state.position, input.obstacles);
@@ -295,7 +310,10 @@ void VigoPlanner::tick(const PlannerInput& raw_input) {
   if (!replan && trajectory_ && currentTrajectoryCollides(input)) replan = true;
   if (!replan) return;
   next_replan_s_ = input.time_s + config_.replan_period_s;
-  if (config_.keep_in_view_deg > 0.0) seen_ = raw_input.obstacles;  // read by setTrajectory
+  if (config_.keep_in_view_deg > 0.0) {  // read by setTrajectory
+    seen_ = raw_input.obstacles;
+    if (config_.keep_side_cut_in_view) side_cut_ = raw_input.side_cut_movers;
+  }
   plan(input);
 }
 
@@ -304,8 +322,16 @@ namespace {
 // Below this speed an obstacle counts as standing for the planner's copies, turns and looks
 // (a standing person or a static object the tracker reports: its velocity is noise).
 constexpr double kMinMoverSpeedMps = 0.3;
+// A person's footprint (m), the least a side-cut mover is avoided as.
+constexpr double kPersonFootprintM = 0.5;
 
 bool isMover(const DynamicObstacle& o) { return o.velocity.head<2>().norm() >= kMinMoverSpeedMps; }
+
+// `o` at offset d from the drone (moving at v) closes on it: their relative velocity has a
+// component of at least kMinMoverSpeedMps toward the drone.
+bool closesOn(const DynamicObstacle& o, const Vec2& d, const Vec2& v) {
+  return (o.velocity.head<2>() - v).dot(d) <= -kMinMoverSpeedMps * d.norm();
+}
 
 // The distance (m) a person at `from` walking along the unit vector `dir` covers before its
 // leading side (the footprint's half-extent along `dir` ahead of its centre) reaches an
@@ -376,6 +402,16 @@ void appendCopiesOfMovers(std::vector<DynamicObstacle>& obstacles, CopyOf copyOf
 }
 
 }  // namespace
+
+void VigoPlanner::addClosingSideCutMovers(PlannerInput& input) {
+  const Vec2 v = input.state.velocity.head<2>();
+  for (DynamicObstacle o : input.side_cut_movers) {
+    if (!closesOn(o, (o.position - input.state.position).head<2>(), v)) continue;
+    o.size.x() = std::max(o.size.x(), kPersonFootprintM);
+    o.size.y() = std::max(o.size.y(), kPersonFootprintM);
+    input.obstacles.push_back(o);
+  }
+}
 
 void VigoPlanner::addTrailingCopies(std::vector<DynamicObstacle>& obstacles) const {
   appendCopiesOfMovers(obstacles, [&](const DynamicObstacle& o, DynamicObstacle& copy) {
@@ -648,7 +684,21 @@ std::optional<BsplineTrajectory> VigoPlanner::escape(
         },
         obstacles);
   };
-  std::vector<std::pair<double, Vec3>> candidates;
+  // The way to `to` crosses space the map has never observed.
+  auto unseen = [&](const Vec3& to) {
+    const int n =
+        std::max(1, static_cast<int>(std::ceil((to - start.position).norm() / map.resolution())));
+    for (int i = 1; i <= n; ++i)
+      if (map.isUnknown(start.position + (to - start.position) * (static_cast<double>(i) / n)))
+        return true;
+    return false;
+  };
+  struct Candidate {
+    bool unseen{false};
+    double clearance{0.0};
+    Vec3 to;
+  };
+  std::vector<Candidate> candidates;
   for (int k = 0; k < config_.escape_directions; ++k) {
     const double a = 2.0 * M_PI * k / config_.escape_directions;
     if (std::abs(wrapAngle(a - heading)) > config_.escape_max_bearing_deg * M_PI / 180.0 + 1e-9)
@@ -656,16 +706,17 @@ std::optional<BsplineTrajectory> VigoPlanner::escape(
     Vec3 to = start.position + config_.escape_distance_m * Vec3(std::cos(a), std::sin(a), 0.0);
     if (!config_.optimizer.plan_in_z) to.z() = config_.flight_height_m;
     if (map.isInflatedOccupied(to)) continue;
-    candidates.emplace_back(clearance(to), to);
+    candidates.push_back({config_.escape_seen_first && unseen(to), clearance(to), to});
   }
-  std::stable_sort(candidates.begin(), candidates.end(),
-                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::stable_sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) {
+    return a.unseen != b.unseen ? !a.unseen : a.clearance > b.clearance;
+  });
   const int attempts = std::min<int>(config_.escape_attempts, static_cast<int>(candidates.size()));
   std::optional<BsplineTrajectory> contingency;
   double contingency_clearance = -std::numeric_limits<double>::infinity();
   for (int k = 0; k < attempts; ++k) {
     const auto initial =
-        initialControlPoints(start, candidates[static_cast<std::size_t>(k)].second, config_);
+        initialControlPoints(start, candidates[static_cast<std::size_t>(k)].to, config_);
     if (!initial) continue;
     ReguideResult r = optimizer_.optimize(*initial, config_.knot_interval_s, map, obstacles);
     if (r.success) return r.trajectory;
@@ -718,21 +769,22 @@ void VigoPlanner::setTrajectory(const BsplineTrajectory& traj, double start_s, d
 
 namespace {
 
-// The bearing from p to the nearest obstacle of `obstacles` within range_m, each moved on by
-// its velocity for t, among those accept(o, offset) lets through; nullopt if none.
+struct Nearest {
+  double distance{0.0}, bearing{0.0};
+};
+
+// The distance and bearing from p to the nearest obstacle of `obstacles` within range_m, each
+// moved on by its velocity for t, among those accept(o, offset) lets through; nullopt if none.
 template <class Accept>
-std::optional<double> nearestBearing(const std::vector<DynamicObstacle>& obstacles, const Vec3& p,
-                                     double t, double range_m, Accept accept) {
-  double nearest = range_m;
-  std::optional<double> bearing;
+std::optional<Nearest> nearestBearing(const std::vector<DynamicObstacle>& obstacles, const Vec3& p,
+                                      double t, double range_m, Accept accept) {
+  std::optional<Nearest> nearest;
   for (const DynamicObstacle& o : obstacles) {
     const Vec2 d = (o.position + t * o.velocity - p).head<2>();
-    if (d.norm() < nearest && accept(o, d)) {
-      nearest = d.norm();
-      bearing = std::atan2(d.y(), d.x());
-    }
+    if (d.norm() < (nearest ? nearest->distance : range_m) && accept(o, d))
+      nearest = Nearest{d.norm(), std::atan2(d.y(), d.x())};
   }
-  return bearing;
+  return nearest;
 }
 
 }  // namespace
@@ -747,17 +799,25 @@ double VigoPlanner::lookAround(const BsplineTrajectory& traj, double tau, double
           return !config_.look_only_approaching || o.velocity.head<2>().dot(d) < 0.0;
         });
     const double max_offset = config_.look_offset_deg * M_PI / 180.0;
-    if (unseen) return heading + std::clamp(wrapAngle(*unseen - heading), -max_offset, max_offset);
+    if (unseen)
+      return heading + std::clamp(wrapAngle(unseen->bearing - heading), -max_offset, max_offset);
   }
   if (config_.keep_in_view_deg > 0.0) {
     // Standing people and static objects draw no turn.
-    const auto seen =
-        nearestBearing(seen_, p, t, config_.look_range_m,
-                       [](const DynamicObstacle& o, const Vec2&) { return isMover(o); });
+    auto seen = nearestBearing(seen_, p, t, config_.look_range_m,
+                               [](const DynamicObstacle& o, const Vec2&) { return isMover(o); });
+    if (config_.keep_side_cut_in_view && !side_cut_.empty()) {
+      // A nearer track cut by the view's side, if it closes on the drone.
+      const Vec2 v = traj.velocity(tau).head<2>();
+      const auto cut = nearestBearing(
+          side_cut_, p, t, seen ? seen->distance : config_.look_range_m,
+          [&](const DynamicObstacle& o, const Vec2& d) { return closesOn(o, d, v); });
+      if (cut) seen = cut;
+    }
     if (seen) {
       const double keep = config_.keep_in_view_deg * M_PI / 180.0;
       const double max_turn = config_.keep_in_view_max_deg * M_PI / 180.0;
-      const double off = wrapAngle(*seen - heading);
+      const double off = wrapAngle(seen->bearing - heading);
       const double turn = off > keep ? off - keep : (off < -keep ? off + keep : 0.0);
       return heading + std::clamp(turn, -max_turn, max_turn);
     }

@@ -58,6 +58,13 @@ struct VigoPlannerConfig {
   // along the heading, so a person behind or beside the drone is not in the obstacle list and
   // a candidate there only looks clear. 180: every direction.
   double escape_max_bearing_deg{180.0};
+  // Ours (off): escapes through seen space first. An escape candidate whose straight way from
+  // the drone to its local goal crosses a voxel the map has never observed (isUnknown) is
+  // tried only after every candidate whose way the camera has seen, each group best
+  // predicted clearance first. The map counts unknown space as free, and an escape beside
+  // the view (vigo_plus turns up to 100 deg off the heading, the camera sees +-39.6 deg) is
+  // flown at cruise speed toward obstacles nobody has seen yet.
+  bool escape_seen_first{false};
   // Contingency instead of a hold (ours): when no escape passes the checks and holding where
   // the drone is would come within this predicted clearance of a moving obstacle (over the
   // prediction horizon, time-aligned), fly the escape attempt whose last optimizer pass is
@@ -135,6 +142,25 @@ struct VigoPlannerConfig {
   // fails the person-shape test, and its track dies while it is near. 0: off.
   double keep_in_view_deg{0.0};
   double keep_in_view_max_deg{60.0};
+  // Ours (with keep_in_view_deg): the keep also turns toward a moving track that the view cuts
+  // at its side and that perception does not report (PlannerInput::side_cut_movers), if it
+  // closes on the drone (their relative velocity has a component of at least 0.3 m/s toward
+  // the drone). A person on a collision course keeps a constant bearing, and near the edge of
+  // the +-39.6 deg view it stays a sliver cut by the image's side, fails the person-shape test
+  // and is never reported; the turn brings it whole into the view. The visible part of a wall
+  // at the image's side slides along with the drone (no closing speed) and draws no turn.
+  bool keep_side_cut_in_view{false};
+  // Ours (off): the same side-cut movers, where they close on the drone, are avoided as moving
+  // obstacles too (at least a person's 0.5 m footprint: the view hides the rest of it).
+  bool avoid_side_cut_movers{false};
+  // Ours (off): the hull's corners. The map inflates each occupied voxel by a square of
+  // ceil(half size / resolution) voxels (0.3 m for the 0.5 m hull), which clears the hull
+  // only while it is aligned with the map's axes; turned by 45 deg its corners reach its
+  // half-diagonal (0.354 m), and the heading turns off the way with the look and the keep.
+  // With a margin, every map query of the planner (its checks, guide points, escapes, path
+  // search) sees a point as inflated-occupied also when the map is at one of 8 points that
+  // far around it (ClearanceMapView): about the inflation plus the margin along the axes.
+  double hull_margin_m{0.0};
   // Ours (off): the look turns only toward a remembered person whose coasted motion closes on
   // the drone (its velocity has a component toward the drone's position on the trajectory).
   // A person walking away is no threat, and looking at it turns the camera off the way ahead.
@@ -244,6 +270,9 @@ class VigoPlanner : public Planner {
                                           const std::vector<DynamicObstacle>& obstacles) const;
   void setTrajectory(const BsplineTrajectory& traj, double start_s, double start_yaw);
   double yawAt(double time_s) const;
+  // avoid_side_cut_movers: the side-cut movers of `input` that close on the drone, appended to
+  // its obstacles.
+  static void addClosingSideCutMovers(PlannerInput& input);
   // trail_ghost_s: a trailing copy of every moving obstacle, appended to `obstacles`.
   void addTrailingCopies(std::vector<DynamicObstacle>& obstacles) const;
   // turn_back_copy_range_m: a turned-back copy of every receding obstacle near `drone`.
@@ -271,9 +300,10 @@ class VigoPlanner : public Planner {
     double seen_s{0.0};
     double first_s{0.0};  // when it was first reported
   };
-  std::vector<Remembered> memory_;       // last estimate of every obstacle id seen
-  std::vector<DynamicObstacle> unseen_;  // the remembered ones not seen now, coasted to unseen_s_
-  std::vector<DynamicObstacle> seen_;    // the obstacles reported at the last planning call
+  std::vector<Remembered> memory_;         // last estimate of every obstacle id seen
+  std::vector<DynamicObstacle> unseen_;    // the remembered ones not seen now, coasted to unseen_s_
+  std::vector<DynamicObstacle> seen_;      // the obstacles reported at the last planning call
+  std::vector<DynamicObstacle> side_cut_;  // the side-cut movers at the last planning call
   double unseen_s_{0.0};
 };
 

@@ -109,7 +109,7 @@ EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string&
   const double odom_period = 1.0 / ep.odometry_hz;
   long next_frame = 0, next_odom = 0;  // event counters; event n is due at n * period
   DepthFrame frame;
-  std::vector<DynamicObstacle> obstacles;
+  std::vector<DynamicObstacle> obstacles, side_cut_movers;
   TrajectoryDigest digest;
   double path_length = 0.0;
   Vec3 last_pos = state.position;
@@ -149,6 +149,7 @@ EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string&
       t0 = Clock::now();
       perception->processFrame(in);
       obstacles = perception->dynamicObstacles();
+      side_cut_movers = perception->sideCutMovers();
       result.timings.perception_ms += msSince(t0);
       t0 = Clock::now();
       facts.addFrame(frame, in.rig_frames, in.true_moving_obstacles, obstacles);
@@ -164,6 +165,7 @@ EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string&
       pin.state = state;
       pin.map = &perception->staticMap();
       pin.obstacles = obstacles;
+      pin.side_cut_movers = side_cut_movers;
       pin.goal = target;
       const auto t0 = Clock::now();
       planner->tick(pin);

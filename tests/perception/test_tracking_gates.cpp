@@ -260,6 +260,40 @@ TEST(ImageBorder, ABoxCutByTheViewIsNeverConfirmedDynamic) {
   }
 }
 
+// sideCutMovers (ours): a sliver of a person cut by the image's side, walking, fails the
+// person-shape test and is never reported, but is listed as a side-cut mover once its track
+// moves; the same sliver standing, or walking inside the view, is not; a whole person cut by
+// the side is reported provisionally (the border gate's relief) and so not listed.
+TEST(SideCutMovers, AWalkingSliverAtTheImagesSideIsListedNotReported) {
+  const PerceptionConfig plus = test::plusPerceptionStruct();
+  const auto run = [&](bool cut, double speed, double width, int* reported) {
+    DynamicObstacleTracker tracker(plus.tracker, plus.dynamic_filter);
+    std::vector<ViewCut> cuts(1);
+    if (cut) cuts[0].left = 0;
+    int listed = 0;
+    *reported = 0;
+    for (int i = 0; i < 45; ++i) {
+      Box3 b = test::personBox(3.0, -1.0 + i * kDt * speed);
+      b.size.x() = b.size.y() = width;
+      tracker.update({b}, i * kDt, Vec3::Zero(), &cuts);
+      const auto movers = tracker.sideCutMovers();
+      listed += movers.empty() ? 0 : 1;
+      *reported += tracker.dynamicObstacles().empty() ? 0 : 1;
+      for (const DynamicObstacle& o : movers) EXPECT_GT(o.velocity.norm(), 0.4);
+    }
+    return listed;
+  };
+  int reported = 0;
+  EXPECT_GT(run(true, 1.0, 0.15, &reported), 30);
+  EXPECT_EQ(reported, 0);
+  EXPECT_EQ(run(true, 0.0, 0.15, &reported), 0);
+  EXPECT_EQ(run(false, 1.0, 0.15, &reported), 0);
+  EXPECT_EQ(reported, 0);
+  const int whole_listed = run(true, 1.0, 0.5, &reported);
+  EXPECT_GT(reported, 30);
+  EXPECT_LT(whole_listed, 45 - reported + 1);
+}
+
 // The change detector follows an instant reversal within 5 frames, sooner than the
 // velocity-consistency gate alone, with one restart.
 TEST(ChangeDetector, ReversalIsFollowedWithinFiveFrames) {

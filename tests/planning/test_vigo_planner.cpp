@@ -325,6 +325,77 @@ TEST(VigoPlanner, EscapesOnlyWithinTheBearingLimitOfItsHeading) {
   EXPECT_EQ(VigoPlannerConfig::fromConfig(vigoPlusYaml()).escape_max_bearing_deg, 100.0);
 }
 
+// A map whose space behind the drone's start (x < -0.3) was never observed.
+class UnseenBehind : public StaticMapView {
+ public:
+  explicit UnseenBehind(const GridMap& base) : base_(base) {}
+  double resolution() const override { return base_.resolution(); }
+  bool isInflatedOccupied(const Vec3& p) const override { return base_.isInflatedOccupied(p); }
+  bool isOccupied(const Vec3& p) const override { return base_.isOccupied(p); }
+  bool isUnknown(const Vec3& p) const override { return p.x() < -0.3; }
+
+ private:
+  const GridMap& base_;
+};
+
+// escape_seen_first (ours): the same two people as above, every direction allowed. The
+// clearest escape is straight back; where the map has never seen the space behind the drone,
+// the planner escapes through seen space instead (or holds), not backwards into the unseen.
+TEST(VigoPlanner, EscapesThroughSeenSpaceFirst) {
+  GridMap grid(Vec3(-6, -6, 0), Vec3(22, 12, 3), 0.1, 0.3);
+  grid.addBox(Box3{Vec3(3, 0, 1.5), Vec3(0.4, 12.0, 3.0)});  // wall across the whole map
+  const UnseenBehind map(grid);
+  std::vector<DynamicObstacle> people(2);
+  for (int k = 0; k < 2; ++k)
+    people[k] = person(k, Vec3(2.2, k == 0 ? 1.2 : -1.2, 0.9), Vec3(-1.0, 0.0, 0.0));
+  auto escapeBearing = [&](bool seen_first) {
+    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+    cfg.escape_max_bearing_deg = 180.0;
+    cfg.escape_seen_first = seen_first;
+    VigoPlanner planner(cfg);
+    VehicleState s;
+    s.position = Vec3(0, 0, 1);
+    planner.reset(s, Vec3(8, 0, 1));
+    PlannerInput in;
+    in.state = s;
+    in.map = &map;
+    in.goal = Vec3(8, 0, 1);
+    in.obstacles = people;
+    planner.tick(in);
+    EXPECT_GT(planner.stats().failures, 0);
+    const auto& traj = planner.trajectory();
+    if (!traj) return std::nan("");
+    const Vec3 d = traj->position(traj->duration()) - s.position;
+    return std::abs(std::atan2(d.y(), d.x())) * 180.0 / M_PI;
+  };
+  EXPECT_GT(escapeBearing(false), 100.0);
+  const double seen = escapeBearing(true);
+  EXPECT_TRUE(std::isnan(seen) || seen <= 95.0) << seen;
+}
+
+// hull_margin_m (ours): a wall beside the way, its face 0.33 m from the straight line. The
+// plan moves off it to clear the inflation; with the margin it clears the hull's corner at
+// any yaw (its half-diagonal, 0.354 m), and more than without.
+TEST(VigoPlanner, ClearsAWallByTheHullsHalfDiagonalWithTheMargin) {
+  GridMap map(Vec3(-3, -6, 0), Vec3(22, 12, 3), 0.1, 0.3);
+  map.addBox(Box3{Vec3(4.0, 0.83, 1.5), Vec3(4.0, 1.0, 3.0)});  // face at y = 0.33
+  const auto clearance = [&](double margin) {
+    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+    cfg.hull_margin_m = margin;
+    VigoPlanner planner(cfg);
+    const Outcome o = fly(planner, map, Vec3(0, 0, 1), Vec3(8, 0, 1), {}, 20.0);
+    EXPECT_TRUE(o.reached) << margin;
+    double c = 1e9;
+    for (const Vec3& p : o.flown)
+      if (p.x() > 2.0 && p.x() < 6.0) c = std::min(c, 0.33 - p.y());
+    return c;
+  };
+  const double without = clearance(0.0), with = clearance(0.06);
+  std::printf("clearance %.3f m without the margin, %.3f m with it\n", without, with);
+  EXPECT_GT(with, 0.354);
+  EXPECT_GT(with, without + 0.03);
+}
+
 // A person crossing the way is in view for the first second only (it leaves the camera's
 // field of view as the drone turns away or the bearing grows). With obstacle memory the
 // planner keeps avoiding its coasted estimate; without it, it replans through the person.
@@ -605,6 +676,81 @@ TEST(VigoPlanner, KeepsAPersonSeenCloseByInView) {
   EXPECT_LT(std::abs(not_keeping), 10.0);
   const DynamicObstacle standing = person(2, Vec3(2.5, 1.2, 0.9), Vec3(0.0, 0.0, 0.0));
   EXPECT_LT(std::abs(yawAfter(standing, 25.0)), 10.0);
+}
+
+// keep_side_cut_in_view (ours): a track the view cuts at its side, which perception does not
+// report, turns the heading toward it when it closes on the drone (a person crossing toward
+// the way), not when it slides along with the drone (the visible part of a wall at the image's
+// side); it is never avoided (the plans see no obstacle).
+TEST(VigoPlanner, TurnsTowardAClosingTrackCutByTheViewsSide) {
+  const GridMap map = forestMap({});
+  const auto fly = [&](bool key, bool with_drone, std::size_t* planned_obstacles) {
+    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+    cfg.look_offset_deg = 0.0;
+    cfg.keep_side_cut_in_view = key;
+    VigoPlanner planner(cfg);
+    VehicleState state;
+    state.position = Vec3(0, 0, 1);
+    planner.reset(state, Vec3(10, 0, 1));
+    double max_yaw = 0.0;
+    *planned_obstacles = 0;
+    for (int k = 0; k * 0.01 <= 1.5; ++k) {
+      const double t = 0.01 * k;
+      PlannerInput in;
+      in.time_s = t;
+      in.state = state;
+      in.map = &map;
+      in.goal = Vec3(10, 0, 1);
+      // Crossing: from 3 m ahead and 3.5 m to the left toward the way at 1 m/s. Sliding: 2 m
+      // ahead and 1.8 m to the left of the drone, at the drone's own velocity.
+      in.side_cut_movers.push_back(
+          with_drone ? person(7, state.position + Vec3(2.0, 1.8, -0.1), state.velocity)
+                     : person(7, Vec3(3.0, 3.5 - 1.0 * t, 0.9), Vec3(0.0, -1.0, 0.0)));
+      planner.tick(in);
+      *planned_obstacles = std::max(*planned_obstacles, planner.lastPlan().obstacles.size());
+      if (const auto sp = planner.setpoint(t + 0.01)) {
+        state.position = sp->position;
+        state.velocity = sp->velocity;
+        state.attitude = Quat(Eigen::AngleAxisd(sp->yaw, Vec3::UnitZ()));
+        if (t > 0.5) max_yaw = std::max(max_yaw, sp->yaw * 180.0 / M_PI);
+      }
+    }
+    return max_yaw;
+  };
+  std::size_t obstacles = 0;
+  const double crossing = fly(true, false, &obstacles);
+  EXPECT_EQ(obstacles, 0u);
+  const double crossing_off = fly(false, false, &obstacles), sliding = fly(true, true, &obstacles);
+  EXPECT_GT(crossing, 15.0);
+  EXPECT_LT(crossing_off, 5.0);
+  EXPECT_LT(sliding, 5.0);
+}
+
+// avoid_side_cut_movers (ours): a side-cut mover walking toward the drone is planned against
+// as a moving obstacle of at least a person's footprint; one sliding along with the drone (the
+// visible part of a wall at the image's side) is not, nor any without the key.
+TEST(VigoPlanner, AvoidsASideCutMoverThatClosesOnIt) {
+  const GridMap map = forestMap({});
+  const auto planned = [&](bool key, const DynamicObstacle& mover) {
+    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+    cfg.avoid_side_cut_movers = key;
+    StartedPlanner started(cfg, map, 10.0);
+    started.in.state.velocity = Vec3(1.0, 0.0, 0.0);
+    started.in.side_cut_movers.push_back(mover);
+    started.planner.tick(started.in);
+    return started.planner.lastPlan().obstacles;
+  };
+  DynamicObstacle crossing = person(3, Vec3(3.0, 3.0, 0.9), Vec3(0.0, -1.0, 0.0));
+  crossing.size.head<2>() = Vec2(0.1, 0.1);  // the sliver the view leaves of it
+  const auto with = planned(true, crossing);
+  ASSERT_EQ(with.size(), 1u);
+  EXPECT_EQ(with[0].id, 3);
+  EXPECT_GE(with[0].size.x(), 0.5);
+  EXPECT_GE(with[0].size.y(), 0.5);
+  EXPECT_TRUE(planned(false, crossing).empty());
+  DynamicObstacle sliding = crossing;
+  sliding.velocity = Vec3(1.0, 0.0, 0.0);
+  EXPECT_TRUE(planned(true, sliding).empty());
 }
 
 // look_only_approaching (ours): the look turns toward a remembered person walking toward the
