@@ -101,6 +101,34 @@ TEST(DepthConvert, TheFastPathKeepsTheEndsOfTheValidRangeBitForBit) {
   }
 }
 
+TEST(DepthConvert, TheFastPathEqualsTheScalarPathForEveryBufferValue) {
+  // All 2^24 buffer values, in 640 x 480 frames: the fast path must give exactly the scalar
+  // conversion's bits for every one of them, and 0 outside the valid range.
+  const int w = 640, h = 480;
+  const DepthConversion c = conversion(w, h);
+  DepthNoiseConfig n;
+  n.enabled = false;
+  std::vector<std::uint32_t> buf(static_cast<std::size_t>(w) * h);
+  std::vector<float> fast, ref;
+  long differing = 0, valid = 0;
+  for (std::uint32_t first = 0; first < 0x1000000u; first += static_cast<std::uint32_t>(w * h)) {
+    for (std::size_t i = 0; i < buf.size(); ++i) {
+      const std::uint32_t z =
+          std::min<std::uint32_t>(0xffffffu, first + static_cast<std::uint32_t>(i));
+      buf[i] = (z << 8) | (z >> 16);
+    }
+    Rng ra(1), rb(1);
+    depthBufferToMetres(buf.data(), c, n, ra, fast);
+    depthBufferToMetresScalar(buf.data(), c, n, rb, ref);
+    for (std::size_t i = 0; i < ref.size(); ++i) {
+      differing += std::memcmp(&fast[i], &ref[i], sizeof(float)) != 0;
+      valid += ref[i] > 0.0f;
+    }
+  }
+  EXPECT_EQ(differing, 0);
+  EXPECT_GT(valid, 1000000);  // the 0.2-10 m range holds about 4 million values
+}
+
 TEST(DepthConvert, ConvertsTheBufferValueToZDepth) {
   const DepthConversion c = conversion(1, 2);
   const double b = 0.9;  // z = n f / (f - b (f - n))
