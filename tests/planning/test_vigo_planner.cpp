@@ -287,6 +287,35 @@ TEST(VigoPlanner, FliesTheClearestEscapeInsteadOfHoldingWhenNoneIsSafe) {
   std::printf("holding %.2f m, contingency %.2f m\n", h.min_person_distance, m.min_person_distance);
 }
 
+// One planning call from (0, 0, 1) facing +x toward (8, 0, 1), which fails; the bearing (deg,
+// from the +x heading) of the end of the escape the planner flies instead, NaN without one.
+double firstEscapeBearing(const VigoPlannerConfig& cfg, const StaticMapView& map,
+                          const std::vector<DynamicObstacle>& people) {
+  VigoPlanner planner(cfg);
+  VehicleState s;
+  s.position = Vec3(0, 0, 1);  // facing +x, the goal direction
+  planner.reset(s, Vec3(8, 0, 1));
+  PlannerInput in;
+  in.state = s;
+  in.map = &map;
+  in.goal = Vec3(8, 0, 1);
+  in.obstacles = people;
+  planner.tick(in);
+  EXPECT_GT(planner.stats().failures, 0);
+  const auto& traj = planner.trajectory();
+  if (!traj) return std::nan("");
+  const Vec3 d = traj->position(traj->duration()) - s.position;
+  return std::abs(std::atan2(d.y(), d.x())) * 180.0 / M_PI;
+}
+
+// Two people walking at the drone from ahead, one on each side of its way.
+std::vector<DynamicObstacle> twoPeopleAhead() {
+  std::vector<DynamicObstacle> people(2);
+  for (int k = 0; k < 2; ++k)
+    people[k] = person(k, Vec3(2.2, k == 0 ? 1.2 : -1.2, 0.9), Vec3(-1.0, 0.0, 0.0));
+  return people;
+}
+
 // The goal is walled off and two people walk at the drone from ahead, one on each side of
 // its way: the clearest escape by predicted clearance is straight back, where the camera does
 // not look (a person walking up from behind would not be in the obstacle list). With
@@ -294,29 +323,10 @@ TEST(VigoPlanner, FliesTheClearestEscapeInsteadOfHoldingWhenNoneIsSafe) {
 TEST(VigoPlanner, EscapesOnlyWithinTheBearingLimitOfItsHeading) {
   GridMap map(Vec3(-6, -6, 0), Vec3(22, 12, 3), 0.1, 0.3);
   map.addBox(Box3{Vec3(3, 0, 1.5), Vec3(0.4, 12.0, 3.0)});  // wall across the whole map
-  std::vector<DynamicObstacle> people(2);
-  for (int k = 0; k < 2; ++k) {
-    people[k] = person(k, Vec3(2.2, k == 0 ? 1.2 : -1.2, 0.9), Vec3(-1.0, 0.0, 0.0));
-  }
-  // Bearing (deg, from the +x heading) of the end of the first escape; NaN without one.
   auto escapeBearing = [&](double max_bearing_deg) {
     VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
     cfg.escape_max_bearing_deg = max_bearing_deg;
-    VigoPlanner planner(cfg);
-    VehicleState s;
-    s.position = Vec3(0, 0, 1);  // facing +x, the goal direction
-    planner.reset(s, Vec3(8, 0, 1));
-    PlannerInput in;
-    in.state = s;
-    in.map = &map;
-    in.goal = Vec3(8, 0, 1);
-    in.obstacles = people;
-    planner.tick(in);
-    EXPECT_GT(planner.stats().failures, 0);
-    const auto& traj = planner.trajectory();
-    if (!traj) return std::nan("");
-    const Vec3 d = traj->position(traj->duration()) - s.position;
-    return std::abs(std::atan2(d.y(), d.x())) * 180.0 / M_PI;
+    return firstEscapeBearing(cfg, map, twoPeopleAhead());
   };
   const double all = escapeBearing(180.0);
   EXPECT_GT(all, 100.0);  // unlimited: backwards, away from both cones
@@ -345,28 +355,11 @@ TEST(VigoPlanner, EscapesThroughSeenSpaceFirst) {
   GridMap grid(Vec3(-6, -6, 0), Vec3(22, 12, 3), 0.1, 0.3);
   grid.addBox(Box3{Vec3(3, 0, 1.5), Vec3(0.4, 12.0, 3.0)});  // wall across the whole map
   const UnseenBehind map(grid);
-  std::vector<DynamicObstacle> people(2);
-  for (int k = 0; k < 2; ++k)
-    people[k] = person(k, Vec3(2.2, k == 0 ? 1.2 : -1.2, 0.9), Vec3(-1.0, 0.0, 0.0));
   auto escapeBearing = [&](bool seen_first) {
     VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
     cfg.escape_max_bearing_deg = 180.0;
     cfg.escape_seen_first = seen_first;
-    VigoPlanner planner(cfg);
-    VehicleState s;
-    s.position = Vec3(0, 0, 1);
-    planner.reset(s, Vec3(8, 0, 1));
-    PlannerInput in;
-    in.state = s;
-    in.map = &map;
-    in.goal = Vec3(8, 0, 1);
-    in.obstacles = people;
-    planner.tick(in);
-    EXPECT_GT(planner.stats().failures, 0);
-    const auto& traj = planner.trajectory();
-    if (!traj) return std::nan("");
-    const Vec3 d = traj->position(traj->duration()) - s.position;
-    return std::abs(std::atan2(d.y(), d.x())) * 180.0 / M_PI;
+    return firstEscapeBearing(cfg, map, twoPeopleAhead());
   };
   EXPECT_GT(escapeBearing(false), 100.0);
   const double seen = escapeBearing(true);
@@ -456,10 +449,11 @@ TEST(VigoPlanner, RemembersOnlyObstaclesReportedLongEnough) {
 // the planner after until_s.
 // `each` (if any) sees every flown state.
 // The same with a walker whose state at time t is walkerAt(t) (it may turn).
-void flyWithMotion(VigoPlanner& planner, const GridMap& map,
-                   const std::function<DynamicObstacle(double)>& walkerAt, double visible_until_s,
-                   double until_s,
-                   const std::function<void(double, const VehicleState&)>& each = nullptr) {
+// The loop of both: `perceive` fills each tick's input (time, state, map and goal are set)
+// from the time and the flown state.
+void flyFrom0To10(VigoPlanner& planner, const GridMap& map,
+                  const std::function<void(double, const VehicleState&, PlannerInput&)>& perceive,
+                  double until_s, const std::function<void(double, const VehicleState&)>& each) {
   VehicleState state;
   state.position = Vec3(0, 0, 1);
   planner.reset(state, Vec3(10, 0, 1));
@@ -470,7 +464,7 @@ void flyWithMotion(VigoPlanner& planner, const GridMap& map,
     in.state = state;
     in.map = &map;
     in.goal = Vec3(10, 0, 1);
-    if (t < visible_until_s) in.obstacles.push_back(walkerAt(t));
+    perceive(t, state, in);
     planner.tick(in);
     if (const auto sp = planner.setpoint(t + 0.01)) {
       state.position = sp->position;
@@ -479,6 +473,18 @@ void flyWithMotion(VigoPlanner& planner, const GridMap& map,
     }
     if (each) each(t, state);
   }
+}
+
+void flyWithMotion(VigoPlanner& planner, const GridMap& map,
+                   const std::function<DynamicObstacle(double)>& walkerAt, double visible_until_s,
+                   double until_s,
+                   const std::function<void(double, const VehicleState&)>& each = nullptr) {
+  flyFrom0To10(
+      planner, map,
+      [&](double t, const VehicleState&, PlannerInput& in) {
+        if (t < visible_until_s) in.obstacles.push_back(walkerAt(t));
+      },
+      until_s, each);
 }
 
 void flyWithWalker(VigoPlanner& planner, const GridMap& map, const DynamicObstacle& walker,
@@ -689,32 +695,22 @@ TEST(VigoPlanner, TurnsTowardAClosingTrackCutByTheViewsSide) {
     cfg.look_offset_deg = 0.0;
     cfg.keep_side_cut_in_view = key;
     VigoPlanner planner(cfg);
-    VehicleState state;
-    state.position = Vec3(0, 0, 1);
-    planner.reset(state, Vec3(10, 0, 1));
     double max_yaw = 0.0;
     *planned_obstacles = 0;
-    for (int k = 0; k * 0.01 <= 1.5; ++k) {
-      const double t = 0.01 * k;
-      PlannerInput in;
-      in.time_s = t;
-      in.state = state;
-      in.map = &map;
-      in.goal = Vec3(10, 0, 1);
-      // Crossing: from 3 m ahead and 3.5 m to the left toward the way at 1 m/s. Sliding: 2 m
-      // ahead and 1.8 m to the left of the drone, at the drone's own velocity.
-      in.side_cut_movers.push_back(
-          with_drone ? person(7, state.position + Vec3(2.0, 1.8, -0.1), state.velocity)
-                     : person(7, Vec3(3.0, 3.5 - 1.0 * t, 0.9), Vec3(0.0, -1.0, 0.0)));
-      planner.tick(in);
-      *planned_obstacles = std::max(*planned_obstacles, planner.lastPlan().obstacles.size());
-      if (const auto sp = planner.setpoint(t + 0.01)) {
-        state.position = sp->position;
-        state.velocity = sp->velocity;
-        state.attitude = Quat(Eigen::AngleAxisd(sp->yaw, Vec3::UnitZ()));
-        if (t > 0.5) max_yaw = std::max(max_yaw, sp->yaw * 180.0 / M_PI);
-      }
-    }
+    flyFrom0To10(
+        planner, map,
+        [&](double t, const VehicleState& state, PlannerInput& in) {
+          // Crossing: from 3 m ahead and 3.5 m to the left toward the way at 1 m/s. Sliding:
+          // 2 m ahead and 1.8 m to the left of the drone, at the drone's own velocity.
+          in.side_cut_movers.push_back(
+              with_drone ? person(7, state.position + Vec3(2.0, 1.8, -0.1), state.velocity)
+                         : person(7, Vec3(3.0, 3.5 - 1.0 * t, 0.9), Vec3(0.0, -1.0, 0.0)));
+        },
+        1.5,
+        [&](double t, const VehicleState& state) {
+          *planned_obstacles = std::max(*planned_obstacles, planner.lastPlan().obstacles.size());
+          if (t > 0.5) max_yaw = std::max(max_yaw, state.yaw() * 180.0 / M_PI);
+        });
     return max_yaw;
   };
   std::size_t obstacles = 0;
