@@ -182,8 +182,7 @@ class DynamicObstacleTracker {
   // mean speed above the filter's velocity threshold. Such a track is what a person at the
   // edge of the view looks like (its box a sliver, cut by the image's side, so it fails the
   // person-shape test and the border gate), and also what the sliding visible part of a wall
-  // or shelf looks like; the planner may only look at them (the keep in view), never avoid
-  // them. Position: the box centre; velocity: the mean velocity.
+  // or shelf looks like. Position: the box centre; velocity: the mean velocity.
   static constexpr int kSideCutMinAge = 3;
   std::vector<DynamicObstacle> sideCutMovers() const;
 

@@ -63,7 +63,7 @@ class Perception {
   // Confirmed moving obstacles as of the last processed frame.
   virtual std::vector<DynamicObstacle> dynamicObstacles() const = 0;
   // Moving tracks that the view cuts at its side and that are not among dynamicObstacles()
-  // (DynamicObstacleTracker::sideCutMovers): something to look at, never to avoid. Empty for
+  // (DynamicObstacleTracker::sideCutMovers): candidates, not confirmed obstacles. Empty for
   // perception without a tracker.
   virtual std::vector<DynamicObstacle> sideCutMovers() const { return {}; }
   virtual PerceptionDiagnostics diagnostics() const { return {}; }

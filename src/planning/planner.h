@@ -20,8 +20,10 @@ struct PlannerInput {
   std::vector<DynamicObstacle> obstacles;  // moving obstacles from perception
   Vec3 goal{Vec3::Zero()};                 // episode goal
   // Moving tracks cut by the view's side that perception does not report (Perception::
-  // sideCutMovers): only the heading may turn toward them (VigoPlanner's keep in view); no
-  // planner avoids them. Not in recorded problems, since they change no trajectory.
+  // sideCutMovers). Only VigoPlanner reads them, and only with keys that vigo_plus leaves off
+  // (keep_side_cut_in_view turns the heading toward them, avoid_side_cut_movers adds them to
+  // the obstacles it plans against). Not in recorded problems: the heading is not replayed,
+  // and the obstacles a plan was made against are recorded as such.
   std::vector<DynamicObstacle> side_cut_movers;
 };
 
