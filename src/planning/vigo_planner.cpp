@@ -54,6 +54,7 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
                     "avoid_side_cut_movers",
                     "hull_margin_m",
                     "escape_seen_first",
+                    "escape_looks_ahead",
                     "look_only_approaching",
                     "scan_amplitude_deg",
                     "scan_period_s",
@@ -106,6 +107,7 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
     c.avoid_side_cut_movers = nav.getBool("avoid_side_cut_movers", c.avoid_side_cut_movers);
     c.hull_margin_m = nav.getInRange("hull_margin_m", 0.0, 1.0, c.hull_margin_m);
     c.escape_seen_first = nav.getBool("escape_seen_first", c.escape_seen_first);
+    c.escape_looks_ahead = nav.getBool("escape_looks_ahead", c.escape_looks_ahead);
     c.look_only_approaching = nav.getBool("look_only_approaching", c.look_only_approaching);
     c.scan_amplitude_deg = nav.getInRange("scan_amplitude_deg", 0.0, 90.0, c.scan_amplitude_deg);
     c.scan_period_s = nav.getInRange("scan_period_s", 0.1, 100.0, c.scan_period_s);
@@ -631,7 +633,7 @@ void VigoPlanner::escapeOrFail(const PlannerInput& input, const BsplineState& st
   if (const auto esc = keep_previous
                            ? std::nullopt
                            : escape(start, input.state.yaw(), *input.map, input.obstacles)) {
-    setTrajectory(*esc, input.time_s, start_yaw);
+    setTrajectory(*esc, input.time_s, start_yaw, !config_.escape_looks_ahead);
     stats_.failures += 1;
     last_failure_ = failure + " (escaping)";
     recordPlanTime(wall_start);
@@ -738,7 +740,8 @@ std::optional<BsplineTrajectory> VigoPlanner::escape(
   return std::nullopt;
 }
 
-void VigoPlanner::setTrajectory(const BsplineTrajectory& traj, double start_s, double start_yaw) {
+void VigoPlanner::setTrajectory(const BsplineTrajectory& traj, double start_s, double start_yaw,
+                                bool look_around) {
   trajectory_ = traj;
   trajectory_start_s_ = start_s;
   start_yaw_ = start_yaw;
@@ -757,7 +760,7 @@ void VigoPlanner::setTrajectory(const BsplineTrajectory& traj, double start_s, d
       if (chord.head<2>().norm() > 0.05) dir = chord;
     }
     double target = std::atan2(dir.y(), dir.x());
-    target = lookAround(traj, t, start_s, target);
+    if (look_around) target = lookAround(traj, t, start_s, target);
     if (config_.scan_amplitude_deg > 0.0)
       target += config_.scan_amplitude_deg * M_PI / 180.0 *
                 std::sin(2.0 * M_PI * (start_s + t) / config_.scan_period_s);

@@ -65,6 +65,11 @@ struct VigoPlannerConfig {
   // the view (vigo_plus turns up to 100 deg off the heading, the camera sees +-39.6 deg) is
   // flown at cruise speed toward obstacles nobody has seen yet.
   bool escape_seen_first{false};
+  // Ours (off): an escape is flown facing its way. The look and the keep in view do not turn
+  // the heading along an escape: it goes up to escape_max_bearing_deg off the heading, and
+  // the keep would hold the camera on the person it flees while the way into space the view
+  // has not seen stays unseen.
+  bool escape_looks_ahead{false};
   // Contingency instead of a hold (ours): when no escape passes the checks and holding where
   // the drone is would come within this predicted clearance of a moving obstacle (over the
   // prediction horizon, time-aligned), fly the escape attempt whose last optimizer pass is
@@ -268,7 +273,9 @@ class VigoPlanner : public Planner {
   std::optional<BsplineTrajectory> escape(const BsplineState& start, double heading,
                                           const StaticMapView& map,
                                           const std::vector<DynamicObstacle>& obstacles) const;
-  void setTrajectory(const BsplineTrajectory& traj, double start_s, double start_yaw);
+  // `look_around`: the look and the keep may turn the heading (lookAround).
+  void setTrajectory(const BsplineTrajectory& traj, double start_s, double start_yaw,
+                     bool look_around = true);
   double yawAt(double time_s) const;
   // avoid_side_cut_movers: the side-cut movers of `input` that close on the drone, appended to
   // its obstacles.

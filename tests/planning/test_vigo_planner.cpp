@@ -366,6 +366,42 @@ TEST(VigoPlanner, EscapesThroughSeenSpaceFirst) {
   EXPECT_TRUE(std::isnan(seen) || seen <= 95.0) << seen;
 }
 
+// escape_looks_ahead (ours): the same two people, every direction allowed, so the drone
+// escapes straight back. Without the key the keep in view holds the camera on the people it
+// flees, at the keep's largest turn; with it the heading turns (within the yaw-rate limit)
+// to face the escape's way.
+TEST(VigoPlanner, FliesAnEscapeFacingItsWay) {
+  GridMap map(Vec3(-6, -6, 0), Vec3(22, 12, 3), 0.1, 0.3);
+  map.addBox(Box3{Vec3(3, 0, 1.5), Vec3(0.4, 12.0, 3.0)});  // wall across the whole map
+  // Degrees between the heading and the direction of travel at the end of the escape.
+  const auto headingOff = [&](bool key) {
+    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+    cfg.escape_max_bearing_deg = 180.0;
+    cfg.escape_looks_ahead = key;
+    VigoPlanner planner(cfg);
+    VehicleState s;
+    s.position = Vec3(0, 0, 1);
+    planner.reset(s, Vec3(8, 0, 1));
+    PlannerInput in;
+    in.state = s;
+    in.map = &map;
+    in.goal = Vec3(8, 0, 1);
+    in.obstacles = twoPeopleAhead();
+    planner.tick(in);
+    const auto& traj = planner.trajectory();
+    if (!traj) return std::nan("");
+    const double t = 0.95 * traj->duration();
+    const Vec3 v = traj->velocity(t);
+    const double off =
+        std::remainder(planner.setpoint(t)->yaw - std::atan2(v.y(), v.x()), 2 * M_PI);
+    return std::abs(off) * 180.0 / M_PI;
+  };
+  // 37 deg with the key (still turning at 1.5 rad/s), the keep's full 60 deg without.
+  const double facing = headingOff(true), keeping = headingOff(false);
+  EXPECT_GT(keeping, 55.0);
+  EXPECT_LT(facing, keeping - 15.0);
+}
+
 // hull_margin_m (ours): a wall beside the way, its face 0.33 m from the straight line. The
 // plan moves off it to clear the inflation; with the margin it clears the hull's corner at
 // any yaw (its half-diagonal, 0.354 m), and more than without.
