@@ -388,12 +388,14 @@ TEST(BenchCli, CrashedAndHungEpisodesAreLostAloneAndResumeRetriesThem) {
   ASSERT_EQ(sh("bench " + kTiny + " " + kMethods + " --jobs 2 -q --db " + clean).code, 0);
   const std::string hooks =
       "VIGO_TEST_CRASH_EPISODE=straight/box/0/1 VIGO_TEST_HANG_EPISODE=straight_silent/course/0/2";
+  // The watchdog is wall time: 5 s leaves room for a loaded machine, where a tiny episode
+  // took over 2 s and was lost as hung too (seen with a benchmark running beside the tests).
   const CmdResult r =
-      sh("bench " + kTiny + " " + kMethods + " --jobs 2 -q --episode-timeout 2 --db " + hit, hooks);
+      sh("bench " + kTiny + " " + kMethods + " --jobs 2 -q --episode-timeout 5 --db " + hit, hooks);
   EXPECT_EQ(r.code, 5) << r.out;
   EXPECT_NE(r.out.find("straight/box/run 0/goal 1: killed by signal 11"), std::string::npos)
       << r.out;
-  EXPECT_NE(r.out.find("straight_silent/course/run 0/goal 2: timed out after 2 s"),
+  EXPECT_NE(r.out.find("straight_silent/course/run 0/goal 2: timed out after 5 s"),
             std::string::npos)
       << r.out;
   {
