@@ -21,6 +21,7 @@ occupancy_map:
   depth_skip_pixel: 2
   raycast_stop_traversals: 1   # released: a ray stops at the first voxel another ray traversed (ours: 2)
   cycle_skip_offset: false     # released: a fixed pixel-skip grid (ours: true)
+  update_rate_hz: 20           # released: the latest frame fused on a 20 Hz timer, every third 30 Hz frame dropped (ours: 0, every frame)
   local_update_range_m: [5.0, 5.0, 3.0]   # half extents around the camera (ICRA era)
   robot_size_m: [0.5, 0.5, 0.3]           # inflation: ceil(half size / resolution) voxels
 

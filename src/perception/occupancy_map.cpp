@@ -214,7 +214,7 @@ OccupancyMapConfig OccupancyMapConfig::fromConfig(const ConfigNode& node) {
   node.expectKeys({"resolution_m", "p_hit", "p_miss", "p_min", "p_max", "p_occ", "depth_min_m",
                    "depth_max_m", "raycast_max_length_m", "depth_filter_margin_px",
                    "depth_skip_pixel", "raycast_stop_traversals", "cycle_skip_offset",
-                   "local_update_range_m", "robot_size_m"});
+                   "update_rate_hz", "local_update_range_m", "robot_size_m"});
   c.resolution_m = node.getInRange("resolution_m", 0.01, 10.0, c.resolution_m);
   c.p_hit = node.getInRange("p_hit", 0.5, 0.999, c.p_hit);
   c.p_miss = node.getInRange("p_miss", 0.001, 0.5, c.p_miss);
@@ -235,6 +235,7 @@ OccupancyMapConfig OccupancyMapConfig::fromConfig(const ConfigNode& node) {
   c.raycast_stop_traversals =
       node.getIntInRange("raycast_stop_traversals", 0, 1000, c.raycast_stop_traversals);
   c.cycle_skip_offset = node.getBool("cycle_skip_offset", c.cycle_skip_offset);
+  c.update_rate_hz = node.getInRange("update_rate_hz", 0.0, 1000.0, c.update_rate_hz);
   c.local_update_range_m =
       positiveVec3(node, "local_update_range_m", c.local_update_range_m, false);
   c.robot_size_m = positiveVec3(node, "robot_size_m", c.robot_size_m, true);
@@ -433,13 +434,21 @@ void OccupancyMap::traverseRay(const double cam_g[3], const double end_g[3], int
   }
 }
 
-void OccupancyMap::integrateDepthFrame(const DepthFrame& frame) {
+bool OccupancyMap::integrateDepthFrame(const DepthFrame& frame) {
+  if (cfg_.update_rate_hz > 0.0) {
+    // The tick at or before the frame; the small offset puts a frame that lands on a tick
+    // (t = 0.1 s at 30 and 20 Hz) on it whatever the rounding of its time.
+    const double tick = std::floor(frame.time_s * cfg_.update_rate_hz + 1e-6);
+    if (tick == last_tick_ && frame.time_s != last_fused_time_s_) return false;
+    last_tick_ = tick;
+    last_fused_time_s_ = frame.time_s;
+  }
   last_updated_ = 0;
   const Vec3 cam = frame.world_T_camera.translation();
   const Vec3 cam_g = (cam - origin_) / res_;
   for (int k = 0; k < 3; ++k)
     if (!(cam_g[k] >= 0.0) || cam_g[k] >= dims_[k])
-      return;  // camera outside the map: nothing to trace
+      return true;  // camera outside the map: nothing to trace
   ++frame_id_;
   if (frame_id_ ==
       std::numeric_limits<std::uint32_t>::max()) {  // wrapped: reset so no stamp can collide
@@ -449,7 +458,7 @@ void OccupancyMap::integrateDepthFrame(const DepthFrame& frame) {
   // The local update box, in world voxel indices (it holds the camera, so it meets the map).
   if (!indexRange(cam - cfg_.local_update_range_m, cam + cfg_.local_update_range_m, update_lo_,
                   update_hi_))
-    return;
+    return true;
   for (int k = 0; k < 3; ++k) {
     const int c = static_cast<int>(std::floor(cam_g[k]));
     scratch_origin_[k] = std::clamp(c - scratch_dims_[k] / 2, 0, dims_[k] - scratch_dims_[k]);
@@ -572,6 +581,7 @@ void OccupancyMap::integrateDepthFrame(const DepthFrame& frame) {
     }
   }
   applyUpdates();
+  return true;
 }
 
 void OccupancyMap::applyUpdates() {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -40,6 +41,13 @@ struct OccupancyMapConfig {
   // hovering camera traces the same rays every frame, and the voxels a person leaves that only
   // cut-short rays would cross are never cleared (ghosts in the static map). false: released.
   bool cycle_skip_offset{false};
+  // How often the map fuses a depth frame. The released maps (ViGO's occupancy map and
+  // EGO-Planner's grid map alike) keep the latest frame and fuse it on a 20 Hz timer, so a 30 Hz
+  // camera has every third frame dropped; the detector still sees every frame. Here a frame is
+  // fused when a tick of this rate (at t = n / rate) passed since the last fused frame, and it
+  // is fused at its own time, up to one frame period sooner than the timer would. Frames of the
+  // same time (the cameras of a rig) are fused together. 0: every frame (ours, vigo_plus).
+  double update_rate_hz{20.0};
   Vec3 local_update_range_m{5.0, 5.0, 3.0};  // half extents of the update box around the camera
   Vec3 robot_size_m{0.5, 0.5, 0.3};          // inflation: ceil(half size / resolution) voxels
 
@@ -60,7 +68,8 @@ class OccupancyMap : public StaticMapView {
 
   // Ray-cast one depth frame into the map: per-frame hit/miss counting, then one log-odds
   // update per touched voxel inside the local update box, then incremental inflation.
-  void integrateDepthFrame(const DepthFrame& frame);
+  // Returns false, leaving the map as it was, for a frame that update_rate_hz drops.
+  bool integrateDepthFrame(const DepthFrame& frame);
 
   // StaticMapView. Outside the map: occupied and inflated-occupied, not unknown.
   double resolution() const override { return res_; }
@@ -147,6 +156,9 @@ class OccupancyMap : public StaticMapView {
   std::vector<std::uint8_t> ray_kind_;
   std::uint32_t frame_id_{0};
   std::size_t last_updated_{0};
+  // update_rate_hz: the tick and the time of the last fused frame (none yet: NaN).
+  double last_tick_{std::numeric_limits<double>::quiet_NaN()};
+  double last_fused_time_s_{std::numeric_limits<double>::quiet_NaN()};
 };
 
 }  // namespace vigo

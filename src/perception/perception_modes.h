@@ -115,8 +115,9 @@ class VisionPerception : public Perception {
   std::vector<FusedObstacle> fused_;
 
   // Map update, detection and fusion of one camera's frame, appending its boxes to `out`;
-  // `keep` stores its proposals and fused boxes as the last frame's.
-  void detectIn(const DepthFrame& frame, int camera, std::vector<RigBox>* out, bool keep);
+  // `keep` stores its proposals and fused boxes as the last frame's. Returns whether the map
+  // fused the frame (occupancy_map.update_rate_hz).
+  bool detectIn(const DepthFrame& frame, int camera, std::vector<RigBox>* out, bool keep);
 };
 
 // `perception_cfg` is the root of configs/perception.yaml (or the `perception:` node of a

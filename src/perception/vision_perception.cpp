@@ -41,9 +41,9 @@ void mergeAcrossCameras(std::vector<RigBox>& boxes, double gap_m) {
   }
 }
 
-void VisionPerception::detectIn(const DepthFrame& frame, int camera, std::vector<RigBox>* out,
+bool VisionPerception::detectIn(const DepthFrame& frame, int camera, std::vector<RigBox>* out,
                                 bool keep) {
-  map_.integrateDepthFrame(frame);
+  const bool map_updated = map_.integrateDepthFrame(frame);
   std::vector<RegionProposal> proposals = detector_.detect(frame);
   std::vector<FusedObstacle> fused =
       fusion_.refine(proposals, map_, &cleaner_, frame.world_T_camera.translation());
@@ -60,17 +60,19 @@ void VisionPerception::detectIn(const DepthFrame& frame, int camera, std::vector
     proposals_ = std::move(proposals);
     fused_ = std::move(fused);
   }
+  return map_updated;
 }
 
 // The four steps of the vision-aided 3D dynamic map, after the map update. With a rig, each
 // camera's frame updates the map and is detected and fused in turn (the fusion reads the
 // voxels its own frame saw); the boxes of all cameras, merged where one object spans two
-// views, go to the tracker together.
+// views, go to the tracker together. The dynamic regions are cleaned with the map's updates
+// (the released map cleans them in its inflation, on the update's 20 Hz timer).
 void VisionPerception::processFrame(const PerceptionInput& input) {
   if (input.frame == nullptr) return;
   const DepthFrame& frame = *input.frame;
   std::vector<RigBox> found;
-  detectIn(frame, 0, &found, true);
+  const bool map_updated = detectIn(frame, 0, &found, true);
   for (std::size_t i = 0; i < input.rig_frames.size(); ++i)
     detectIn(*input.rig_frames[i], static_cast<int>(i) + 1, &found, false);
   if (!input.rig_frames.empty()) mergeAcrossCameras(found, kRigMergeGapM);
@@ -83,6 +85,7 @@ void VisionPerception::processFrame(const PerceptionInput& input) {
     cuts.push_back(f.cut);
   }
   tracker_.update(boxes, frame.time_s, frame.world_T_camera.translation(), &cuts);
+  if (!map_updated) return;
   for (const Track& t : tracker_.tracks())
     if (t.vote.dynamic) cleaner_.cleanHistory(t.box_history, map_);
 }

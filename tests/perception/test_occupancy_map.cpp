@@ -92,6 +92,33 @@ TEST(OccupancyMap, FourHitFramesMakeAFreshVoxelOccupied) {
   EXPECT_TRUE(s.map.isOccupied(Vec3(5.05, 0, 1.55)));
 }
 
+// The released map fuses the latest frame on a 20 Hz timer: of 30 Hz frames it takes two in
+// three (a tick at 0, 0.05, 0.1, ... s passed since the last fused one), so a fresh voxel needs
+// 6 camera frames for the 4 hits, and with update_rate_hz 0 (vigo_plus) it needs 4. The cameras
+// of a rig, with the same time, are fused together.
+TEST(OccupancyMap, ReleasedRateFusesTwoFramesInThreeAndEveryCameraOfAFrame) {
+  const Vec3 wall(5.05, 0, 1.55);
+  const auto framesUntilOccupied = [&](double rate_hz) {
+    OccupancyMapConfig c = exactRaycastConfig();
+    c.update_rate_hz = rate_hz;
+    WallScene s(c);
+    std::vector<bool> fused;
+    for (int k = 0; k < 12 && !s.map.isOccupied(wall); ++k)
+      fused.push_back(s.map.integrateDepthFrame(test::renderDepth(s.boxes, s.pose, k / 30.0)));
+    return fused;
+  };
+  EXPECT_EQ(test::shippedPerceptionStruct().occupancy_map.update_rate_hz, 20.0);
+  EXPECT_EQ(framesUntilOccupied(20.0), (std::vector<bool>{true, false, true, true, false, true}));
+  EXPECT_EQ(framesUntilOccupied(0.0), (std::vector<bool>(4, true)));
+
+  OccupancyMapConfig c = exactRaycastConfig();
+  WallScene rig(c);
+  const DepthFrame f = test::renderDepth(rig.boxes, rig.pose, 0.0);
+  EXPECT_TRUE(rig.map.integrateDepthFrame(f));
+  EXPECT_TRUE(rig.map.integrateDepthFrame(f));  // another camera, the same time
+  EXPECT_FALSE(rig.map.integrateDepthFrame(test::renderDepth(rig.boxes, rig.pose, 1.0 / 30.0)));
+}
+
 TEST(OccupancyMap, InflationByRobotSize) {
   WallScene s;
   s.frames(5);
