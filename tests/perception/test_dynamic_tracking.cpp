@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <deque>
+#include <vector>
 
 #include "test_support.h"
 
@@ -116,6 +117,50 @@ TEST(DynamicTracking, ReleasedPipelineTracksACrossingPerson) {
     expectReleasedVelocity(r);
     EXPECT_LE(r.worst_position_error_after_settle, 0.5);
   }
+}
+
+// The released map fuses two 30 Hz frames in three (occupancy_map.update_rate_hz 20) and
+// cleans the dynamic regions only with its updates, as the released code does on the same
+// 20 Hz timer: on a frame the map drops, not one voxel changes, though the tracker has moved
+// the crossing person's box on.
+TEST(DynamicTracking, ReleasedMapIsLeftAloneOnTheFramesItDrops) {
+  VisionPerception p(test::shippedPerceptionStruct(), test::testWorld());
+  const OccupancyMap& map = p.occupancyMap();
+  const Index3 d = map.dims();
+  const int n = d.x() * d.y() * d.z();
+  const auto occupied = [&] {
+    std::vector<bool> o(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) o[static_cast<std::size_t>(i)] = map.isOccupiedAt(i);
+    return o;
+  };
+  Rng rng(7);
+  test::DepthNoise dn;
+  dn.enabled = true;
+  PerceptionInput in;
+  int dropped_while_dynamic = 0, cleaned_fused_frames = 0;
+  std::vector<bool> before = occupied();
+  for (int i = 0; i < 120; ++i) {
+    const double t = i / kRate;
+    const std::vector<Box3> scene{test::groundSlab(),
+                                  test::makeBox(Vec3(9, -6, 0), Vec3(9.5, 6, 3)),
+                                  test::personBox(4.0, -2.0 + 1.0 * t)};
+    const DepthFrame f = test::renderDepth(scene, test::levelCameraPose(Vec3(0, 0, 1), 0.0), t,
+                                           test::d435Intrinsics(), dn, &rng);
+    in.frame = &f;
+    const bool dynamic_before = !p.dynamicObstacles().empty();
+    p.processFrame(in);
+    const std::vector<bool> after = occupied();
+    const bool changed = after != before;
+    if (i % 3 == 1) {  // ticks at 0, 0.05, 0.1, ... s: frames 1, 4, 7, ... come between two
+      EXPECT_FALSE(changed) << "frame " << i;
+      if (dynamic_before) ++dropped_while_dynamic;
+    } else if (dynamic_before && changed) {
+      ++cleaned_fused_frames;
+    }
+    before = after;
+  }
+  EXPECT_GE(dropped_while_dynamic, 10);
+  EXPECT_GE(cleaned_fused_frames, 10);
 }
 
 // Static pillars seen from a drone flying past them at 1 m/s, noise on: the detector sees
