@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -15,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "config_copy.h"
 #include "perception/perception.h"
 #include "planning/ego_planner.h"
 #include "runner/episode_runner.h"
@@ -23,7 +23,6 @@ namespace vigo {
 
 namespace {
 const std::string kData = std::string(VIGO_SOURCE_DIR) + "/tests/data/";
-const std::string kConfigs = std::string(VIGO_SOURCE_DIR) + "/configs";
 
 // The shipped configs and `ego_still_clears`: EGO with the pixel-skip grid moving between
 // frames (cycle_skip_offset). The released map's fixed grid does not clear every voxel the box
@@ -31,11 +30,7 @@ const std::string kConfigs = std::string(VIGO_SOURCE_DIR) + "/configs";
 // occupancy_map.h), and whether any are left depends on where the drone stopped; what is tested
 // here is the FSM's stop and resume, so the map must clear once the box has gone.
 std::string estopConfigs() {
-  const std::string dir = ::testing::TempDir() + "/vigo_estop_cfg";
-  std::filesystem::create_directories(dir);
-  std::filesystem::copy(
-      kConfigs, dir,
-      std::filesystem::copy_options::overwrite_existing | std::filesystem::copy_options::recursive);
+  const std::string dir = test::copyOfShippedConfigs("vigo_estop_cfg");
   std::ofstream(dir + "/ego_still_clears.yaml")
       << "base: ego\nperception:\n  occupancy_map:\n    cycle_skip_offset: true\n";
   return dir;

@@ -2,11 +2,11 @@
 // receding horizon makes a difference only when something moves.
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
 
+#include "config_copy.h"
 #include "runner/episode_runner.h"
 
 namespace vigo {
@@ -37,11 +37,7 @@ TEST(Methods, RecedingHorizonMattersOnlyWithMovingObstacles) {
   // vision pipeline and with the true obstacle states.
   EXPECT_NE(runner.run("crossing", "vigo", 0, 1).digest,
             runner.run("crossing", "vigo_no_rh", 0, 1).digest);
-  const std::string dir = ::testing::TempDir() + "/vigo_methods_gt";
-  std::filesystem::create_directories(dir);
-  std::filesystem::copy(
-      kConfigs, dir,
-      std::filesystem::copy_options::overwrite_existing | std::filesystem::copy_options::recursive);
+  const std::string dir = test::copyOfShippedConfigs("vigo_methods_gt");
   std::ofstream(dir + "/vigo_no_rh_fake.yaml")
       << "base: vigo_no_rh\nperception:\n  mode: ground_truth\n"
          "  ground_truth:\n    view_fov_rad: 3.141592653589793\n";
@@ -120,11 +116,7 @@ TEST(Methods, UnknownMethodOrKeyIsAClearError) {
     EXPECT_EQ(std::string(e.what()).find("perception"), std::string::npos) << e.what();
   }
   // An unknown key in a method variant is named with its file and line.
-  const std::string dir = ::testing::TempDir() + "/vigo_methods_cfg";
-  std::filesystem::create_directories(dir);
-  std::filesystem::copy(
-      kConfigs, dir,
-      std::filesystem::copy_options::overwrite_existing | std::filesystem::copy_options::recursive);
+  const std::string dir = test::copyOfShippedConfigs("vigo_methods_cfg");
   std::ofstream(dir + "/vigo_typo.yaml")
       << "base: vigo\nplanner:\n  dynamic_cost:\n    horizon_typo: 3\n";
   const EpisodeRunner runner(s, dir);
@@ -140,11 +132,7 @@ TEST(Methods, ASensorRigIsReadFromTheMethodAndCheckedNamingItsKey) {
   EXPECT_TRUE(rigExtraYawsDeg(loadMethod("vigo_plus", kConfigs)).empty());
   EXPECT_EQ(rigExtraYawsDeg(loadMethod("vigo_plus_rig", kConfigs)),
             (std::vector<double>{75.0, -75.0}));
-  const std::string dir = ::testing::TempDir() + "/vigo_rig_cfg";
-  std::filesystem::create_directories(dir);
-  std::filesystem::copy(
-      kConfigs, dir,
-      std::filesystem::copy_options::overwrite_existing | std::filesystem::copy_options::recursive);
+  const std::string dir = test::copyOfShippedConfigs("vigo_rig_cfg");
   const std::vector<std::pair<std::string, std::string>> bad{
       {"extra_camera_yaw_deg: [0]", "not 0"},
       {"extra_camera_yaw_deg: [200]", "(-180, 180]"},
@@ -183,11 +171,7 @@ TEST(Methods, ARunnerKeepsTheConfigurationItFirstReadAndHandsOutCopies) {
   // runner flies: the experiment's settings were recorded from the first read. A new runner
   // reads the file again. What the runner hands out is a copy.
   const SuiteSpec s = loadSuite(kData + "tiny_suite.yaml");
-  const std::string dir = ::testing::TempDir() + "/vigo_methods_kept";
-  std::filesystem::create_directories(dir);
-  std::filesystem::copy(
-      kConfigs, dir,
-      std::filesystem::copy_options::overwrite_existing | std::filesystem::copy_options::recursive);
+  const std::string dir = test::copyOfShippedConfigs("vigo_methods_kept");
   const auto write = [&](double horizon) {
     std::ofstream(dir + "/vigo_edited.yaml")
         << "base: vigo\nplanner:\n  dynamic_cost:\n    check_horizon_s: " << horizon << "\n";
