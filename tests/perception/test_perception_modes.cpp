@@ -44,6 +44,7 @@ TEST(PerceptionConfig, StructDefaultsArePerceptionYaml) {
   PERCEPTION_EXPECT_DEFAULT(occupancy_map.depth_skip_pixel);
   PERCEPTION_EXPECT_DEFAULT(occupancy_map.raycast_stop_traversals);
   PERCEPTION_EXPECT_DEFAULT(occupancy_map.cycle_skip_offset);
+  PERCEPTION_EXPECT_DEFAULT(occupancy_map.update_rate_hz);
   PERCEPTION_EXPECT_DEFAULT(occupancy_map.local_update_range_m);
   PERCEPTION_EXPECT_DEFAULT(occupancy_map.robot_size_m);
   PERCEPTION_EXPECT_DEFAULT(udepth_detector.row_downsample);

@@ -44,6 +44,7 @@ perception:
   occupancy_map:
     raycast_stop_traversals: 2    # fewer holes in the free space of a static view
     cycle_skip_offset: true       # the pixel-skip grid moves 1 px per frame (no ghosts under a still camera)
+    update_rate_hz: 0             # every frame fused (the released map drops every third)
   udepth_detector:
     drop_ground: true             # the floor stays out of the u-depth map
   map_depth_fusion:
