@@ -17,6 +17,11 @@ planner:
     # behind the drone is not in the obstacle list, so a candidate there only looks clear).
     escape_directions: 12
     escape_max_bearing_deg: 100
+    # Escapes through space the map has observed are tried before those through unknown space
+    # (static collisions after an escape into an unseen tree: crowd runs 0-59 9 -> 2). Kept by
+    # a rule written before fresh runs: runs 220-259, 753 of 840 against 748
+    # (results/vigo_plus.md).
+    escape_seen_first: true
     # Obstacle memory: a person who left the view stays an obstacle for 3 s, coasting at its
     # last velocity (runs 0-3 of the crowd conditions: vigo_gt collisions 10 -> 6 of 84).
     obstacle_memory_s: 3.0

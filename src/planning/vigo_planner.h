@@ -58,7 +58,7 @@ struct VigoPlannerConfig {
   // along the heading, so a person behind or beside the drone is not in the obstacle list and
   // a candidate there only looks clear. 180: every direction.
   double escape_max_bearing_deg{180.0};
-  // Ours (off): escapes through seen space first. An escape candidate whose straight way from
+  // Ours (vigo_plus): escapes through seen space first. An escape candidate whose straight way from
   // the drone to its local goal crosses a voxel the map has never observed (isUnknown) is
   // tried only after every candidate whose way the camera has seen, each group best
   // predicted clearance first. The map counts unknown space as free, and an escape beside
