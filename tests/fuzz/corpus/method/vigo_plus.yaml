@@ -16,6 +16,7 @@ planner:
     # behind the drone is not in the obstacle list, so a candidate there only looks clear).
     escape_directions: 12
     escape_max_bearing_deg: 100
+    escape_seen_first: true
     # Obstacle memory: a person who left the view stays an obstacle for 3 s, coasting at its
     # last velocity (runs 0-3 of the crowd conditions: vigo_gt collisions 10 -> 6 of 84).
     obstacle_memory_s: 3.0
