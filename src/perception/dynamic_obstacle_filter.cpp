@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <string>
 
 namespace vigo {
 
@@ -31,10 +32,23 @@ DynamicObstacleFilterConfig DynamicObstacleFilterConfig::fromConfig(const Config
                    "lowest_point_limit_m",
                    "image_border_px",
                    "view_cut_margin_px",
-                   "view_cut_sides"});
+                   "view_cut_sides",
+                   "moved_in_min_fraction",
+                   "moved_in_relief"});
   c.image_border_px = node.getIntInRange("image_border_px", 0, 10000, c.image_border_px);
   c.view_cut_margin_px = node.getIntInRange("view_cut_margin_px", 0, 10000, c.view_cut_margin_px);
   c.view_cut_sides = node.getBool("view_cut_sides", c.view_cut_sides);
+  c.moved_in_min_fraction =
+      node.getInRange("moved_in_min_fraction", 0.0, 1.0, c.moved_in_min_fraction);
+  if (node.has("moved_in_relief")) {
+    const std::string s = node.getString("moved_in_relief");
+    if (s == "sides")
+      c.moved_in_relief = MovedInRelief::Sides;
+    else if (s == "shape")
+      c.moved_in_relief = MovedInRelief::Shape;
+    else
+      node.at("moved_in_relief").fail("expected 'sides' or 'shape', got '" + s + "'");
+  }
   c.velocity_threshold_mps =
       node.getNonNegative("velocity_threshold_mps", c.velocity_threshold_mps);
   c.continuity_thresh = node.getInRange("continuity_thresh", -1.0, 1.0, c.continuity_thresh);
@@ -97,7 +111,10 @@ bool DynamicObstacleFilter::isPersonShaped(const Box3& box, const ViewCut& cut) 
   const int m = cfg_.view_cut_margin_px;
   // A hidden part can only add to what is seen: a cut height is a lower bound.
   const bool cut_bottom = cut.bottom < m, cut_height = cut.top < m || cut_bottom;
-  const bool cut_width = cfg_.view_cut_sides && std::min(cut.left, cut.right) < m;
+  const bool side_relief =
+      cfg_.view_cut_sides ||
+      (cfg_.moved_in_relief == DynamicObstacleFilterConfig::MovedInRelief::Sides && movedIn(cut));
+  const bool cut_width = side_relief && std::min(cut.left, cut.right) < m;
   const double wx = box.size.x(), wy = box.size.y(), h = box.size.z();
   if ((!cut_height && h < cfg_.height_limit_lower_m) || h > cfg_.height_limit_upper_m) return false;
   const double rx = wx / h, ry = wy / h;
@@ -134,9 +151,11 @@ void DynamicObstacleFilter::classify(double mean_speed_mps, const std::deque<Vec
                                      const ViewCut& cut) const {
   const bool edges_ok = cfg_.edge_consistency_thresh <= 0.0 || measured_boxes == nullptr ||
                         edgeConsistency(*measured_boxes) >= cfg_.edge_consistency_thresh;
+  const bool shape_ok =
+      (cfg_.moved_in_relief == DynamicObstacleFilterConfig::MovedInRelief::Shape && movedIn(cut)) ||
+      isPersonShaped(box, cut);
   const bool moving = mean_speed_mps > cfg_.velocity_threshold_mps &&
-                      continuity(centers) >= cfg_.continuity_thresh && isPersonShaped(box, cut) &&
-                      edges_ok;
+                      continuity(centers) >= cfg_.continuity_thresh && shape_ok && edges_ok;
   const bool vote = s.force_dynamic || (!atImageBorder(cut) && moving);
   s.votes.push_back(vote ? 1 : 0);
   while (static_cast<int>(s.votes.size()) > cfg_.vote_history_size) s.votes.pop_front();

@@ -83,6 +83,20 @@ struct DynamicObstacleFilterConfig {
   // frames. false: the widths take the whole test. Measured and not kept in vigo_plus: 366 of
   // 420 on crowd.yaml against 381; it reports the slivers of walls too (results/vigo_plus.md).
   bool view_cut_sides{false};
+  // Ours: the moved-in evidence as a witness of motion where the shape test cannot see a
+  // person. A box whose moved-in fraction (ViewCut::moved_in, measured by the fusion when
+  // map_depth_fusion.moved_in_window_s is set) reaches moved_in_min_fraction stands where the
+  // camera saw free space a moment ago, which a static object never does. With relief
+  // "sides", such a box cut at the image's left or right side takes the side relief of
+  // view_cut_sides (its widths are lower bounds): the sliver of a person walking into the
+  // view passes, the sliver of a wall at the view's side does not (it never stood in free
+  // space). With "shape", such a box needs no person shape at all. 0: off. Measured and not
+  // kept in vigo_plus: crowd runs 0-59, 1119 (sides) and 1118 (shape) of 1260 against 1125;
+  // fewer people seen and never reported, more reported early and then hit
+  // (results/vigo_plus.md).
+  enum class MovedInRelief { Sides, Shape };
+  double moved_in_min_fraction{0.0};
+  MovedInRelief moved_in_relief{MovedInRelief::Sides};
   // Person-shape test (metres).
   double size_ratio_lower{0.2};  // width / height and length / height
   double size_ratio_upper{0.7};
@@ -100,6 +114,10 @@ struct DynamicObstacleFilterConfig {
 struct ViewCut {
   static constexpr int kInside = 1 << 20;
   int left{kInside}, right{kInside}, top{kInside}, bottom{kInside};
+  // Not a cut, but carried with it from the fusion to the filter: the box's moved-in
+  // evidence (MapDepthFusionConfig::moved_in_window_s, FusedObstacle::movedInFraction).
+  // Negative: not measured.
+  double moved_in{-1.0};
 };
 
 // What the filter reads and writes in a track.
@@ -120,6 +138,10 @@ class DynamicObstacleFilter {
   double continuity(const std::deque<Vec2>& centers) const;
   // `cut`: where the view cuts the box (see view_cut_margin_px).
   bool isPersonShaped(const Box3& box, const ViewCut& cut = {}) const;
+  // The box's moved-in evidence clears moved_in_min_fraction (false when off or not measured).
+  bool movedIn(const ViewCut& cut) const {
+    return cfg_.moved_in_min_fraction > 0.0 && cut.moved_in >= cfg_.moved_in_min_fraction;
+  }
   // The box's proposal is cut by the image's side (image_border_px): it votes static.
   bool atImageBorder(const ViewCut& cut) const {
     return cfg_.image_border_px > 0 && std::min(cut.left, cut.right) < cfg_.image_border_px;

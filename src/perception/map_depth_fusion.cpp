@@ -31,7 +31,10 @@ MapDepthFusionConfig MapDepthFusionConfig::fromConfig(const ConfigNode& node) {
                    "side_cut_width_m",
                    "side_cut_margin_px",
                    "side_cut_edge_jump_m",
-                   "side_cut_edge_gap_px"});
+                   "side_cut_edge_gap_px",
+                   "moved_in_window_s",
+                   "moved_in_max_range_m",
+                   "side_cut_moved_in_fraction"});
   if (node.has("footprint")) {
     const std::string s = node.getString("footprint");
     if (s == "points")
@@ -47,6 +50,13 @@ MapDepthFusionConfig MapDepthFusionConfig::fromConfig(const ConfigNode& node) {
       node.getInRange("side_cut_edge_jump_m", 0.0, 100.0, c.side_cut_edge_jump_m);
   c.side_cut_edge_gap_px =
       node.getIntInRange("side_cut_edge_gap_px", 1, 1000, c.side_cut_edge_gap_px);
+  c.moved_in_window_s = node.getInRange("moved_in_window_s", 0.0, 60.0, c.moved_in_window_s);
+  c.moved_in_max_range_m = node.getNonNegative("moved_in_max_range_m", c.moved_in_max_range_m);
+  c.side_cut_moved_in_fraction =
+      node.getInRange("side_cut_moved_in_fraction", 0.0, 1.0, c.side_cut_moved_in_fraction);
+  if (c.side_cut_moved_in_fraction > 0.0 && c.moved_in_window_s <= 0.0)
+    node.at("side_cut_moved_in_fraction")
+        .fail("needs moved_in_window_s > 0 (the evidence it reads)");
   c.point_skip_px = node.getIntInRange("point_skip_px", 1, 64, c.point_skip_px);
   c.point_margin_m = node.getNonNegative("point_margin_m", c.point_margin_m);
   c.point_trim_fraction = node.getInRange("point_trim_fraction", 0.0, 0.49, c.point_trim_fraction);
@@ -483,6 +493,9 @@ void MapDepthFusion::completeSideCuts(std::vector<FusedObstacle>& fused,
     const bool left_cut = u_min < m, right_cut = last_u - u_max < m;
     if (left_cut == right_cut) continue;
     if (cfg_.side_cut_edge_jump_m > 0.0 && !uncutEdgeIsSilhouette(f, frame, left_cut)) continue;
+    if (cfg_.side_cut_moved_in_fraction > 0.0 &&
+        f.movedInFraction() < cfg_.side_cut_moved_in_fraction)
+      continue;
     const Vec2 c = b.center.head<2>(), h = 0.5 * b.size.head<2>();
     // The footprint's extents along the row and along the view.
     const double hr = std::abs(right.x()) * h.x() + std::abs(right.y()) * h.y();
@@ -501,6 +514,26 @@ void MapDepthFusion::completeSideCuts(std::vector<FusedObstacle>& fused,
       }
     b.center.head<2>() = 0.5 * (lo + hi);
     b.size.head<2>() = hi - lo;
+  }
+}
+
+void MapDepthFusion::measureMovedIn(std::vector<FusedObstacle>& fused, const OccupancyMap& map,
+                                    const Vec3& camera_position, double time_s) const {
+  if (cfg_.moved_in_window_s <= 0.0) return;
+  const double since = time_s - cfg_.moved_in_window_s;
+  for (FusedObstacle& f : fused) {
+    f.hit_voxels = f.moved_in_voxels = 0;
+    if ((f.box.center - camera_position).head<2>().norm() > cfg_.moved_in_max_range_m) continue;
+    Index3 lo, hi;
+    if (!map.indexRange(f.box.min(), f.box.max(), lo, hi)) continue;
+    for (int z = lo.z(); z <= hi.z(); ++z)
+      for (int y = lo.y(); y <= hi.y(); ++y)
+        for (int x = lo.x(); x <= hi.x(); ++x) {
+          const int li = map.linear(Index3(x, y, z));
+          if (!map.hitInLastFrame(li)) continue;
+          ++f.hit_voxels;
+          if (map.lastFreeTime(li) >= since) ++f.moved_in_voxels;
+        }
   }
 }
 

@@ -100,6 +100,25 @@ struct MapDepthFusionConfig {
   // the edge test (results/vigo_plus.md).
   double side_cut_edge_jump_m{0.0};
   int side_cut_edge_gap_px{6};
+  // Ours: the completion only for a box whose moved-in fraction (moved_in_window_s, measured
+  // on the sliver before it is grown) reaches this: a person walking in stood in free space a
+  // moment ago, a wall's end never did. 0: no such test. Measured and not kept in vigo_plus
+  // (0.5, with side_cut_width_m 0.5): crowd runs 0-59, 1104 of 1260 against 1125.
+  double side_cut_moved_in_fraction{0.0};
+  // Ours: the evidence that a box moved in. Of the voxels inside a fused box that the current
+  // frame hits, the fraction that a ray passed through and left free within the last
+  // moved_in_window_s seconds (OccupancyMap::lastFreeTime): something now stands where the
+  // camera saw empty space a moment ago. A static surface has ~0 (rays end at it, and a few
+  // noisy rays that overshoot it do not make a saturated voxel free); a person walking into
+  // seen space has most of its voxels freed less than a second before it arrived. It needs no
+  // track history and no shape, so it holds for the sliver of a person that the image's side
+  // cuts. 0: not measured (the map then keeps no free times). Measured only for boxes whose
+  // centre lies within moved_in_max_range_m of the camera (horizontally): beyond it the
+  // stereo noise (sigma = subpixel / (fx baseline) z^2 = 0.0041 z^2 for the D435i model,
+  // half a 0.1 m voxel at 3.5 m) scatters a static surface's hits over several voxel layers,
+  // and the layers in front of it are hit and freed by turns.
+  double moved_in_window_s{0.0};
+  double moved_in_max_range_m{3.5};
 
   static MapDepthFusionConfig fromConfig(const ConfigNode& node);
 };
@@ -107,6 +126,13 @@ struct MapDepthFusionConfig {
 struct FusedObstacle {
   Box3 box;  // refined world box
   RegionProposal proposal;
+  // moved_in_window_s: the voxels inside the box the current frame hits, and of those the
+  // ones freed within the window (both 0 when not measured).
+  int hit_voxels{0};
+  int moved_in_voxels{0};
+  double movedInFraction() const {
+    return hit_voxels > 0 ? static_cast<double>(moved_in_voxels) / hit_voxels : 0.0;
+  }
 };
 
 class MapDepthFusion {
@@ -123,6 +149,9 @@ class MapDepthFusion {
   void refineFootprints(std::vector<FusedObstacle>& fused, const DepthFrame& frame) const;
   // The completion of boxes the image's side cuts (side_cut_width_m; a no-op when off).
   void completeSideCuts(std::vector<FusedObstacle>& fused, const DepthFrame& frame) const;
+  // The moved-in evidence of each box at `time_s` (moved_in_window_s; a no-op when off).
+  void measureMovedIn(std::vector<FusedObstacle>& fused, const OccupancyMap& map,
+                      const Vec3& camera_position, double time_s) const;
 
   const MapDepthFusionConfig& config() const { return cfg_; }
 

@@ -272,6 +272,7 @@ OccupancyMap::OccupancyMap(const OccupancyMapConfig& config, const Box3& world_b
   log_odds_.assign(n, unknown_log_);
   inflation_count_.assign(n, 0);
   hit_frame_.assign(n, 0);
+  if (cfg_.record_free_times) free_time_.assign(n, -std::numeric_limits<float>::infinity());
 
   // Rays never leave a cube of half side raycast_max_length around the camera.
   const int r = static_cast<int>(std::ceil(cfg_.raycast_max_length_m / res_)) + 2;
@@ -444,6 +445,7 @@ bool OccupancyMap::integrateDepthFrame(const DepthFrame& frame) {
     last_fused_time_s_ = frame.time_s;
   }
   last_updated_ = 0;
+  frame_time_s_ = static_cast<float>(frame.time_s);
   const Vec3 cam = frame.world_T_camera.translation();
   const Vec3 cam_g = (cam - origin_) / res_;
   for (int k = 0; k < 3; ++k)
@@ -587,6 +589,7 @@ bool OccupancyMap::integrateDepthFrame(const DepthFrame& frame) {
 void OccupancyMap::applyUpdates() {
   const int nx = dims_.x(), nxy = dims_.x() * dims_.y();
   const std::size_t n = touched_.size();
+  const bool record_free = !free_time_.empty();
   for (std::size_t i = 0; i < n; ++i) {
     // The world arrays are large and the touched voxels scattered: fetch ahead.
     if (i + 16 < n) __builtin_prefetch(log_odds_.data() + std::max(0, touched_[i + 16].second), 1);
@@ -601,6 +604,7 @@ void OccupancyMap::applyUpdates() {
     if (hit) hit_frame_[wi] = frame_id_;
     l = std::clamp(l + (hit ? hit_log_ : miss_log_), min_log_, max_log_);
     const bool occupied = l >= occ_log_;
+    if (!hit && !occupied && record_free) free_time_[wi] = frame_time_s_;
     // Incremental inflation: only voxels whose occupancy flipped touch their neighbourhood.
     if (occupied != was_occupied) {
       const int z = wi / nxy, rem = wi - z * nxy, y = rem / nx, x = rem - y * nx;

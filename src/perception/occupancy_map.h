@@ -50,6 +50,10 @@ struct OccupancyMapConfig {
   double update_rate_hz{20.0};
   Vec3 local_update_range_m{5.0, 5.0, 3.0};  // half extents of the update box around the camera
   Vec3 robot_size_m{0.5, 0.5, 0.3};          // inflation: ceil(half size / resolution) voxels
+  // Whether the map keeps, per voxel, the time of the last frame whose update left it free
+  // after a ray passed through it (lastFreeTime). Not a YAML key: perception turns it on when
+  // a stage reads it (the fusion's moved_in_window_s), since it costs a world-sized array.
+  bool record_free_times{false};
 
   static OccupancyMapConfig fromConfig(const ConfigNode& node);
 };
@@ -94,6 +98,14 @@ class OccupancyMap : public StaticMapView {
   // True if the last integrated depth frame had an end point in this voxel (its update this
   // frame was a hit): what the current depth image shows, without the map's memory.
   bool hitInLastFrame(int linear_index) const { return hit_frame_[linear_index] == frame_id_; }
+  // With record_free_times: the time of the last fused frame in which a ray passed through
+  // this voxel and left it free (observed and below the occupancy threshold); -infinity if
+  // that never happened or nothing is recorded. A voxel the current frame hits whose last
+  // free time is recent holds something that moved into space the camera saw empty: a static
+  // surface is never free (rays end at it), a person walks into free space.
+  float lastFreeTime(int linear_index) const {
+    return free_time_.empty() ? -std::numeric_limits<float>::infinity() : free_time_[linear_index];
+  }
   // Voxel index range [lo, hi] (inclusive) covering a world box, clipped to the map; false if
   // the box misses the map.
   bool indexRange(const Vec3& box_min, const Vec3& box_max, Index3& lo, Index3& hi) const;
@@ -138,6 +150,8 @@ class OccupancyMap : public StaticMapView {
   std::vector<float> log_odds_;
   std::vector<std::uint16_t> inflation_count_;  // occupied voxels within the robot box
   std::vector<std::uint32_t> hit_frame_;        // frame id of the last hit update (0 = none)
+  std::vector<float> free_time_;                // record_free_times: see lastFreeTime (else empty)
+  float frame_time_s_{0.0f};                    // the time of the frame being fused
 
   Index3 scratch_dims_;
   Index3 scratch_origin_;  // world voxel index of scratch (0,0,0) this frame

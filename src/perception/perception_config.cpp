@@ -32,8 +32,13 @@ PerceptionConfig PerceptionConfig::fromConfig(const ConfigNode& node) {
   c.occupancy_map = OccupancyMapConfig::fromConfig(node.child("occupancy_map"));
   c.udepth_detector = UDepthDetectorConfig::fromConfig(node.child("udepth_detector"));
   c.map_depth_fusion = MapDepthFusionConfig::fromConfig(node.child("map_depth_fusion"));
+  c.occupancy_map.record_free_times = c.map_depth_fusion.moved_in_window_s > 0.0;
   c.tracker = DynamicObstacleTrackerConfig::fromConfig(node.child("tracker"));
   c.dynamic_filter = DynamicObstacleFilterConfig::fromConfig(node.child("dynamic_filter"));
+  if (c.dynamic_filter.moved_in_min_fraction > 0.0 && c.map_depth_fusion.moved_in_window_s <= 0.0)
+    node.child("dynamic_filter")
+        .at("moved_in_min_fraction")
+        .fail("needs map_depth_fusion.moved_in_window_s > 0 (the evidence it reads)");
   // The gate compares measured boxes that the tracker keeps history_size deep.
   if (c.dynamic_filter.edge_consistency_thresh > 0.0 &&
       c.dynamic_filter.edge_consistency_frames >= c.tracker.history_size)

@@ -35,6 +35,7 @@ void mergeAcrossCameras(std::vector<RigBox>& boxes, double gap_m) {
         a.cut.right = std::max(a.cut.right, b.cut.right);
         a.cut.top = std::max(a.cut.top, b.cut.top);
         a.cut.bottom = std::max(a.cut.bottom, b.cut.bottom);
+        a.cut.moved_in = std::max(a.cut.moved_in, b.cut.moved_in);  // either view's evidence
         boxes.erase(boxes.begin() + static_cast<std::ptrdiff_t>(j));
         merged = true;
       }
@@ -48,13 +49,16 @@ bool VisionPerception::detectIn(const DepthFrame& frame, int camera, std::vector
   std::vector<FusedObstacle> fused =
       fusion_.refine(proposals, map_, &cleaner_, frame.world_T_camera.translation());
   fusion_.refineFootprints(fused, frame);
+  // The evidence is measured on the box as the voxels give it, before a side cut is completed.
+  fusion_.measureMovedIn(fused, map_, frame.world_T_camera.translation(), frame.time_s);
   fusion_.completeSideCuts(fused, frame);
   for (const FusedObstacle& f : fused) {
     const RegionProposal& p = f.proposal;
-    out->push_back({f.box,
-                    {p.u_min, frame.intrinsics.width - 1 - p.u_max, p.v_min,
-                     frame.intrinsics.height - 1 - p.v_max},
-                    camera});
+    out->push_back(
+        {f.box,
+         {p.u_min, frame.intrinsics.width - 1 - p.u_max, p.v_min,
+          frame.intrinsics.height - 1 - p.v_max, f.hit_voxels > 0 ? f.movedInFraction() : -1.0},
+         camera});
   }
   if (keep) {
     proposals_ = std::move(proposals);

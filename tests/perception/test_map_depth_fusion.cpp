@@ -123,5 +123,25 @@ TEST(MapDepthFusion, APieceOfAWallAtTheImagesSideIsNotCompletedWithTheEdgeTest) 
   EXPECT_TRUE(out[0].box.size.isApprox(wall.fused[0].box.size));
 }
 
+// side_cut_moved_in_fraction (ours): the completion only for a sliver that stands where the
+// camera saw free space a moment ago (the fraction measured on the sliver itself).
+TEST(MapDepthFusion, ASliverIsCompletedOnlyWithMovedInEvidence) {
+  const SliverAtTheLeftEdge person(false);
+  MapDepthFusionConfig c = test::plusPerceptionStruct().map_depth_fusion;
+  c.side_cut_width_m = 0.5;
+  c.moved_in_window_s = 1.0;
+  c.side_cut_moved_in_fraction = 0.5;
+  std::vector<FusedObstacle> moved = person.fused;
+  moved[0].hit_voxels = 20;
+  moved[0].moved_in_voxels = 18;
+  MapDepthFusion(c).completeSideCuts(moved, person.frame);
+  EXPECT_NEAR(moved[0].box.size.y(), 0.5, 1e-9);
+  std::vector<FusedObstacle> stayed = person.fused;  // a wall's end: never stood in free space
+  stayed[0].hit_voxels = 20;
+  stayed[0].moved_in_voxels = 2;
+  MapDepthFusion(c).completeSideCuts(stayed, person.frame);
+  EXPECT_TRUE(stayed[0].box.size.isApprox(person.fused[0].box.size));
+}
+
 }  // namespace
 }  // namespace vigo
