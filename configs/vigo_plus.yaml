@@ -59,6 +59,11 @@ perception:
     raycast_stop_traversals: 2    # fewer holes in the free space of a static view
     cycle_skip_offset: true       # the pixel-skip grid moves 1 px per frame (no ghosts under a still camera)
     update_rate_hz: 0             # every frame fused (the released map drops every third)
+    # Depth from the camera's own 0.2 m (EGO-Planner's grid map), not ViGO's 0.5 m: a person
+    # nearer than 0.5 m left no voxel, so its fused box and its track died just before a
+    # contact. Kept by a rule written before fresh runs: crowd runs 260-299, 747 of 840 against
+    # 744 (runs 0-59: 1127 of 1260 against 1125; results/vigo_plus.md).
+    depth_min_m: 0.2
   udepth_detector:
     drop_ground: true             # the floor stays out of the u-depth map
   map_depth_fusion:

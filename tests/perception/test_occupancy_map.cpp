@@ -259,4 +259,33 @@ TEST(OccupancyMap, SimdRayEndsGiveTheScalarMapBitForBit) {
   }
 }
 
+namespace {
+
+// The voxels of a person whose near face is 0.35 m in front of the camera that one frame hits.
+int hitVoxelsOfACloserPerson(double depth_min_m) {
+  OccupancyMapConfig c = test::plusPerceptionStruct().occupancy_map;
+  c.depth_min_m = depth_min_m;
+  OccupancyMap map(c, test::testWorld());
+  const Box3 person = makeBox(Vec3(2.35, -0.25, 0.0), Vec3(2.85, 0.25, 1.8));
+  map.integrateDepthFrame(
+      test::renderDepth({person}, test::levelCameraPose(Vec3(2.0, 0.0, 1.2), 0.0), 0.0));
+  Index3 lo, hi;
+  EXPECT_TRUE(map.indexRange(person.min(), person.max(), lo, hi));
+  int n = 0;
+  for (int z = lo.z(); z <= hi.z(); ++z)
+    for (int y = lo.y(); y <= hi.y(); ++y)
+      for (int x = lo.x(); x <= hi.x(); ++x) n += map.hitInLastFrame(map.linear(Index3(x, y, z)));
+  return n;
+}
+
+}  // namespace
+
+// ViGO's map takes depth from 0.5 m: a person closer than that leaves no voxel, so neither the
+// fusion nor the tracker can see it. From the camera's own 0.2 m (EGO-Planner's grid map) it
+// is mapped up to the drone.
+TEST(OccupancyMap, APersonNearerThanTheDepthMinimumLeavesNoVoxel) {
+  EXPECT_EQ(hitVoxelsOfACloserPerson(0.5), 0);
+  EXPECT_GT(hitVoxelsOfACloserPerson(0.2), 20);
+}
+
 }  // namespace vigo
