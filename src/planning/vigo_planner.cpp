@@ -53,6 +53,9 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
                     "keep_side_cut_in_view",
                     "avoid_side_cut_movers",
                     "hull_margin_m",
+                    "hull_face_margin_m",
+                    "hull_half_width_m",
+                    "hull_face_lead_s",
                     "escape_seen_first",
                     "escape_looks_ahead",
                     "look_only_approaching",
@@ -106,6 +109,9 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
     c.keep_side_cut_in_view = nav.getBool("keep_side_cut_in_view", c.keep_side_cut_in_view);
     c.avoid_side_cut_movers = nav.getBool("avoid_side_cut_movers", c.avoid_side_cut_movers);
     c.hull_margin_m = nav.getInRange("hull_margin_m", 0.0, 1.0, c.hull_margin_m);
+    c.hull_face_margin_m = nav.getInRange("hull_face_margin_m", 0.0, 1.0, c.hull_face_margin_m);
+    c.hull_half_width_m = nav.getInRange("hull_half_width_m", 0.01, 5.0, c.hull_half_width_m);
+    c.hull_face_lead_s = nav.getInRange("hull_face_lead_s", 0.0, 5.0, c.hull_face_lead_s);
     c.escape_seen_first = nav.getBool("escape_seen_first", c.escape_seen_first);
     c.escape_looks_ahead = nav.getBool("escape_looks_ahead", c.escape_looks_ahead);
     c.look_only_approaching = nav.getBool("look_only_approaching", c.look_only_approaching);
@@ -241,6 +247,7 @@ void VigoPlanner::reset(const VehicleState& start, const Vec3& goal) {
   first_plan_ = true;
   trajectory_.reset();
   yaw_profile_.clear();
+  face_map_ = nullptr;
   memory_.clear();
   unseen_.clear();
   seen_.clear();
@@ -262,6 +269,7 @@ void VigoPlanner::tick(const PlannerInput& raw_input) {
     return;
   }
   PlannerInput input = raw_input;
+  face_map_ = raw_input.map;             // read by setTrajectory during this tick
   std::optional<ClearanceMapView> hull;  // hull_margin_m: every query of this tick sees it
   if (config_.hull_margin_m > 0.0) {
     hull.emplace(*raw_input.map, config_.hull_margin_m);
@@ -740,6 +748,67 @@ std::optional<BsplineTrajectory> VigoPlanner::escape(
   return std::nullopt;
 }
 
+namespace {
+
+// hull_face_margin_m: the nearest occupied point is searched every kFaceSampleS along the
+// first kFaceHorizonS of a trajectory (replanned every 0.1 s, so the rest is never flown), on
+// a grid of half the map's resolution.
+constexpr double kFaceSampleS = 0.1;
+constexpr double kFaceHorizonS = 2.5;
+
+}  // namespace
+
+double headingFacingSurface(double heading, double way, double bearing, double distance,
+                            double half_width, double margin) {
+  // Extent toward the surface at an angle a between its direction and a face's normal (at
+  // most 45 deg: the hull is the same every 90 deg): half_width (cos a + sin a), which is
+  // sqrt(2) half_width cos(45 deg - a).
+  const double ratio = (distance - margin) / (std::sqrt(2.0) * half_width);
+  const double max_off = 0.25 * M_PI - std::acos(std::clamp(ratio, std::sqrt(0.5), 1.0));
+  if (max_off >= 0.25 * M_PI) return heading;
+  // The face nearest to the way's direction: turning to another would sweep a corner past
+  // the surface.
+  const double quarter = 0.5 * M_PI;
+  const double face = bearing + quarter * std::round(wrapAngle(way - bearing) / quarter);
+  const double off = wrapAngle(heading - face);
+  if (std::abs(off) <= max_off) return heading;
+  return wrapAngle(face + std::copysign(max_off, off));
+}
+
+std::vector<std::pair<double, double>> VigoPlanner::faceSamples(
+    const BsplineTrajectory& traj) const {
+  const StaticMapView& map = *face_map_;
+  const double res = map.resolution(), step = 0.5 * res;
+  // Beyond the half diagonal plus the margin no heading can touch the surface; the grid's
+  // spacing may put the nearest sample up to step / sqrt(2) farther than the surface.
+  const double reach = std::sqrt(2.0) * config_.hull_half_width_m + config_.hull_face_margin_m;
+  const int n = static_cast<int>(std::ceil(reach / step));
+  const double slack = step * std::sqrt(0.5);
+  const double horizon = std::min(traj.duration(), kFaceHorizonS);
+  std::vector<std::pair<double, double>> out;
+  for (double t = 0.0; t <= horizon + 1e-9; t += kFaceSampleS) {
+    const Vec3 p = traj.position(t);
+    double best = reach + slack, bearing = 0.0;
+    bool found = false;
+    for (int i = -n; i <= n; ++i) {
+      for (int j = -n; j <= n; ++j) {
+        const double d = std::hypot(i * step, j * step);
+        if (d >= best) continue;
+        for (int k = -1; k <= 1; ++k) {
+          if (map.isOccupied(p + Vec3(i * step, j * step, k * res))) {
+            best = d;
+            bearing = std::atan2(j * step, i * step);
+            found = true;
+            break;
+          }
+        }
+      }
+    }
+    out.emplace_back(found ? std::max(0.0, best - slack) : -1.0, bearing);
+  }
+  return out;
+}
+
 void VigoPlanner::setTrajectory(const BsplineTrajectory& traj, double start_s, double start_yaw,
                                 bool look_around) {
   trajectory_ = traj;
@@ -747,6 +816,9 @@ void VigoPlanner::setTrajectory(const BsplineTrajectory& traj, double start_s, d
   start_yaw_ = start_yaw;
   // Yaw toward the goal or the direction of travel, rate-limited, integrated once per
   // trajectory so that setpoint() stays a pure function of time.
+  const std::vector<std::pair<double, double>> face =
+      config_.hull_face_margin_m > 0.0 && face_map_ ? faceSamples(traj)
+                                                    : std::vector<std::pair<double, double>>{};
   auto heading = [&](double t) -> std::optional<double> {
     const Vec3 v = traj.velocity(t);
     const Vec3 to_goal = goal_ - traj.position(t);
@@ -760,10 +832,24 @@ void VigoPlanner::setTrajectory(const BsplineTrajectory& traj, double start_s, d
       if (chord.head<2>().norm() > 0.05) dir = chord;
     }
     double target = std::atan2(dir.y(), dir.x());
+    const double way = target;
     if (look_around) target = lookAround(traj, t, start_s, target);
     if (config_.scan_amplitude_deg > 0.0)
       target += config_.scan_amplitude_deg * M_PI / 180.0 *
                 std::sin(2.0 * M_PI * (start_s + t) / config_.scan_period_s);
+    if (!face.empty()) {
+      // The nearest surface over [t, t + lead] (from the sample before t), if any.
+      const auto first = static_cast<std::size_t>(std::floor(t / kFaceSampleS));
+      const auto last =
+          static_cast<std::size_t>(std::floor((t + config_.hull_face_lead_s) / kFaceSampleS));
+      const std::pair<double, double>* nearest = nullptr;
+      for (std::size_t i = first; i <= last && i < face.size(); ++i)
+        if (face[i].first >= 0.0 && (!nearest || face[i].first < nearest->first))
+          nearest = &face[i];
+      if (nearest)
+        target = headingFacingSurface(target, way, nearest->second, nearest->first,
+                                      config_.hull_half_width_m, config_.hull_face_margin_m);
+    }
     return target;
   };
   yaw_profile_ = YawProfile(traj.duration(), config_.yaw_step_s, config_.yaw_rate_max_radps,

@@ -13,6 +13,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/config.h"
@@ -166,6 +167,23 @@ struct VigoPlannerConfig {
   // search) sees a point as inflated-occupied also when the map is at one of 8 points that
   // far around it (ClearanceMapView): about the inflation plus the margin along the axes.
   double hull_margin_m{0.0};
+  // Ours (off): the hull turns a face, not a corner, toward static occupancy it passes close
+  // by. The hull is a square of side 2 hull_half_width_m, so its extent toward a flat surface
+  // is hull_half_width_m (cos a + sin a) at an angle a (at most 45 deg) between the surface's
+  // normal and the nearest face's: the half width facing it, its half diagonal (0.354 m for
+  // the 0.5 m hull) across a corner, more than the map's inflation of 0.3 m clears. The look
+  // and the keep turn the heading up to 60 deg off the way, so a drone passing a pillar with
+  // its plan outside the inflation can still touch it with a corner (paper.yaml, corridor
+  // goal 7, runs 2, 3 and 5: yawed 42-44 deg, pillar_5). With a margin, the heading of the yaw
+  // profile turns by the least angle that keeps that extent at most the distance to the
+  // nearest occupied point minus the margin, the tightest over the next hull_face_lead_s of
+  // the trajectory (the yaw rate needs about 0.5 s for 45 deg), with the face nearest to the
+  // travel direction toward it: turning to another face would sweep a corner past it, so near
+  // a wall the look and the keep are held within a few degrees of the way. Only the heading
+  // changes; the translation does not. 0: off.
+  double hull_face_margin_m{0.0};
+  double hull_half_width_m{0.25};
+  double hull_face_lead_s{0.5};
   // Ours (off): the look turns only toward a remembered person whose coasted motion closes on
   // the drone (its velocity has a component toward the drone's position on the trajectory).
   // A person walking away is no threat, and looking at it turns the camera off the way ahead.
@@ -289,6 +307,10 @@ class VigoPlanner : public Planner {
   // `heading` when none is within look_range_m of the trajectory at tau.
   double lookAround(const BsplineTrajectory& traj, double tau, double start_s,
                     double heading) const;
+  // hull_face_margin_m: the nearest occupied point of face_map_ around traj's position every
+  // kFaceSampleS from its start over the next kFaceHorizonS (distance and bearing; a negative
+  // distance where none is within the hull's half diagonal plus the margin).
+  std::vector<std::pair<double, double>> faceSamples(const BsplineTrajectory& traj) const;
 
   VigoPlannerConfig config_;
   ReguideOptimizer optimizer_;
@@ -312,7 +334,16 @@ class VigoPlanner : public Planner {
   std::vector<DynamicObstacle> seen_;      // the obstacles reported at the last planning call
   std::vector<DynamicObstacle> side_cut_;  // the side-cut movers at the last planning call
   double unseen_s_{0.0};
+  const StaticMapView* face_map_{nullptr};  // hull_face_margin_m: the map of the current tick
 };
+
+// hull_face_margin_m: `heading` turned by the least angle that keeps a square hull of half
+// width `half_width`, with the face nearest to the way's direction (`way`) toward a flat
+// surface whose nearest point is `distance` away at `bearing` (world angles, rad), at an
+// extent toward it of at most distance - margin (that face head on when even that is too
+// much). Unchanged where every heading clears the surface.
+double headingFacingSurface(double heading, double way, double bearing, double distance,
+                            double half_width, double margin);
 
 // obstacle_memory_turns_at_walls: moves the remembered `o` (as last reported) on by its
 // velocity for unseen_s, turning it back where its leading side meets static occupancy of

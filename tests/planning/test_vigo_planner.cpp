@@ -425,6 +425,38 @@ TEST(VigoPlanner, ClearsAWallByTheHullsHalfDiagonalWithTheMargin) {
   EXPECT_GT(with, without + 0.03);
 }
 
+// hull_face_margin_m (ours): the heading nearest to the one asked for that keeps a square
+// hull's extent toward a surface within the distance minus the margin, with the face nearest
+// to the way toward it.
+TEST(VigoPlanner, HeadingFacingASurfaceTurnsTheLeastThatClearsIt) {
+  const double a = 0.25, m = 0.05, deg = M_PI / 180.0, right = -0.5 * M_PI;
+  // Beyond the half diagonal plus the margin every heading clears the surface.
+  for (double h = -180.0; h < 180.0; h += 7.0)
+    EXPECT_DOUBLE_EQ(headingFacingSurface(h * deg, 0.0, right, 0.41, a, m), h * deg);
+  // A wall 0.33 m to the right of a way along it: 7.4 deg off the way at most.
+  EXPECT_NEAR(headingFacingSurface(40.0 * deg, 0.0, right, 0.33, a, m) / deg, 7.4, 0.1);
+  EXPECT_NEAR(headingFacingSurface(-60.0 * deg, 0.0, right, 0.33, a, m) / deg, -7.4, 0.1);
+  EXPECT_DOUBLE_EQ(headingFacingSurface(5.0 * deg, 0.0, right, 0.33, a, m), 5.0 * deg);
+  // Flying at the wall, the face toward it is the front.
+  EXPECT_NEAR(headingFacingSurface(-50.0 * deg, -80.0 * deg, right, 0.33, a, m) / deg, -82.6, 0.1);
+  // Closer than half the width plus the margin: a face head on.
+  EXPECT_NEAR(headingFacingSurface(30.0 * deg, 0.1, 0.2, 0.2, a, m), 0.2, 1e-12);
+  // Any case: the extent toward the surface fits, and a heading within the way's face's
+  // sector that fits is kept.
+  Rng rng(7);
+  for (int i = 0; i < 2000; ++i) {
+    const double h = rng.uniform(-M_PI, M_PI), w = rng.uniform(-M_PI, M_PI);
+    const double b = rng.uniform(-M_PI, M_PI), d = rng.uniform(a + m, 0.5);
+    const double out = headingFacingSurface(h, w, b, d, a, m);
+    const double rel = std::remainder(b - out, 0.5 * M_PI);
+    EXPECT_LE(a * (std::abs(std::cos(rel)) + std::abs(std::sin(rel))), d - m + 1e-9);
+    const double face = b + 0.5 * M_PI * std::round(std::remainder(w - b, 2 * M_PI) / (0.5 * M_PI));
+    const double off = std::remainder(h - face, 2 * M_PI);
+    if (a * (std::cos(off) + std::abs(std::sin(off))) <= d - m && std::abs(off) <= 0.25 * M_PI)
+      EXPECT_DOUBLE_EQ(out, h);
+  }
+}
+
 // A person crossing the way is in view for the first second only (it leaves the camera's
 // field of view as the drone turns away or the bearing grows). With obstacle memory the
 // planner keeps avoiding its coasted estimate; without it, it replans through the person.
@@ -532,6 +564,42 @@ void flyWithWalker(VigoPlanner& planner, const GridMap& map, const DynamicObstac
     return o;
   };
   flyWithMotion(planner, map, at, visible_until_s, until_s, each);
+}
+
+// hull_face_margin_m (ours): a wall beside the way, its face 0.33 m right of the straight
+// line, and a remembered person beyond it draws the look 60 deg to the right. Without the key
+// the hull passes the wall yawed, a corner nearer than its centre's clearance allows (it
+// touches); with it the heading stays within a few degrees of the way while the wall is near,
+// and the hull clears it by at least about the margin.
+TEST(VigoPlanner, TurnsAFaceTowardAWallItPassesClose) {
+  GridMap map(Vec3(-3, -6, 0), Vec3(22, 12, 3), 0.1, 0.3);
+  map.addBox(Box3{Vec3(4.0, -0.83, 1.5), Vec3(4.0, 1.0, 3.0)});  // face at y = -0.33
+  const DynamicObstacle walker = person(1, Vec3(2.5, -1.8, 0.9), Vec3(0.3, -0.3, 0.0));
+  const auto gap = [&](double margin, double* max_off_deg) {
+    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+    cfg.hull_face_margin_m = margin;
+    VigoPlanner planner(cfg);
+    double g = 1e9;
+    *max_off_deg = 0.0;
+    flyWithWalker(planner, map, walker, 0.3, 5.0, [&](double, const VehicleState& s) {
+      if (s.position.x() < 2.0 || s.position.x() > 6.0) return;
+      const double rel = std::remainder(-0.5 * M_PI - s.yaw(), 0.5 * M_PI);
+      const double extent = 0.25 * (std::abs(std::cos(rel)) + std::abs(std::sin(rel)));
+      g = std::min(g, s.position.y() + 0.33 - extent);
+      *max_off_deg = std::max(*max_off_deg, std::abs(s.yaw()) * 180.0 / M_PI);
+    });
+    return g;
+  };
+  double off_without = 0.0, off_with = 0.0;
+  const double without = gap(0.0, &off_without), with = gap(0.05, &off_with);
+  std::printf(
+      "hull gap to the wall %.3f m without the key (yaw up to %.0f deg), %.3f m with it "
+      "(%.0f deg)\n",
+      without, off_without, with, off_with);
+  EXPECT_LT(without, 0.0);
+  EXPECT_GT(with, 0.03);
+  EXPECT_GT(off_without, 30.0);
+  EXPECT_LT(off_with, 15.0);
 }
 
 // trail_ghost_s (ours): a person walking across the way ahead also stands, for the planner,
