@@ -37,6 +37,12 @@ planner:
     # against 1107 (lost 80 -> 56); fresh runs 180-219: 759 of 840 against 752
     # (results/vigo_plus.md).
     keep_in_view_deg: 25
+    # The hull turns a face, not a corner, toward static occupancy it passes within its half
+    # diagonal plus 0.05 m (vigo_planner.h): the look and the keep had yawed it 42-44 deg into
+    # a pillar it passed outside the inflation (paper.yaml corridor goal 7, runs 2, 3, 5). Kept
+    # by a rule written before fresh runs: paper runs 100-139 and crowd runs 300-339, 1539 of
+    # 1680 against 1535 (static contacts 10 -> 6; results/vigo_plus.md).
+    hull_face_margin_m: 0.05
     yaw_to_goal: false            # face the travel direction (facing the goal measured worse)
     fallback_path: astar          # re-plan from an A* path when the straight path ends in static collision
   optimizer:
