@@ -26,6 +26,7 @@ DynamicObstacleTrackerConfig DynamicObstacleTrackerConfig::fromConfig(const Conf
                    "reacquire_s",
                    "reacquire_speed_mps",
                    "provisional_segment_slope",
+                   "vote_slope_frames",
                    "report_largest_size",
                    "sticky_report",
                    "ground_thickness_m",
@@ -63,6 +64,10 @@ DynamicObstacleTrackerConfig DynamicObstacleTrackerConfig::fromConfig(const Conf
   c.reacquire_speed_mps = node.getNonNegative("reacquire_speed_mps", c.reacquire_speed_mps);
   c.provisional_segment_slope =
       node.getBool("provisional_segment_slope", c.provisional_segment_slope);
+  c.vote_slope_frames = node.getIntInRange("vote_slope_frames", 0, 1000, c.vote_slope_frames);
+  if (c.vote_slope_frames == 1) node.at("vote_slope_frames").fail("expected 0 (off) or at least 2");
+  if (c.vote_slope_frames > c.history_size)
+    node.fail("vote_slope_frames must not exceed history_size");
   c.report_largest_size = node.getBool("report_largest_size", c.report_largest_size);
   c.sticky_report = node.getBool("sticky_report", c.sticky_report);
   c.ground_thickness_m = node.getDouble("ground_thickness_m", c.ground_thickness_m);
@@ -429,9 +434,16 @@ void DynamicObstacleTracker::updateMatched(Track& t, const Box3& m, double time_
   }
   if (restarted || !sizeJumped(t)) t.reported_velocity = t.mean_velocity;
   t.cut_by_view = filter_.atImageBorder(cut);
-  filter_.classify(t.mean_velocity.norm(), t.centers, t.box, t.vote, &t.measured_boxes, cut);
+  filter_.classify(lastVoteSpeed(t), t.centers, t.box, t.vote, &t.measured_boxes, cut);
   if (t.vote.dynamic) t.confirmed_once = true;
   if (t.vote.dynamic || t.vote.provisional) t.reported_once = true;
+}
+
+double DynamicObstacleTracker::lastVoteSpeed(const Track& t) const {
+  const double mean = t.mean_velocity.norm();
+  if (cfg_.vote_slope_frames < 2 || static_cast<int>(t.centers.size()) < cfg_.vote_slope_frames)
+    return mean;
+  return std::max(mean, recentSlope(t, cfg_.vote_slope_frames).norm());
 }
 
 std::vector<DynamicObstacle> DynamicObstacleTracker::sideCutMovers() const {

@@ -99,6 +99,17 @@ struct DynamicObstacleTrackerConfig {
   // whole history (as first built). Measured and not kept in vigo_plus: crowd.yaml 378 of 420
   // against 381 (results/vigo_plus.md).
   bool provisional_segment_slope{false};
+  // Ours (0: off): the speed the filter's first-layer vote compares with its threshold is the
+  // larger of the mean filter speed (released) and the speed of the least-squares slope of
+  // the last vote_slope_frames measured centres. The mean of avg_velocity_history_size filter
+  // velocities lags: a person who starts to walk after standing (the authors' people turn in
+  // place for seconds at each end of their walks), or a new track (the filter starts at rest),
+  // reaches 0.4 m/s 0.35 s after a start at 0.5 m/s, while its centre is measured within 2 cm
+  // (paper.yaml corridor run 106 goal 7: three "moving" frames before the view cut the person,
+  // one short of the provisional report). The slope of 6 centres reaches it after about 4
+  // frames; a static object's 1 cm jitter gives it about 0.07 m/s. Only the vote reads it; the
+  // reported velocity is unchanged.
+  int vote_slope_frames{0};
   // Ours (off): a reported obstacle has the largest size (x, y and z each) of its measured
   // boxes (history_size long), not the last one's. A person does not shrink, but its box does
   // when it comes so near that the view cuts it, which is when its size matters most.
@@ -163,6 +174,8 @@ struct Track {
 
 class DynamicObstacleTracker {
  public:
+  // The speed the filter's first-layer vote reads for track t (vote_slope_frames).
+  double lastVoteSpeed(const Track& t) const;
   DynamicObstacleTracker(const DynamicObstacleTrackerConfig& tracker_config,
                          const DynamicObstacleFilterConfig& filter_config);
 

@@ -488,6 +488,52 @@ TEST(ProvisionalVelocity, FollowsAReversalFromTheChangeDetectorsRestart) {
   }
 }
 
+// vote_slope_frames (ours): a person stands for 1.5 s, then walks away at 0.5 m/s, its centre
+// measured with 2 mm of noise (as the footprint from depth points gives at 4 m). The filter
+// has settled at rest, so the mean filter speed (released) reaches the vote's 0.4 m/s more
+// than 10 frames after the start; the slope of the last 6 centres within 6. Standing, no vote
+// calls it moving, with the key or without.
+TEST(VoteSlope, APersonStartingToWalkVotesMovingSooner) {
+  PerceptionConfig plus = test::plusPerceptionStruct();
+  const int start = 45;
+  // The first frame whose speed for the vote clears the threshold (-1: none).
+  const auto firstFast = [&](int slope_frames, int frames, double speed) {
+    plus.tracker.vote_slope_frames = slope_frames;
+    DynamicObstacleTracker tracker(plus.tracker, plus.dynamic_filter);
+    CentreNoise noise(11, 0.002);
+    for (int i = 0; i < frames; ++i) {
+      const Vec2 n = noise();
+      const double x = 4.0 + speed * std::max(0, i - start) * kDt;
+      tracker.update({test::personBox(x + n.x(), n.y())}, i * kDt, Vec3::Zero());
+      if (tracker.tracks().size() == 1 && tracker.lastVoteSpeed(tracker.tracks().front()) >
+                                              plus.dynamic_filter.velocity_threshold_mps)
+        return i;
+    }
+    return -1;
+  };
+  const int with = firstFast(6, 120, 0.5), without = firstFast(0, 120, 0.5);
+  std::printf("fast for the vote %d frames after the start with the slope, %d without\n",
+              with - start, without - start);
+  EXPECT_GT(with, start);
+  EXPECT_LE(with, start + 6);
+  EXPECT_GT(without, start + 10);
+  EXPECT_EQ(firstFast(6, 300, 0.0), -1);
+  EXPECT_EQ(firstFast(0, 300, 0.0), -1);
+}
+
+// vote_slope_frames 1 is no slope, and a slope longer than the stored centres never applies.
+TEST(VoteSlope, BadKeysAreRejected) {
+  const auto parse = [](int value) {
+    YAML::Node n;
+    n["vote_slope_frames"] = value;
+    return DynamicObstacleTrackerConfig::fromConfig(ConfigNode(n, "test.yaml", ""));
+  };
+  EXPECT_THROW(parse(1), ConfigError);
+  EXPECT_THROW(parse(21), ConfigError);  // history_size 20
+  EXPECT_EQ(parse(0).vote_slope_frames, 0);
+  EXPECT_EQ(parse(6).vote_slope_frames, 6);
+}
+
 // provisional_hold_votes (ours): a provisional report survives single "not moving" votes and
 // lapses after hold such votes in a row; without the hold it lapses at the first.
 TEST(ProvisionalHold, ASingleFailedVoteDoesNotEndTheReport) {
