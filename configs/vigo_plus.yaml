@@ -89,6 +89,11 @@ perception:
     change_frames: 3              # the change detector
     size_window: 15               # the size hold of the reported velocity
     max_missed_frames: 2
+    # The vote's speed is also the slope of the last 6 measured centres
+    # (dynamic_obstacle_tracker.h): a person who starts to walk after standing votes "moving"
+    # within a few frames, not 0.35 s later. Kept by a rule written before fresh runs: paper
+    # runs 140-179 and crowd runs 340-379, 1546 of 1680 against 1541 (results/vigo_plus.md).
+    vote_slope_frames: 6
     surface_offset_m: 0.03        # near-side bias of the point footprint, growing with d^2
     surface_offset_per_m2: 0.0052
   dynamic_filter:
