@@ -64,10 +64,9 @@ DynamicObstacleTrackerConfig DynamicObstacleTrackerConfig::fromConfig(const Conf
   c.reacquire_speed_mps = node.getNonNegative("reacquire_speed_mps", c.reacquire_speed_mps);
   c.provisional_segment_slope =
       node.getBool("provisional_segment_slope", c.provisional_segment_slope);
-  c.vote_slope_frames = node.getIntInRange("vote_slope_frames", 0, 1000, c.vote_slope_frames);
+  c.vote_slope_frames =
+      node.getIntInRange("vote_slope_frames", 0, c.history_size, c.vote_slope_frames);
   if (c.vote_slope_frames == 1) node.at("vote_slope_frames").fail("expected 0 (off) or at least 2");
-  if (c.vote_slope_frames > c.history_size)
-    node.fail("vote_slope_frames must not exceed history_size");
   c.report_largest_size = node.getBool("report_largest_size", c.report_largest_size);
   c.sticky_report = node.getBool("sticky_report", c.sticky_report);
   c.ground_thickness_m = node.getDouble("ground_thickness_m", c.ground_thickness_m);

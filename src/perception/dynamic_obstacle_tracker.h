@@ -102,8 +102,8 @@ struct DynamicObstacleTrackerConfig {
   // Ours (0: off): the speed the filter's first-layer vote compares with its threshold is the
   // larger of the mean filter speed (released) and the speed of the least-squares slope of
   // the last vote_slope_frames measured centres. The mean of avg_velocity_history_size filter
-  // velocities lags: a person who starts to walk after standing (the authors' people turn in
-  // place for seconds at each end of their walks), or a new track (the filter starts at rest),
+  // velocities lags behind a filter settled at rest: a person who starts to walk after
+  // standing (the authors' people turn in place for seconds at each end of their walks)
   // reaches 0.4 m/s 0.35 s after a start at 0.5 m/s, while its centre is measured within 2 cm
   // (paper.yaml corridor run 106 goal 7: three "moving" frames before the view cut the person,
   // one short of the provisional report). The slope of 6 centres reaches it after about 4
@@ -174,10 +174,10 @@ struct Track {
 
 class DynamicObstacleTracker {
  public:
-  // The speed the filter's first-layer vote reads for track t (vote_slope_frames).
-  double lastVoteSpeed(const Track& t) const;
   DynamicObstacleTracker(const DynamicObstacleTrackerConfig& tracker_config,
                          const DynamicObstacleFilterConfig& filter_config);
+  // The speed the filter's first-layer vote reads for track t (vote_slope_frames).
+  double lastVoteSpeed(const Track& t) const;
 
   // One frame of fused boxes at time `time_s`, seen from `camera_position` (the surface offset
   // is measured from it); `cuts` (optional, one per box): how far each box's proposal lies

@@ -247,7 +247,6 @@ void VigoPlanner::reset(const VehicleState& start, const Vec3& goal) {
   first_plan_ = true;
   trajectory_.reset();
   yaw_profile_.clear();
-  face_map_ = nullptr;
   memory_.clear();
   unseen_.clear();
   seen_.clear();
@@ -269,7 +268,6 @@ void VigoPlanner::tick(const PlannerInput& raw_input) {
     return;
   }
   PlannerInput input = raw_input;
-  face_map_ = raw_input.map;             // read by setTrajectory during this tick
   std::optional<ClearanceMapView> hull;  // hull_margin_m: every query of this tick sees it
   if (config_.hull_margin_m > 0.0) {
     hull.emplace(*raw_input.map, config_.hull_margin_m);
@@ -454,7 +452,7 @@ void VigoPlanner::plan(const PlannerInput& input) {
   last_plan_.start_yaw = start_yaw;
   last_plan_.obstacles = input.obstacles;
   if (now < config_.start_hold_s) {  // warm-up: hover while perception builds its tracks
-    setTrajectory(hoverTrajectory(start.position), now, start_yaw);
+    setTrajectory(hoverTrajectory(start.position), map, now, start_yaw);
     finishPlan(input, wall_start, true, "");
     return;
   }
@@ -468,7 +466,7 @@ void VigoPlanner::plan(const PlannerInput& input) {
   }
   if (dist < config_.min_plan_distance_m && start.velocity.norm() < config_.yaw_min_speed_mps) {
     // At the goal and at rest: hover where we are.
-    setTrajectory(hoverTrajectory(start.position), now, start_yaw);
+    setTrajectory(hoverTrajectory(start.position), map, now, start_yaw);
     finishPlan(input, wall_start, true, "");
     return;
   }
@@ -490,7 +488,7 @@ void VigoPlanner::plan(const PlannerInput& input) {
     escapeOrFail(input, start, start_yaw, wall_start, result.failure);
     return;
   }
-  setTrajectory(result.trajectory, now, start_yaw);
+  setTrajectory(result.trajectory, map, now, start_yaw);
   finishPlan(input, wall_start, true, "");
 }
 
@@ -641,7 +639,7 @@ void VigoPlanner::escapeOrFail(const PlannerInput& input, const BsplineState& st
   if (const auto esc = keep_previous
                            ? std::nullopt
                            : escape(start, input.state.yaw(), *input.map, input.obstacles)) {
-    setTrajectory(*esc, input.time_s, start_yaw, !config_.escape_looks_ahead);
+    setTrajectory(*esc, *input.map, input.time_s, start_yaw, !config_.escape_looks_ahead);
     stats_.failures += 1;
     last_failure_ = failure + " (escaping)";
     recordPlanTime(wall_start);
@@ -756,6 +754,48 @@ namespace {
 constexpr double kFaceSampleS = 0.1;
 constexpr double kFaceHorizonS = 2.5;
 
+struct Nearest {
+  double distance{0.0}, bearing{0.0};
+};
+
+// The nearest occupied point of `map` around traj's position every kFaceSampleS from its
+// start over its first kFaceHorizonS, within the hull's half diagonal plus the margin (none:
+// nullopt).
+std::vector<std::optional<Nearest>> faceSamples(const BsplineTrajectory& traj,
+                                                const StaticMapView& map,
+                                                const VigoPlannerConfig& config) {
+  const double res = map.resolution(), step = 0.5 * res;
+  // Beyond the half diagonal plus the margin no heading can touch the surface; the grid's
+  // spacing may put the nearest sample up to step / sqrt(2) farther than the surface.
+  const double reach = std::sqrt(2.0) * config.hull_half_width_m + config.hull_face_margin_m;
+  const int n = static_cast<int>(std::ceil(reach / step));
+  const double slack = step * std::sqrt(0.5);
+  const double horizon = std::min(traj.duration(), kFaceHorizonS);
+  std::vector<std::optional<Nearest>> out;
+  for (double t = 0.0; t <= horizon + 1e-9; t += kFaceSampleS) {
+    const Vec3 p = traj.position(t);
+    double best = reach + slack, bearing = 0.0;
+    bool found = false;
+    for (int i = -n; i <= n; ++i) {
+      for (int j = -n; j <= n; ++j) {
+        const double d = std::hypot(i * step, j * step);
+        if (d >= best) continue;
+        for (int k = -1; k <= 1; ++k) {
+          if (map.isOccupied(p + Vec3(i * step, j * step, k * res))) {
+            best = d;
+            bearing = std::atan2(j * step, i * step);
+            found = true;
+            break;
+          }
+        }
+      }
+    }
+    out.push_back(found ? std::optional<Nearest>(Nearest{std::max(0.0, best - slack), bearing})
+                        : std::nullopt);
+  }
+  return out;
+}
+
 }  // namespace
 
 double headingFacingSurface(double heading, double way, double bearing, double distance,
@@ -775,50 +815,16 @@ double headingFacingSurface(double heading, double way, double bearing, double d
   return wrapAngle(face + std::copysign(max_off, off));
 }
 
-std::vector<std::pair<double, double>> VigoPlanner::faceSamples(
-    const BsplineTrajectory& traj) const {
-  const StaticMapView& map = *face_map_;
-  const double res = map.resolution(), step = 0.5 * res;
-  // Beyond the half diagonal plus the margin no heading can touch the surface; the grid's
-  // spacing may put the nearest sample up to step / sqrt(2) farther than the surface.
-  const double reach = std::sqrt(2.0) * config_.hull_half_width_m + config_.hull_face_margin_m;
-  const int n = static_cast<int>(std::ceil(reach / step));
-  const double slack = step * std::sqrt(0.5);
-  const double horizon = std::min(traj.duration(), kFaceHorizonS);
-  std::vector<std::pair<double, double>> out;
-  for (double t = 0.0; t <= horizon + 1e-9; t += kFaceSampleS) {
-    const Vec3 p = traj.position(t);
-    double best = reach + slack, bearing = 0.0;
-    bool found = false;
-    for (int i = -n; i <= n; ++i) {
-      for (int j = -n; j <= n; ++j) {
-        const double d = std::hypot(i * step, j * step);
-        if (d >= best) continue;
-        for (int k = -1; k <= 1; ++k) {
-          if (map.isOccupied(p + Vec3(i * step, j * step, k * res))) {
-            best = d;
-            bearing = std::atan2(j * step, i * step);
-            found = true;
-            break;
-          }
-        }
-      }
-    }
-    out.emplace_back(found ? std::max(0.0, best - slack) : -1.0, bearing);
-  }
-  return out;
-}
-
-void VigoPlanner::setTrajectory(const BsplineTrajectory& traj, double start_s, double start_yaw,
-                                bool look_around) {
+void VigoPlanner::setTrajectory(const BsplineTrajectory& traj, const StaticMapView& map,
+                                double start_s, double start_yaw, bool look_around) {
   trajectory_ = traj;
   trajectory_start_s_ = start_s;
   start_yaw_ = start_yaw;
   // Yaw toward the goal or the direction of travel, rate-limited, integrated once per
   // trajectory so that setpoint() stays a pure function of time.
-  const std::vector<std::pair<double, double>> face =
-      config_.hull_face_margin_m > 0.0 && face_map_ ? faceSamples(traj)
-                                                    : std::vector<std::pair<double, double>>{};
+  const std::vector<std::optional<Nearest>> face = config_.hull_face_margin_m > 0.0
+                                                       ? faceSamples(traj, map, config_)
+                                                       : std::vector<std::optional<Nearest>>{};
   auto heading = [&](double t) -> std::optional<double> {
     const Vec3 v = traj.velocity(t);
     const Vec3 to_goal = goal_ - traj.position(t);
@@ -842,12 +848,11 @@ void VigoPlanner::setTrajectory(const BsplineTrajectory& traj, double start_s, d
       const auto first = static_cast<std::size_t>(std::floor(t / kFaceSampleS));
       const auto last =
           static_cast<std::size_t>(std::floor((t + config_.hull_face_lead_s) / kFaceSampleS));
-      const std::pair<double, double>* nearest = nullptr;
+      const Nearest* nearest = nullptr;
       for (std::size_t i = first; i <= last && i < face.size(); ++i)
-        if (face[i].first >= 0.0 && (!nearest || face[i].first < nearest->first))
-          nearest = &face[i];
+        if (face[i] && (!nearest || face[i]->distance < nearest->distance)) nearest = &*face[i];
       if (nearest)
-        target = headingFacingSurface(target, way, nearest->second, nearest->first,
+        target = headingFacingSurface(target, way, nearest->bearing, nearest->distance,
                                       config_.hull_half_width_m, config_.hull_face_margin_m);
     }
     return target;
@@ -857,10 +862,6 @@ void VigoPlanner::setTrajectory(const BsplineTrajectory& traj, double start_s, d
 }
 
 namespace {
-
-struct Nearest {
-  double distance{0.0}, bearing{0.0};
-};
 
 // The distance and bearing from p to the nearest obstacle of `obstacles` within range_m, each
 // moved on by its velocity for t, among those accept(o, offset) lets through; nullopt if none.

@@ -13,7 +13,6 @@
 #include <memory>
 #include <optional>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "core/config.h"
@@ -292,8 +291,9 @@ class VigoPlanner : public Planner {
                                           const StaticMapView& map,
                                           const std::vector<DynamicObstacle>& obstacles) const;
   // `look_around`: the look and the keep may turn the heading (lookAround).
-  void setTrajectory(const BsplineTrajectory& traj, double start_s, double start_yaw,
-                     bool look_around = true);
+  // `map`: the static map the hull's face reads (hull_face_margin_m).
+  void setTrajectory(const BsplineTrajectory& traj, const StaticMapView& map, double start_s,
+                     double start_yaw, bool look_around = true);
   double yawAt(double time_s) const;
   // avoid_side_cut_movers: the side-cut movers of `input` that close on the drone, appended to
   // its obstacles.
@@ -307,10 +307,6 @@ class VigoPlanner : public Planner {
   // `heading` when none is within look_range_m of the trajectory at tau.
   double lookAround(const BsplineTrajectory& traj, double tau, double start_s,
                     double heading) const;
-  // hull_face_margin_m: the nearest occupied point of face_map_ around traj's position every
-  // kFaceSampleS from its start over the next kFaceHorizonS (distance and bearing; a negative
-  // distance where none is within the hull's half diagonal plus the margin).
-  std::vector<std::pair<double, double>> faceSamples(const BsplineTrajectory& traj) const;
 
   VigoPlannerConfig config_;
   ReguideOptimizer optimizer_;
@@ -334,7 +330,6 @@ class VigoPlanner : public Planner {
   std::vector<DynamicObstacle> seen_;      // the obstacles reported at the last planning call
   std::vector<DynamicObstacle> side_cut_;  // the side-cut movers at the last planning call
   double unseen_s_{0.0};
-  const StaticMapView* face_map_{nullptr};  // hull_face_margin_m: the map of the current tick
 };
 
 // hull_face_margin_m: `heading` turned by the least angle that keeps a square hull of half

@@ -452,8 +452,9 @@ TEST(VigoPlanner, HeadingFacingASurfaceTurnsTheLeastThatClearsIt) {
     EXPECT_LE(a * (std::abs(std::cos(rel)) + std::abs(std::sin(rel))), d - m + 1e-9);
     const double face = b + 0.5 * M_PI * std::round(std::remainder(w - b, 2 * M_PI) / (0.5 * M_PI));
     const double off = std::remainder(h - face, 2 * M_PI);
-    if (a * (std::cos(off) + std::abs(std::sin(off))) <= d - m && std::abs(off) <= 0.25 * M_PI)
+    if (a * (std::cos(off) + std::abs(std::sin(off))) <= d - m && std::abs(off) <= 0.25 * M_PI) {
       EXPECT_DOUBLE_EQ(out, h);
+    }
   }
 }
 
