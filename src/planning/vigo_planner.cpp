@@ -66,7 +66,9 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
                     "fallback_clearance_m",
                     "candidate_clearance_m",
                     "candidate_slow_factor",
-                    "candidate_side_offset_m"});
+                    "candidate_side_offset_m",
+                    "stuck_escape_s",
+                    "stuck_escape_clearance_m"});
     c.replan_period_s = nav.getPositive("replan_period_s", c.replan_period_s);
     c.max_path_length_m = nav.getPositive("max_path_length_m", c.max_path_length_m);
     c.flight_height_m = nav.getDouble("flight_height_m", c.flight_height_m);
@@ -89,6 +91,9 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
         nav.getInRange("escape_max_bearing_deg", 0.0, 180.0, c.escape_max_bearing_deg);
     c.contingency_clearance_m =
         nav.getInRange("contingency_clearance_m", 0.0, 10.0, c.contingency_clearance_m);
+    c.stuck_escape_s = nav.getInRange("stuck_escape_s", 0.0, 60.0, c.stuck_escape_s);
+    c.stuck_escape_clearance_m =
+        nav.getInRange("stuck_escape_clearance_m", 0.0, 5.0, c.stuck_escape_clearance_m);
     c.obstacle_memory_s = nav.getNonNegative("obstacle_memory_s", c.obstacle_memory_s);
     c.obstacle_memory_growth_mps =
         nav.getInRange("obstacle_memory_growth_mps", 0.0, 10.0, c.obstacle_memory_growth_mps);
@@ -246,6 +251,7 @@ void VigoPlanner::reset(const VehicleState& start, const Vec3& goal) {
   next_replan_s_ = -std::numeric_limits<double>::infinity();
   first_plan_ = true;
   trajectory_.reset();
+  failing_since_s_.reset();
   yaw_profile_.clear();
   memory_.clear();
   unseen_.clear();
@@ -635,15 +641,21 @@ void VigoPlanner::escapeOrFail(const PlannerInput& input, const BsplineState& st
   // out of the predicted cones. The escape trajectory is optimised and checked exactly like
   // any other (same costs, same static and dynamic collision checks); the call still counts
   // as a planner failure.
-  const bool keep_previous = trajectory_ && !currentTrajectoryCollides(input);
+  const double now = input.time_s;
+  noteFailure(now);
+  const bool nothing_to_fly = !trajectory_ || now - trajectory_start_s_ >= trajectory_->duration();
+  const bool stuck = config_.stuck_escape_s > 0.0 && nothing_to_fly &&
+                     now - *failing_since_s_ >= config_.stuck_escape_s - 1e-9;
+  const bool keep_previous = !stuck && trajectory_ && !currentTrajectoryCollides(input);
   if (const auto esc = keep_previous
                            ? std::nullopt
-                           : escape(start, input.state.yaw(), *input.map, input.obstacles)) {
-    setTrajectory(*esc, *input.map, input.time_s, start_yaw, !config_.escape_looks_ahead);
+                           : escape(start, input.state.yaw(), *input.map, input.obstacles, stuck)) {
+    setTrajectory(*esc, *input.map, now, start_yaw, !config_.escape_looks_ahead);
     stats_.failures += 1;
-    last_failure_ = failure + " (escaping)";
+    last_failure_ = failure + (stuck ? " (escaping, stuck)" : " (escaping)");
     recordPlanTime(wall_start);
     first_plan_ = false;
+    if (stuck) failing_since_s_ = now + esc->duration();  // wait at rest again before the next
     return;
   }
   finishPlan(input, wall_start, false, failure);
@@ -662,8 +674,10 @@ void VigoPlanner::finishPlan(const PlannerInput& input, WallClock::time_point wa
   last_plan_.success = ok;
   if (ok) {
     first_plan_ = false;
+    failing_since_s_.reset();
     return;
   }
+  noteFailure(input.time_s);
   stats_.failures += 1;
   last_failure_ = why;
   // Keep flying the previous trajectory while it is still collision-free.
@@ -672,12 +686,40 @@ void VigoPlanner::finishPlan(const PlannerInput& input, WallClock::time_point wa
   yaw_profile_.clear();
 }
 
-std::optional<BsplineTrajectory> VigoPlanner::escape(
-    const BsplineState& start, double heading, const StaticMapView& map,
-    const std::vector<DynamicObstacle>& obstacles) const {
-  if (!config_.optimizer.dynamic_enabled || obstacles.empty() || config_.escape_directions <= 0 ||
-      config_.escape_attempts <= 0)
-    return std::nullopt;
+void VigoPlanner::noteFailure(double now) {
+  if (!failing_since_s_) failing_since_s_ = now;
+}
+
+namespace {
+
+// No inflated occupancy within `radius` of the straight way a -> b (horizontally; sampled at
+// the map's resolution along the way and on rings of 16 directions around each sample).
+bool wayKeepsClear(const StaticMapView& map, const Vec3& a, const Vec3& b, double radius) {
+  const double res = map.resolution();
+  const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / res)));
+  const int rings = static_cast<int>(std::ceil(radius / res - 1e-9));
+  for (int i = 0; i <= n; ++i) {
+    const Vec3 q = a + (b - a) * (static_cast<double>(i) / n);
+    if (map.isInflatedOccupied(q)) return false;
+    for (int r = 1; r <= rings; ++r) {
+      const double d = std::min(radius, r * res);
+      for (int k = 0; k < 16; ++k) {
+        const double t = 2.0 * M_PI * k / 16.0;
+        if (map.isInflatedOccupied(q + d * Vec3(std::cos(t), std::sin(t), 0.0))) return false;
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+std::optional<BsplineTrajectory> VigoPlanner::escape(const BsplineState& start, double heading,
+                                                     const StaticMapView& map,
+                                                     const std::vector<DynamicObstacle>& obstacles,
+                                                     bool stuck) const {
+  if (config_.escape_directions <= 0 || config_.escape_attempts <= 0) return std::nullopt;
+  if (!stuck && (!config_.optimizer.dynamic_enabled || obstacles.empty())) return std::nullopt;
   // Predicted clearance of a straight move start -> candidate at the cruise speed against the
   // obstacles' linear predictions over the prediction horizon (time-aligned).
   const double horizon = config_.optimizer.field.prediction_horizon_s;
@@ -703,8 +745,13 @@ std::optional<BsplineTrajectory> VigoPlanner::escape(
   };
   struct Candidate {
     bool unseen{false};
-    double clearance{0.0};
+    double clearance{0.0};  // stuck: whether the way keeps clear, less the distance to the goal
     Vec3 to;
+  };
+  auto score = [&](const Vec3& to) {
+    if (!stuck) return clearance(to);
+    const bool clear = wayKeepsClear(map, start.position, to, config_.stuck_escape_clearance_m);
+    return (clear ? 1e6 : 0.0) - (to - goal_).head<2>().norm();
   };
   std::vector<Candidate> candidates;
   for (int k = 0; k < config_.escape_directions; ++k) {
@@ -714,7 +761,7 @@ std::optional<BsplineTrajectory> VigoPlanner::escape(
     Vec3 to = start.position + config_.escape_distance_m * Vec3(std::cos(a), std::sin(a), 0.0);
     if (!config_.optimizer.plan_in_z) to.z() = config_.flight_height_m;
     if (map.isInflatedOccupied(to)) continue;
-    candidates.push_back({config_.escape_seen_first && unseen(to), clearance(to), to});
+    candidates.push_back({config_.escape_seen_first && unseen(to), score(to), to});
   }
   std::stable_sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) {
     return a.unseen != b.unseen ? !a.unseen : a.clearance > b.clearance;

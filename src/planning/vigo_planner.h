@@ -78,6 +78,18 @@ struct VigoPlannerConfig {
   // more. 0: off (hold). Measured and not kept in vigo_plus: crowd.yaml 381 of 420 with 0.8
   // against 381 (with the rig 395 against 393; results/vigo_plus.md).
   double contingency_clearance_m{0.0};
+  // Escape when stuck (ours, vigo_plus): when every replan has failed for this long while the
+  // drone has nothing left to fly (no trajectory, or at rest at the end of the last one), it
+  // escapes even with no moving obstacle near, once per stuck_escape_s at rest. The released
+  // planner (and the escape above) would hover there for good: it keeps the finished
+  // trajectory, which is collision-free. Found in every time-limit freeze of vigo_plus: the
+  // drone rested short of its goal for 35 s, each replan failing on remains of a person in the
+  // map (voxels below and above the close view, which the camera cannot clear from there).
+  // A stuck escape ranks its candidates by the ways the camera has seen (escape_seen_first),
+  // then by whether the straight way keeps stuck_escape_clearance_m from the inflated map,
+  // then by nearness to the goal; each is optimised and checked like any plan. 0: off.
+  double stuck_escape_s{0.0};
+  double stuck_escape_clearance_m{0.4};
   // Obstacle memory (ours, not in the paper): a moving obstacle that left the camera's view
   // stays in the planner's obstacle list for this long, at its last estimate moved by its
   // last velocity (a constant-velocity track coasting without measurements). 0: off.
@@ -287,9 +299,13 @@ class VigoPlanner : public Planner {
   void finishPlan(const PlannerInput& input, WallClock::time_point wall_start, bool ok,
                   const std::string& why);
   bool currentTrajectoryCollides(const PlannerInput& input) const;
+  // `stuck`: the stuck escape (stuck_escape_s), also without obstacles, ranked toward the goal.
   std::optional<BsplineTrajectory> escape(const BsplineState& start, double heading,
                                           const StaticMapView& map,
-                                          const std::vector<DynamicObstacle>& obstacles) const;
+                                          const std::vector<DynamicObstacle>& obstacles,
+                                          bool stuck) const;
+  // A failed call at `now`: starts the run of failures the stuck escape measures.
+  void noteFailure(double now);
   // `look_around`: the look and the keep may turn the heading (lookAround).
   // `map`: the static map the hull's face reads (hull_face_margin_m).
   void setTrajectory(const BsplineTrajectory& traj, const StaticMapView& map, double start_s,
@@ -319,6 +335,8 @@ class VigoPlanner : public Planner {
   bool first_plan_{true};
   std::optional<BsplineTrajectory> trajectory_;
   double trajectory_start_s_{0.0};
+  // Since when every replan has failed (stuck_escape_s); after a stuck escape, when it ends.
+  std::optional<double> failing_since_s_;
   YawProfile yaw_profile_;  // yaw every yaw_step_s from trajectory_start_s_
   struct Remembered {
     DynamicObstacle obstacle;

@@ -335,6 +335,29 @@ TEST(VigoPlanner, EscapesOnlyWithinTheBearingLimitOfItsHeading) {
   EXPECT_EQ(VigoPlannerConfig::fromConfig(vigoPlusYaml()).escape_max_bearing_deg, 100.0);
 }
 
+// The drone rests 0.1 m below the inflation of a small blob (a remnant of a person in the
+// map, as in crowd.yaml corridor run 0 goal 7), its goal 0.9 m away beyond the blob's corner.
+// Every replan fails with a static collision there, and with no moving obstacle near the
+// escape never runs: without stuck_escape_s (ours) the drone hovers to the time limit; with
+// it, it steps away after a second at rest and then reaches the goal.
+TEST(VigoPlanner, StepsAwayWhenEveryReplanFailsAtRest) {
+  GridMap map(Vec3(-6, -6, 0), Vec3(12, 12, 3), 0.1, 0.3);
+  map.addBox(Box3{Vec3(-0.05, 0.45, 1.0), Vec3(0.1, 0.1, 0.1)});
+  const Vec3 start(0, 0, 1), goal(0.7, 0.66, 1);
+  VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+  cfg.stuck_escape_s = 0.0;
+  VigoPlanner waiting(cfg);
+  const Outcome w = fly(waiting, map, start, goal, {}, 8.0);
+  cfg.stuck_escape_s = 1.0;
+  VigoPlanner stepping(cfg);
+  const Outcome s = fly(stepping, map, start, goal, {}, 8.0);
+  std::printf("waiting: %d of %d replans failed; stepping away: %d of %d\n", w.failures, w.replans,
+              s.failures, s.replans);
+  EXPECT_FALSE(w.reached);
+  EXPECT_TRUE(s.reached);
+  EXPECT_FALSE(s.entered_inflation);
+}
+
 // A map whose space behind the drone's start (x < -0.3) was never observed.
 class UnseenBehind : public StaticMapView {
  public:
@@ -1185,6 +1208,13 @@ TEST(VigoPlannerConfig, UnknownKeysAndBadValuesThrow) {
   EXPECT_FALSE(VigoPlannerConfig::fromConfig(
                    parseConfigText("navigation:\n  fallback_path: none\n", "h.yaml"))
                    .fallback_astar);
+  EXPECT_THROW(VigoPlannerConfig::fromConfig(
+                   parseConfigText("navigation:\n  stuck_escape_s: -1\n", "i.yaml")),
+               ConfigError);
+  EXPECT_EQ(VigoPlannerConfig::fromConfig(
+                parseConfigText("navigation:\n  stuck_escape_s: 1.5\n", "j.yaml"))
+                .stuck_escape_s,
+            1.5);
   try {
     VigoPlannerConfig::fromConfig(
         parseConfigText("navigation:\n  replan_period_s: 0.1\n  typo: 2\n", "f.yaml"));
