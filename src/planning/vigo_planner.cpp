@@ -59,6 +59,7 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
                     "escape_seen_first",
                     "escape_looks_ahead",
                     "look_only_approaching",
+                    "look_covers_most",
                     "scan_amplitude_deg",
                     "scan_period_s",
                     "start_hold_s",
@@ -120,6 +121,7 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
     c.escape_seen_first = nav.getBool("escape_seen_first", c.escape_seen_first);
     c.escape_looks_ahead = nav.getBool("escape_looks_ahead", c.escape_looks_ahead);
     c.look_only_approaching = nav.getBool("look_only_approaching", c.look_only_approaching);
+    c.look_covers_most = nav.getBool("look_covers_most", c.look_covers_most);
     c.scan_amplitude_deg = nav.getInRange("scan_amplitude_deg", 0.0, 90.0, c.scan_amplitude_deg);
     c.scan_period_s = nav.getInRange("scan_period_s", 0.1, 100.0, c.scan_period_s);
     c.start_hold_s = nav.getInRange("start_hold_s", 0.0, 60.0, c.start_hold_s);
@@ -930,6 +932,7 @@ double VigoPlanner::lookAround(const BsplineTrajectory& traj, double tau, double
                                double heading) const {
   const Vec3 p = traj.position(tau);
   const double t = start_s + tau - unseen_s_;  // time since the estimates
+  if (config_.look_covers_most) return coveringHeading(p, t, heading);
   if (config_.look_offset_deg > 0.0) {
     const auto unseen = nearestBearing(
         unseen_, p, t, config_.look_range_m, [&](const DynamicObstacle& o, const Vec2& d) {
@@ -960,6 +963,44 @@ double VigoPlanner::lookAround(const BsplineTrajectory& traj, double tau, double
     }
   }
   return heading;
+}
+
+double VigoPlanner::coveringHeading(const Vec3& p, double t, double heading) const {
+  struct Weighed {
+    double bearing, window, weight;
+  };
+  std::vector<Weighed> people;
+  const double keep = config_.keep_in_view_deg * M_PI / 180.0;
+  auto add = [&](const std::vector<DynamicObstacle>& obstacles, double window, double factor,
+                 bool unseen) {
+    for (const DynamicObstacle& o : obstacles) {
+      const Vec2 d = (o.position + t * o.velocity - p).head<2>();
+      if (d.norm() >= config_.look_range_m || (!unseen && !isMover(o))) continue;
+      if (unseen && config_.look_only_approaching && o.velocity.head<2>().dot(d) >= 0.0) continue;
+      people.push_back({std::atan2(d.y(), d.x()), window, factor / std::max(d.norm(), 0.5)});
+    }
+  };
+  if (config_.keep_in_view_deg > 0.0) add(seen_, keep, 1.0, false);
+  if (config_.look_offset_deg > 0.0) add(unseen_, 0.5 * keep, 2.0, true);
+  if (people.empty()) return heading;
+  constexpr double kStep = 5.0 * M_PI / 180.0;
+  const double max_turn =
+      std::max(config_.look_offset_deg, config_.keep_in_view_max_deg) * M_PI / 180.0;
+  const int steps = static_cast<int>(std::floor(max_turn / kStep + 1e-9));
+  double best = 0.0, best_turn = 0.0;
+  for (int k = 0; k <= steps; ++k)
+    for (int sign : {1, -1}) {  // least turn first, so the first of equal scores is kept
+      if (k == 0 && sign < 0) continue;
+      const double turn = sign * k * kStep;
+      double score = 0.0;
+      for (const Weighed& w : people)
+        if (std::abs(wrapAngle(w.bearing - (heading + turn))) <= w.window + 1e-9) score += w.weight;
+      if (score > best + 1e-9) {
+        best = score;
+        best_turn = turn;
+      }
+    }
+  return heading + best_turn;
 }
 
 double VigoPlanner::yawAt(double time_s) const {

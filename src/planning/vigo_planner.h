@@ -199,6 +199,15 @@ struct VigoPlannerConfig {
   // the drone (its velocity has a component toward the drone's position on the trajectory).
   // A person walking away is no threat, and looking at it turns the camera off the way ahead.
   bool look_only_approaching{false};
+  // Ours (off): the look and the keep weigh every person near the trajectory, not the nearest
+  // one alone. The heading (within the larger of look_offset_deg and keep_in_view_max_deg of
+  // the travel direction, on a 5 deg grid) is the one that covers the most weight: each moving
+  // person seen now within look_range_m counts 1 / distance (at least 0.5 m) when within
+  // keep_in_view_deg of it, each remembered person not seen now (standing or not) twice that
+  // when within half of keep_in_view_deg; the least turn among the best. Found in paper.yaml
+  // corridor run 106 goal 7: the keep held the nearest person in view while another, just starting
+  // to walk at the drone, left the view and walked into it.
+  bool look_covers_most{false};
   // Scanning (ours): the heading sweeps scan_amplitude_deg to either side of the travel
   // direction, a sine of period scan_period_s in the episode's time. A person on a collision
   // course keeps a constant bearing atan(v_person / v_drone) (for a crossing at right angles),
@@ -323,6 +332,9 @@ class VigoPlanner : public Planner {
   // `heading` when none is within look_range_m of the trajectory at tau.
   double lookAround(const BsplineTrajectory& traj, double tau, double start_s,
                     double heading) const;
+  // look_covers_most: the heading that covers the most weight of the people near p (t after
+  // the estimates), `heading` when none is near.
+  double coveringHeading(const Vec3& p, double t, double heading) const;
 
   VigoPlannerConfig config_;
   ReguideOptimizer optimizer_;

@@ -812,6 +812,39 @@ TEST(VigoPlanner, KeepsAPersonSeenCloseByInView) {
   EXPECT_LT(std::abs(yawAfter(standing, 25.0)), 10.0);
 }
 
+// look_covers_most (ours): one person walks along on the left of the way, the nearest, and
+// two walk along on the right, a little farther. The keep turns the heading left toward the
+// nearest (the two on the right leave the view); weighing all three, the heading turns right,
+// where two of them are covered.
+TEST(VigoPlanner, TheHeadingCoversTheMostPeople) {
+  const GridMap map = forestMap({});
+  const std::vector<DynamicObstacle> people = {
+      person(1, Vec3(1.3, 1.5, 0.9), Vec3(1.0, 0.0, 0.0)),
+      person(2, Vec3(1.8, -1.8, 0.9), Vec3(1.0, 0.0, 0.0)),
+      person(3, Vec3(1.2, -1.9, 0.9), Vec3(1.0, 0.0, 0.0))};
+  const auto yawAt1s = [&](bool covers) {
+    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+    cfg.look_covers_most = covers;
+    VigoPlanner planner(cfg);
+    flyFrom0To10(
+        planner, map,
+        [&](double t, const VehicleState&, PlannerInput& in) {
+          for (DynamicObstacle o : people) {
+            o.position += o.velocity * t;
+            in.obstacles.push_back(o);
+          }
+        },
+        1.0, nullptr);
+    return planner.setpoint(1.0)->yaw * 180.0 / M_PI;
+  };
+  const double nearest = yawAt1s(false), most = yawAt1s(true);
+  std::printf("heading at 1 s: keep the nearest %.1f deg, cover the most %.1f deg\n", nearest,
+              most);
+  EXPECT_GT(nearest, 10.0);
+  EXPECT_LT(most, -10.0);
+  EXPECT_FALSE(VigoPlannerConfig::fromConfig(vigoPlusYaml()).look_covers_most);
+}
+
 // keep_side_cut_in_view (ours): a track the view cuts at its side, which perception does not
 // report, turns the heading toward it when it closes on the drone (a person crossing toward
 // the way), not when it slides along with the drone (the visible part of a wall at the image's
