@@ -435,8 +435,9 @@ std::vector<MovingObstacle> instantiateMovingObstacles(const EnvironmentSpec& en
     const double speed = rng.uniform(spec.speed_min, spec.speed_max);
     const bool wander = spec.pattern == MovingObstacleSpec::Pattern::Wander;
     std::vector<Vec2> pts;
-    if (wander) {
-      // Random waypoints in the region, enough to cover the horizon.
+    // Random waypoints in the region, enough to cover the horizon.
+    auto drawWaypoints = [&] {
+      pts.clear();
       double len = 0;
       pts.emplace_back(rng.uniform(spec.region_min.x(), spec.region_max.x()),
                        rng.uniform(spec.region_min.y(), spec.region_max.y()));
@@ -446,7 +447,8 @@ std::vector<MovingObstacle> instantiateMovingObstacles(const EnvironmentSpec& en
         len += (q - pts.back()).norm();
         pts.push_back(q);
       }
-    }
+    };
+    if (wander) drawWaypoints();
     auto trajectory = [&](double phase) {
       if (wander)
         return ObstacleTrajectory(pts, speed, false, phase, spec.size.z(), spec.turn_rate_rad_s,
@@ -458,15 +460,35 @@ std::vector<MovingObstacle> instantiateMovingObstacles(const EnvironmentSpec& en
                         spec.leg_timing);
     };
     ObstacleTrajectory traj = trajectory(0.0);
-    // Random phase, redrawn (boundedly) if the obstacle would start on top of the drone.
-    for (int k = 0; k < 32; ++k) {
-      const double phase = wander ? rng.uniform(0.0, 5.0) : rng.uniform(0.0, traj.period());
-      ObstacleTrajectory t2 = trajectory(phase);
-      const Vec3 p0 = t2.position(0.0);
-      traj = t2;
-      if (Vec2(p0.x() - drone_start.x(), p0.y() - drone_start.y()).norm() >=
-          start_clearance_m + 0.5 * spec.size.head<2>().norm())
-        break;
+    // Random phase, redrawn (boundedly) if the obstacle would start on top of the drone. A
+    // wanderer's phase only moves it up to 5 s along its waypoints, so when 32 phases all
+    // start too close, its waypoints are drawn anew too (until then the last draw was kept,
+    // and a person could start in contact with the drone: paper.yaml forest goal 4 run 13, a
+    // collision at 0.002 s for every method). The streams of every obstacle that clears at
+    // once are unchanged. Of a patrol or a loop that never clears, the farthest start is kept.
+    const double need = start_clearance_m + 0.5 * spec.size.head<2>().norm();
+    auto startDistance = [&](const ObstacleTrajectory& t) {
+      const Vec3 p0 = t.position(0.0);
+      return Vec2(p0.x() - drone_start.x(), p0.y() - drone_start.y()).norm();
+    };
+    bool clear = false;
+    double best = -1.0;
+    for (int round = 0; round < (wander ? 8 : 1) && !clear; ++round) {
+      if (round > 0) drawWaypoints();
+      for (int k = 0; k < 32; ++k) {
+        const double phase = wander ? rng.uniform(0.0, 5.0) : rng.uniform(0.0, traj.period());
+        ObstacleTrajectory t2 = trajectory(phase);
+        const double d = startDistance(t2);
+        if (d >= need) {
+          traj = t2;
+          clear = true;
+          break;
+        }
+        if (d > best) {
+          best = d;
+          traj = t2;
+        }
+      }
     }
     out.push_back(MovingObstacle{spec.name, spec.size, traj});
   }

@@ -112,6 +112,30 @@ TEST(Scenario, MovingObstaclesAreSeededPerRun) {
   EXPECT_TRUE(differs);
 }
 
+// No person starts within the episode's start clearance of the drone, in any trajectory of
+// the shipped paper and crowd suites' first 200 runs. Before the wanderers' waypoints were
+// redrawn, paper.yaml forest goal 4 run 13 started person_3 in contact with the drone (the
+// 32 phases along its first waypoints all started too close), a collision at 0.002 s for
+// every method.
+TEST(Scenario, NoPersonStartsOnTheDrone) {
+  for (const std::string suite : {"paper", "crowd"}) {
+    const SuiteSpec s = loadSuite(kRoot + "/scenarios/" + suite + ".yaml");
+    for (const auto& env : s.environments)
+      for (int run = 0; run < 200; ++run)
+        for (int goal = 1; goal <= env.numTrajectories(); ++goal) {
+          const Vec3 start = env.goals[static_cast<std::size_t>(goal - 1)];
+          const auto movers = instantiateMovingObstacles(env, runSeed(s.seed, env.name, run), start,
+                                                         s.episode.start_clearance_m, 40);
+          for (const auto& m : movers) {
+            const Vec3 p = m.trajectory.position(0.0);
+            const double gap = (p - start).head<2>().norm() - 0.5 * m.size.head<2>().norm();
+            EXPECT_GE(gap, s.episode.start_clearance_m - 1e-9)
+                << suite << " " << env.name << " run " << run << " goal " << goal << " " << m.name;
+          }
+        }
+  }
+}
+
 TEST(Scenario, ShippedCrowdSuiteKeepsTheEnvironmentsSpeeds) {
   const SuiteSpec s = loadSuite(kRoot + "/scenarios/crowd.yaml");
   EXPECT_EQ(s.runs, 20);
