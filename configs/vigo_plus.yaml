@@ -43,6 +43,7 @@ planner:
     # by a rule written before fresh runs: paper runs 100-139 and crowd runs 300-339, 1539 of
     # 1680 against 1535 (static contacts 10 -> 6; results/vigo_plus.md).
     hull_face_margin_m: 0.05
+    stuck_escape_s: 1.0           # at rest with every replan failing for 1 s: escape, nothing moving near or not
     yaw_to_goal: false            # face the travel direction (facing the goal measured worse)
     fallback_path: astar          # re-plan from an A* path when the straight path ends in static collision
   optimizer:

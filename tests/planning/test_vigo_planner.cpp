@@ -241,6 +241,7 @@ TEST(VigoPlanner, FallbackPathGetsAroundALongShelf) {
   EXPECT_FALSE(out.entered_inflation);
   VigoPlannerConfig without = with;
   without.fallback_astar = false;
+  without.stuck_escape_s = 0.0;  // which gets past the shelf too, by stepping away from it
   VigoPlanner plain(without);
   const Outcome stuck = fly(plain, map, start, goal, {}, 25.0);
   EXPECT_FALSE(stuck.reached);
