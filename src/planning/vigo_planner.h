@@ -87,7 +87,9 @@ struct VigoPlannerConfig {
   // map (voxels below and above the close view, which the camera cannot clear from there).
   // A stuck escape ranks its candidates by the ways the camera has seen (escape_seen_first),
   // then by whether the straight way keeps stuck_escape_clearance_m from the inflated map,
-  // then by nearness to the goal; each is optimised and checked like any plan. 0: off.
+  // then by nearness to the goal; each is optimised and checked like any plan. 0: off. Kept in
+  // vigo_plus (1 s) by fresh runs: crowd.yaml runs 380-419 and paper.yaml runs 180-219, 1528
+  // of 1680 against 1525 (results/vigo_plus.md).
   double stuck_escape_s{0.0};
   double stuck_escape_clearance_m{0.4};
   // Obstacle memory (ours, not in the paper): a moving obstacle that left the camera's view
@@ -206,7 +208,9 @@ struct VigoPlannerConfig {
   // keep_in_view_deg of it, each remembered person not seen now (standing or not) twice that
   // when within half of keep_in_view_deg; the least turn among the best. Found in paper.yaml
   // corridor run 106 goal 7: the keep held the nearest person in view while another, just starting
-  // to walk at the drone, left the view and walked into it.
+  // to walk at the drone, left the view and walked into it. Measured and not kept in
+  // vigo_plus: on fresh crowd.yaml runs 420-459 and paper.yaml runs 220-259 it flew 1535 of
+  // 1680 against 1546, with more people lost (results/vigo_plus.md).
   bool look_covers_most{false};
   // Scanning (ours): the heading sweeps scan_amplitude_deg to either side of the travel
   // direction, a sine of period scan_period_s in the episode's time. A person on a collision
