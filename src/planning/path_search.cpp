@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <queue>
 #include <unordered_map>
+#include <vector>
 
 namespace vigo {
 
@@ -56,6 +57,70 @@ struct Node {
   bool closed{false};
 };
 
+// The node of every cell a search has met. Over a search box of at most kMaxDenseCells cells
+// a dense array, kept for the thread's lifetime and stamped with the search's generation so
+// that it is never cleared; over a larger box a hash map. Both answer alike, so the search
+// expands the same nodes in the same order either way.
+class CellIndex {
+ public:
+  CellIndex(const Cell& lo, const Cell& hi) : lo_(lo) {
+    nx_ = static_cast<std::int64_t>(hi.x - lo.x + 1);
+    ny_ = static_cast<std::int64_t>(hi.y - lo.y + 1);
+    const std::int64_t cells = nx_ * ny_ * static_cast<std::int64_t>(hi.z - lo.z + 1);
+    dense_ = cells <= kMaxDenseCells;
+    if (!dense_) return;
+    Dense& d = dense();
+    if (static_cast<std::int64_t>(d.stamp.size()) < cells) {
+      d.stamp.resize(static_cast<std::size_t>(cells), 0);
+      d.node.resize(static_cast<std::size_t>(cells), -1);
+    }
+    if (++d.generation == 0) {  // wrapped: no stamp may match an old search
+      std::fill(d.stamp.begin(), d.stamp.end(), 0u);
+      d.generation = 1;
+    }
+  }
+  // The node index of `c` (inside the box), -1 if the search has not met it.
+  int find(const Cell& c) const {
+    if (!dense_) {
+      const auto it = hashed_.find(packKey(c));
+      return it == hashed_.end() ? -1 : it->second;
+    }
+    const Dense& d = dense();
+    const std::size_t i = slot(c);
+    return d.stamp[i] == d.generation ? d.node[i] : -1;
+  }
+  void insert(const Cell& c, int node) {
+    if (!dense_) {
+      hashed_.emplace(packKey(c), node);
+      return;
+    }
+    Dense& d = dense();
+    const std::size_t i = slot(c);
+    d.stamp[i] = d.generation;
+    d.node[i] = node;
+  }
+
+ private:
+  static constexpr std::int64_t kMaxDenseCells = std::int64_t{1} << 22;  // 32 MiB of slots
+  struct Dense {
+    std::vector<std::uint32_t> stamp;
+    std::vector<int> node;
+    std::uint32_t generation{0};
+  };
+  static Dense& dense() {
+    thread_local Dense d;
+    return d;
+  }
+  std::size_t slot(const Cell& c) const {
+    return static_cast<std::size_t>(
+        (static_cast<std::int64_t>(c.z - lo_.z) * ny_ + (c.y - lo_.y)) * nx_ + (c.x - lo_.x));
+  }
+  Cell lo_;
+  std::int64_t nx_{0}, ny_{0};
+  bool dense_{false};
+  std::unordered_map<std::int64_t, int> hashed_;
+};
+
 struct OpenEntry {
   double f;
   std::uint64_t order;  // insertion order: deterministic tie break
@@ -98,13 +163,14 @@ AstarResult OccupancyAstar::search(const Vec3& start, const Vec3& goal,
 
   std::vector<Node> nodes;
   nodes.reserve(static_cast<std::size_t>(std::min(config_.max_nodes, 65536)));
-  std::unordered_map<std::int64_t, int> index;
-  index.reserve(static_cast<std::size_t>(std::min(config_.max_nodes, 65536)));
+  // The start (cell 0) is a node even where it lies outside the height band of the box.
+  CellIndex index(Cell{std::min(x_lo, 0), std::min(y_lo, 0), std::min(z_lo, 0)},
+                  Cell{std::max(x_hi, 0), std::max(y_hi, 0), std::max(z_hi, 0)});
   std::priority_queue<OpenEntry, std::vector<OpenEntry>, std::greater<OpenEntry>> open;
   std::uint64_t order = 0;
 
   nodes.push_back(Node{Cell{0, 0, 0}, 0.0, -1, false});
-  index.emplace(packKey(nodes[0].cell), 0);
+  index.insert(nodes[0].cell, 0);
   open.push(OpenEntry{heuristic(nodes[0].cell), order++, 0});
 
   int found = -1;
@@ -138,28 +204,27 @@ AstarResult OccupancyAstar::search(const Vec3& start, const Vec3& goal,
             continue;
           const int axes = dx * dx + dy * dy + dz * dz;
           const double g = cur_g + res * std::sqrt(static_cast<double>(axes));
-          const std::int64_t key = packKey(nb);
-          const auto it = index.find(key);
-          if (it != index.end() && (nodes[static_cast<std::size_t>(it->second)].closed ||
-                                    g >= nodes[static_cast<std::size_t>(it->second)].g))
+          const int known = index.find(nb);
+          if (known >= 0 && (nodes[static_cast<std::size_t>(known)].closed ||
+                             g >= nodes[static_cast<std::size_t>(known)].g))
             continue;
           // A diagonal move between two free nodes can still cut the corner of an occupied
           // voxel; sample its interior so that the detour is free everywhere, not only at
           // its nodes.
           if (axes > 1 && diagonalBlocked(cellPos(cur), cellPos(nb), map)) continue;
-          if (it != index.end()) {
-            Node& n = nodes[static_cast<std::size_t>(it->second)];
+          if (known >= 0) {
+            Node& n = nodes[static_cast<std::size_t>(known)];
             n.g = g;
             n.parent = top.node;
-            open.push(OpenEntry{g + heuristic(nb), order++, it->second});
+            open.push(OpenEntry{g + heuristic(nb), order++, known});
             continue;
           }
           if (map.isInflatedOccupied(cellPos(nb))) {
             // Remember blocked cells as closed so the map is asked once per cell.
-            index.emplace(key, static_cast<int>(nodes.size()));
+            index.insert(nb, static_cast<int>(nodes.size()));
             nodes.push_back(Node{nb, 0.0, -1, true});
           } else {
-            index.emplace(key, static_cast<int>(nodes.size()));
+            index.insert(nb, static_cast<int>(nodes.size()));
             nodes.push_back(Node{nb, g, top.node, false});
             open.push(OpenEntry{g + heuristic(nb), order++, static_cast<int>(nodes.size()) - 1});
           }
