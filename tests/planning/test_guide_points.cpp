@@ -69,6 +69,28 @@ TEST(GuidePoints, AstarFindsAFreePathAndShortcutKeepsItFree) {
   EXPECT_FALSE(f.failure.empty());
 }
 
+// The node index of a search is kept per thread between searches (stamped per search): a
+// search gives the same path before and after searches of other boxes, planar or in 3D, and a
+// start below the height band (outside the search box) is still a node, not a stray index.
+TEST(GuidePoints, AstarGivesTheSameAnswerWhateverSearchedBefore) {
+  const GridMap map = pillarMap();
+  AstarConfig volume;
+  volume.planar = false;
+  const Vec3 a(0, 0, 1), b(6, 0, 1);
+  const AstarResult first = OccupancyAstar(volume).search(a, b, map);
+  ASSERT_TRUE(first.ok) << first.failure;
+  const AstarResult other = OccupancyAstar(AstarConfig{}).search(Vec3(-1, -3, 1), b, map);
+  EXPECT_TRUE(other.ok) << other.failure;
+  const AstarResult below = OccupancyAstar(volume).search(Vec3(0, 0, 0.05), b, map);
+  EXPECT_FALSE(below.failure.empty() && !below.ok);
+  const AstarResult again = OccupancyAstar(volume).search(a, b, map);
+  ASSERT_TRUE(again.ok);
+  EXPECT_EQ(again.iterations, first.iterations);
+  EXPECT_EQ(again.nodes, first.nodes);
+  ASSERT_EQ(again.path.size(), first.path.size());
+  for (std::size_t i = 0; i < first.path.size(); ++i) EXPECT_EQ(again.path[i], first.path[i]) << i;
+}
+
 TEST(GuidePoints, GuidePointsLieOnTheDetourInOrderAndFree) {
   const GridMap map = pillarMap();
   const ControlPoints pts = straightPoints(Vec3(0, 0, 1), Vec3(6, 0, 1), 51);
