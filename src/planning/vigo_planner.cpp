@@ -745,15 +745,14 @@ std::optional<BsplineTrajectory> VigoPlanner::escape(const BsplineState& start, 
         return true;
     return false;
   };
+  // Ranked: seen ways first (escape_seen_first); when stuck, then ways that keep
+  // stuck_escape_clearance_m from the map; then by score, the larger first (the predicted
+  // clearance, or when stuck the nearness to the goal).
   struct Candidate {
     bool unseen{false};
-    double clearance{0.0};  // stuck: whether the way keeps clear, less the distance to the goal
+    bool clear{true};
+    double score{0.0};
     Vec3 to;
-  };
-  auto score = [&](const Vec3& to) {
-    if (!stuck) return clearance(to);
-    const bool clear = wayKeepsClear(map, start.position, to, config_.stuck_escape_clearance_m);
-    return (clear ? 1e6 : 0.0) - (to - goal_).head<2>().norm();
   };
   std::vector<Candidate> candidates;
   for (int k = 0; k < config_.escape_directions; ++k) {
@@ -763,10 +762,18 @@ std::optional<BsplineTrajectory> VigoPlanner::escape(const BsplineState& start, 
     Vec3 to = start.position + config_.escape_distance_m * Vec3(std::cos(a), std::sin(a), 0.0);
     if (!config_.optimizer.plan_in_z) to.z() = config_.flight_height_m;
     if (map.isInflatedOccupied(to)) continue;
-    candidates.push_back({config_.escape_seen_first && unseen(to), score(to), to});
+    const bool unseen_way = config_.escape_seen_first && unseen(to);
+    if (stuck)
+      candidates.push_back(
+          {unseen_way, wayKeepsClear(map, start.position, to, config_.stuck_escape_clearance_m),
+           -(to - goal_).head<2>().norm(), to});
+    else
+      candidates.push_back({unseen_way, true, clearance(to), to});
   }
   std::stable_sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) {
-    return a.unseen != b.unseen ? !a.unseen : a.clearance > b.clearance;
+    if (a.unseen != b.unseen) return !a.unseen;
+    if (a.clear != b.clear) return a.clear;
+    return a.score > b.score;
   });
   const int attempts = std::min<int>(config_.escape_attempts, static_cast<int>(candidates.size()));
   std::optional<BsplineTrajectory> contingency;
