@@ -69,7 +69,8 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
                     "candidate_slow_factor",
                     "candidate_side_offset_m",
                     "stuck_escape_s",
-                    "stuck_escape_clearance_m"});
+                    "stuck_escape_clearance_m",
+                    "escape_retreat_m"});
     c.replan_period_s = nav.getPositive("replan_period_s", c.replan_period_s);
     c.max_path_length_m = nav.getPositive("max_path_length_m", c.max_path_length_m);
     c.flight_height_m = nav.getDouble("flight_height_m", c.flight_height_m);
@@ -95,6 +96,7 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
     c.stuck_escape_s = nav.getInRange("stuck_escape_s", 0.0, 60.0, c.stuck_escape_s);
     c.stuck_escape_clearance_m =
         nav.getInRange("stuck_escape_clearance_m", 0.0, 5.0, c.stuck_escape_clearance_m);
+    c.escape_retreat_m = nav.getInRange("escape_retreat_m", 0.0, 100.0, c.escape_retreat_m);
     c.obstacle_memory_s = nav.getNonNegative("obstacle_memory_s", c.obstacle_memory_s);
     c.obstacle_memory_growth_mps =
         nav.getInRange("obstacle_memory_growth_mps", 0.0, 10.0, c.obstacle_memory_growth_mps);
@@ -259,6 +261,8 @@ void VigoPlanner::reset(const VehicleState& start, const Vec3& goal) {
   unseen_.clear();
   seen_.clear();
   side_cut_.clear();
+  flown_.clear();
+  flown_length_m_ = 0.0;
 }
 
 bool VigoPlanner::currentTrajectoryCollides(const PlannerInput& input) const {
@@ -274,6 +278,19 @@ void VigoPlanner::tick(const PlannerInput& raw_input) {
   if (raw_input.map == nullptr) {
     last_failure_ = "no map";
     return;
+  }
+  if (config_.escape_retreat_m > 0.0) {
+    const Vec3& p = raw_input.state.position;
+    const double step = flown_.empty() ? 0.0 : (p - flown_.back()).head<2>().norm();
+    if (flown_.empty() || step >= kRetreatSampleM) {
+      flown_.push_back(p);
+      flown_length_m_ += step;
+      while (flown_.size() > 2 && flown_length_m_ - (flown_[1] - flown_[0]).head<2>().norm() >=
+                                      config_.escape_retreat_m) {
+        flown_length_m_ -= (flown_[1] - flown_[0]).head<2>().norm();
+        flown_.pop_front();
+      }
+    }
   }
   PlannerInput input = raw_input;
   std::optional<ClearanceMapView> hull;  // hull_margin_m: every query of this tick sees it
@@ -755,13 +772,9 @@ std::optional<BsplineTrajectory> VigoPlanner::escape(const BsplineState& start, 
     Vec3 to;
   };
   std::vector<Candidate> candidates;
-  for (int k = 0; k < config_.escape_directions; ++k) {
-    const double a = 2.0 * M_PI * k / config_.escape_directions;
-    if (std::abs(wrapAngle(a - heading)) > config_.escape_max_bearing_deg * M_PI / 180.0 + 1e-9)
-      continue;
-    Vec3 to = start.position + config_.escape_distance_m * Vec3(std::cos(a), std::sin(a), 0.0);
+  auto addCandidate = [&](Vec3 to) {
     if (!config_.optimizer.plan_in_z) to.z() = config_.flight_height_m;
-    if (map.isInflatedOccupied(to)) continue;
+    if (map.isInflatedOccupied(to)) return;
     const bool unseen_way = config_.escape_seen_first && unseen(to);
     if (stuck)
       candidates.push_back(
@@ -769,7 +782,17 @@ std::optional<BsplineTrajectory> VigoPlanner::escape(const BsplineState& start, 
            -(to - goal_).head<2>().norm(), to});
     else
       candidates.push_back({unseen_way, true, clearance(to), to});
+  };
+  for (int k = 0; k < config_.escape_directions; ++k) {
+    const double a = 2.0 * M_PI * k / config_.escape_directions;
+    if (std::abs(wrapAngle(a - heading)) > config_.escape_max_bearing_deg * M_PI / 180.0 + 1e-9)
+      continue;
+    addCandidate(start.position + config_.escape_distance_m * Vec3(std::cos(a), std::sin(a), 0.0));
   }
+  if (config_.escape_retreat_m > 0.0)
+    for (const Vec3& to :
+         retreatGoals(start.position, config_.escape_distance_m, 2.0 * map.resolution()))
+      addCandidate(to);
   std::stable_sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) {
     if (a.unseen != b.unseen) return !a.unseen;
     if (a.clear != b.clear) return a.clear;
@@ -800,6 +823,19 @@ std::optional<BsplineTrajectory> VigoPlanner::escape(const BsplineState& start, 
       return contingency;
   }
   return std::nullopt;
+}
+
+std::vector<Vec3> VigoPlanner::retreatGoals(const Vec3& from, double distance,
+                                            double min_distance) const {
+  std::vector<Vec3> out;
+  for (auto it = flown_.rbegin(); it != flown_.rend(); ++it) {
+    Vec3 d = *it - from;
+    d.z() = 0.0;
+    const double n = d.norm();
+    if (n < min_distance) continue;
+    out.push_back(from + d * (std::min(n, distance) / n));
+  }
+  return out;
 }
 
 namespace {

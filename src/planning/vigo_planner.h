@@ -10,9 +10,11 @@
 #pragma once
 
 #include <chrono>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/config.h"
@@ -26,6 +28,8 @@ namespace vigo {
 // How much clearer than holding a contingency must be predicted (VigoPlannerConfig::
 // contingency_clearance_m), so that noise in the predictions does not set the drone moving.
 inline constexpr double kContingencyGainM = 0.1;
+// escape_retreat_m: the spacing along the flown path of the positions the way back heads for.
+inline constexpr double kRetreatSampleM = 0.5;
 
 // Defaults are the paper's method as configs/vigo.yaml states it; the options of ours
 // (escape, obstacle memory, fallback path, yaw along the travel direction) are off.
@@ -92,6 +96,20 @@ struct VigoPlannerConfig {
   // of 1680 against 1525 (results/vigo_plus.md).
   double stuck_escape_s{0.0};
   double stuck_escape_clearance_m{0.4};
+  // The way back (ours): an escape also tries the ways toward where the drone was over the
+  // last escape_retreat_m of its flown path (a position every kRetreatSampleM of travel, each
+  // at least two map cells away; a candidate goes at most escape_distance_m toward one),
+  // whatever their bearing to the heading. The bearing limit keeps escapes where the camera
+  // looks, since a person beside or behind the drone is not in the obstacle list; the way
+  // back is the one place behind the drone that was observed on the way in and that nothing
+  // static blocks (the drone was there), and the people the drone passed on it are still held
+  // by the obstacle memory. They are ranked and checked like every other candidate. Found in
+  // crowd.yaml hall goal 4 run 13: a person walked past the drone's side at the end of its
+  // walk; every escape within the 100 deg limit crossed its way or met a wall, the drone held,
+  // and it was walked into while the way it had come stayed clear. 0: off. Measured and not
+  // kept in vigo_plus: 3 m flew 1550 of 1680 fresh trajectories (crowd.yaml runs 460-499,
+  // paper.yaml runs 260-299) against 1557 (results/vigo_plus.md).
+  double escape_retreat_m{0.0};
   // Obstacle memory (ours, not in the paper): a moving obstacle that left the camera's view
   // stays in the planner's obstacle list for this long, at its last estimate moved by its
   // last velocity (a constant-velocity track coasting without measurements). 0: off.
@@ -317,6 +335,9 @@ class VigoPlanner : public Planner {
                                           const StaticMapView& map,
                                           const std::vector<DynamicObstacle>& obstacles,
                                           bool stuck) const;
+  // escape_retreat_m: local goals toward the kept flown positions, newest first, at most
+  // `distance` from `from`, skipping positions nearer than `min_distance`.
+  std::vector<Vec3> retreatGoals(const Vec3& from, double distance, double min_distance) const;
   // A failed call at `now`: starts the run of failures the stuck escape measures.
   void noteFailure(double now);
   // `look_around`: the look and the keep may turn the heading (lookAround).
@@ -363,6 +384,10 @@ class VigoPlanner : public Planner {
   std::vector<DynamicObstacle> unseen_;    // the remembered ones not seen now, coasted to unseen_s_
   std::vector<DynamicObstacle> seen_;      // the obstacles reported at the last planning call
   std::vector<DynamicObstacle> side_cut_;  // the side-cut movers at the last planning call
+  // escape_retreat_m: flown positions kRetreatSampleM apart (the newest last) and the length
+  // they span.
+  std::deque<Vec3> flown_;
+  double flown_length_m_{0.0};
   double unseen_s_{0.0};
 };
 

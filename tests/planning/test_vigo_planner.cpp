@@ -359,6 +359,29 @@ TEST(VigoPlanner, StepsAwayWhenEveryReplanFailsAtRest) {
   EXPECT_FALSE(s.entered_inflation);
 }
 
+// escape_retreat_m (ours): the drone flies down a corridor 1.8 m wide toward a person walking
+// at it. Every escape within vigo_plus's 100 deg of the heading meets a wall or the person:
+// without the key the drone holds and is walked into; with it, it backs away the way it came.
+TEST(VigoPlanner, BacksAwayTheWayItCame) {
+  GridMap map(Vec3(-10, -3, 0), Vec3(20, 6, 3), 0.1, 0.3);
+  map.addBox(Box3{Vec3(0, 1.0, 1.5), Vec3(20, 0.2, 3.0)});
+  map.addBox(Box3{Vec3(0, -1.0, 1.5), Vec3(20, 0.2, 3.0)});
+  const Vec3 start(-6, 0, 1), goal(6, 0, 1);
+  const std::vector<DynamicObstacle> people{person(1, Vec3(3, 0, 0.9), Vec3(-1, 0, 0))};
+  auto closest = [&](double retreat_m) {
+    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+    cfg.escape_retreat_m = retreat_m;
+    VigoPlanner planner(cfg);
+    const Outcome o = fly(planner, map, start, goal, people, 8.0);
+    EXPECT_FALSE(o.entered_inflation);
+    return o.min_person_distance;
+  };
+  const double holding = closest(0.0), backing = closest(3.0);
+  std::printf("closest to the person: %.2f m holding, %.2f m backing away\n", holding, backing);
+  EXPECT_LT(holding, 0.5);  // centres: the footprints touch
+  EXPECT_GT(backing, 0.9);
+}
+
 // A map whose space behind the drone's start (x < -0.3) was never observed.
 class UnseenBehind : public StaticMapView {
  public:
@@ -1249,6 +1272,13 @@ TEST(VigoPlannerConfig, UnknownKeysAndBadValuesThrow) {
                 parseConfigText("navigation:\n  stuck_escape_s: 1.5\n", "j.yaml"))
                 .stuck_escape_s,
             1.5);
+  EXPECT_THROW(VigoPlannerConfig::fromConfig(
+                   parseConfigText("navigation:\n  escape_retreat_m: -0.5\n", "k.yaml")),
+               ConfigError);
+  EXPECT_EQ(VigoPlannerConfig::fromConfig(
+                parseConfigText("navigation:\n  escape_retreat_m: 3\n", "l.yaml"))
+                .escape_retreat_m,
+            3.0);
   try {
     VigoPlannerConfig::fromConfig(
         parseConfigText("navigation:\n  replan_period_s: 0.1\n  typo: 2\n", "f.yaml"));
