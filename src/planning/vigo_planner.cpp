@@ -58,6 +58,7 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
                     "hull_face_lead_s",
                     "escape_seen_first",
                     "escape_looks_ahead",
+                    "unseen_escape_looks_ahead",
                     "look_only_approaching",
                     "look_covers_most",
                     "scan_amplitude_deg",
@@ -122,6 +123,8 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
     c.hull_face_lead_s = nav.getInRange("hull_face_lead_s", 0.0, 5.0, c.hull_face_lead_s);
     c.escape_seen_first = nav.getBool("escape_seen_first", c.escape_seen_first);
     c.escape_looks_ahead = nav.getBool("escape_looks_ahead", c.escape_looks_ahead);
+    c.unseen_escape_looks_ahead =
+        nav.getBool("unseen_escape_looks_ahead", c.unseen_escape_looks_ahead);
     c.look_only_approaching = nav.getBool("look_only_approaching", c.look_only_approaching);
     c.look_covers_most = nav.getBool("look_covers_most", c.look_covers_most);
     c.scan_amplitude_deg = nav.getInRange("scan_amplitude_deg", 0.0, 90.0, c.scan_amplitude_deg);
@@ -666,10 +669,13 @@ void VigoPlanner::escapeOrFail(const PlannerInput& input, const BsplineState& st
   const bool stuck = config_.stuck_escape_s > 0.0 && nothing_to_fly &&
                      now - *failing_since_s_ >= config_.stuck_escape_s - 1e-9;
   const bool keep_previous = !stuck && trajectory_ && !currentTrajectoryCollides(input);
-  if (const auto esc = keep_previous
-                           ? std::nullopt
-                           : escape(start, input.state.yaw(), *input.map, input.obstacles, stuck)) {
-    setTrajectory(*esc, *input.map, now, start_yaw, !config_.escape_looks_ahead);
+  bool blind = false;  // the escape's way crosses never-observed space
+  if (const auto esc = keep_previous ? std::nullopt
+                                     : escape(start, input.state.yaw(), *input.map, input.obstacles,
+                                              stuck, &blind)) {
+    const bool look_ahead =
+        config_.escape_looks_ahead || (config_.unseen_escape_looks_ahead && blind);
+    setTrajectory(*esc, *input.map, now, start_yaw, !look_ahead);
     stats_.failures += 1;
     last_failure_ = failure + (stuck ? " (escaping, stuck)" : " (escaping)");
     recordPlanTime(wall_start);
@@ -736,7 +742,7 @@ bool wayKeepsClear(const StaticMapView& map, const Vec3& a, const Vec3& b, doubl
 std::optional<BsplineTrajectory> VigoPlanner::escape(const BsplineState& start, double heading,
                                                      const StaticMapView& map,
                                                      const std::vector<DynamicObstacle>& obstacles,
-                                                     bool stuck) const {
+                                                     bool stuck, bool* unseen_way) const {
   if (config_.escape_directions <= 0 || config_.escape_attempts <= 0) return std::nullopt;
   if (!stuck && (!config_.optimizer.dynamic_enabled || obstacles.empty())) return std::nullopt;
   // Predicted clearance of a straight move start -> candidate at the cruise speed against the
@@ -766,22 +772,25 @@ std::optional<BsplineTrajectory> VigoPlanner::escape(const BsplineState& start, 
   // stuck_escape_clearance_m from the map; then by score, the larger first (the predicted
   // clearance, or when stuck the nearness to the goal).
   struct Candidate {
-    bool unseen{false};
+    bool unseen{false};  // ranked after the seen ways (escape_seen_first)
     bool clear{true};
     double score{0.0};
     Vec3 to;
+    bool blind{false};  // the way crosses never-observed space
   };
   std::vector<Candidate> candidates;
   auto addCandidate = [&](Vec3 to) {
     if (!config_.optimizer.plan_in_z) to.z() = config_.flight_height_m;
     if (map.isInflatedOccupied(to)) return;
-    const bool unseen_way = config_.escape_seen_first && unseen(to);
+    const bool blind =
+        (config_.escape_seen_first || config_.unseen_escape_looks_ahead) && unseen(to);
+    const bool unseen_way = config_.escape_seen_first && blind;
     if (stuck)
       candidates.push_back(
           {unseen_way, wayKeepsClear(map, start.position, to, config_.stuck_escape_clearance_m),
-           -(to - goal_).head<2>().norm(), to});
+           -(to - goal_).head<2>().norm(), to, blind});
     else
-      candidates.push_back({unseen_way, true, clearance(to), to});
+      candidates.push_back({unseen_way, true, clearance(to), to, blind});
   };
   for (int k = 0; k < config_.escape_directions; ++k) {
     const double a = 2.0 * M_PI * k / config_.escape_directions;
@@ -800,18 +809,23 @@ std::optional<BsplineTrajectory> VigoPlanner::escape(const BsplineState& start, 
   });
   const int attempts = std::min<int>(config_.escape_attempts, static_cast<int>(candidates.size()));
   std::optional<BsplineTrajectory> contingency;
+  bool contingency_blind = false;
   double contingency_clearance = -std::numeric_limits<double>::infinity();
   for (int k = 0; k < attempts; ++k) {
-    const auto initial =
-        initialControlPoints(start, candidates[static_cast<std::size_t>(k)].to, config_);
+    const Candidate& c = candidates[static_cast<std::size_t>(k)];
+    const auto initial = initialControlPoints(start, c.to, config_);
     if (!initial) continue;
     ReguideResult r = optimizer_.optimize(*initial, config_.knot_interval_s, map, obstacles);
-    if (r.success) return r.trajectory;
+    if (r.success) {
+      if (unseen_way) *unseen_way = c.blind;
+      return r.trajectory;
+    }
     if (config_.contingency_clearance_m > 0.0 && r.last_pass && !r.static_collision) {
-      const double c = predictedClearance(r.trajectory, obstacles, horizon);
-      if (c > contingency_clearance) {
-        contingency_clearance = c;
+      const double cl = predictedClearance(r.trajectory, obstacles, horizon);
+      if (cl > contingency_clearance) {
+        contingency_clearance = cl;
         contingency = std::move(r.trajectory);
+        contingency_blind = c.blind;
       }
     }
   }
@@ -819,8 +833,11 @@ std::optional<BsplineTrajectory> VigoPlanner::escape(const BsplineState& start, 
     // Holding: the drone stays where it is while the obstacles walk on.
     const double hold = clearanceOverHorizon(
         horizon, [&](double) { return start.position; }, obstacles);
-    if (hold < config_.contingency_clearance_m && contingency_clearance > hold + kContingencyGainM)
+    if (hold < config_.contingency_clearance_m &&
+        contingency_clearance > hold + kContingencyGainM) {
+      if (unseen_way) *unseen_way = contingency_blind;
       return contingency;
+    }
   }
   return std::nullopt;
 }

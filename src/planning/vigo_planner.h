@@ -74,6 +74,14 @@ struct VigoPlannerConfig {
   // the keep would hold the camera on the person it flees while the way into space the view
   // has not seen stays unseen.
   bool escape_looks_ahead{false};
+  // Ours (off): the same, only for an escape whose straight way crosses space the map has
+  // never observed (the escape_seen_first test). With the people known beside and behind the
+  // drone (true people within +-90 deg, or a rig), most contacts left in crowd.yaml were
+  // escapes into walls nobody had seen: corridor goal 7, an escape 60 deg off the heading at
+  // cruise speed while the keep held the camera on the people, its static check passing
+  // until 0.02 s before the contact. Facing the way lets the map see the wall in time; an
+  // escape through seen space keeps the camera on the people it flees.
+  bool unseen_escape_looks_ahead{false};
   // Contingency instead of a hold (ours): when no escape passes the checks and holding where
   // the drone is would come within this predicted clearance of a moving obstacle (over the
   // prediction horizon, time-aligned), fly the escape attempt whose last optimizer pass is
@@ -331,10 +339,11 @@ class VigoPlanner : public Planner {
                   const std::string& why);
   bool currentTrajectoryCollides(const PlannerInput& input) const;
   // `stuck`: the stuck escape (stuck_escape_s), also without obstacles, ranked toward the goal.
+  // `unseen_way` (if given): whether the returned escape's way crosses never-observed space.
   std::optional<BsplineTrajectory> escape(const BsplineState& start, double heading,
                                           const StaticMapView& map,
-                                          const std::vector<DynamicObstacle>& obstacles,
-                                          bool stuck) const;
+                                          const std::vector<DynamicObstacle>& obstacles, bool stuck,
+                                          bool* unseen_way = nullptr) const;
   // escape_retreat_m: local goals toward the kept flown positions, newest first, at most
   // `distance` from `from`, skipping positions nearer than `min_distance`.
   std::vector<Vec3> retreatGoals(const Vec3& from, double distance, double min_distance) const;

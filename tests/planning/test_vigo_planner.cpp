@@ -413,6 +413,28 @@ TEST(VigoPlanner, EscapesThroughSeenSpaceFirst) {
   EXPECT_TRUE(std::isnan(seen) || seen <= 95.0) << seen;
 }
 
+// Degrees between the heading and the direction of travel at the end of the escape that the
+// first tick of a planner with `cfg` flies from (0, 0, 1) toward (8, 0, 1) past the two people
+// ahead (NaN: none).
+double escapeHeadingOff(const VigoPlannerConfig& cfg, const StaticMapView& map) {
+  VigoPlanner planner(cfg);
+  VehicleState s;
+  s.position = Vec3(0, 0, 1);
+  planner.reset(s, Vec3(8, 0, 1));
+  PlannerInput in;
+  in.state = s;
+  in.map = &map;
+  in.goal = Vec3(8, 0, 1);
+  in.obstacles = twoPeopleAhead();
+  planner.tick(in);
+  const auto& traj = planner.trajectory();
+  if (!traj) return std::nan("");
+  const double t = 0.95 * traj->duration();
+  const Vec3 v = traj->velocity(t);
+  const double off = std::remainder(planner.setpoint(t)->yaw - std::atan2(v.y(), v.x()), 2 * M_PI);
+  return std::abs(off) * 180.0 / M_PI;
+}
+
 // escape_looks_ahead (ours): the same two people, every direction allowed, so the drone
 // escapes straight back. Without the key the keep in view holds the camera on the people it
 // flees, at the keep's largest turn; with it the heading turns (within the yaw-rate limit)
@@ -420,33 +442,41 @@ TEST(VigoPlanner, EscapesThroughSeenSpaceFirst) {
 TEST(VigoPlanner, FliesAnEscapeFacingItsWay) {
   GridMap map(Vec3(-6, -6, 0), Vec3(22, 12, 3), 0.1, 0.3);
   map.addBox(Box3{Vec3(3, 0, 1.5), Vec3(0.4, 12.0, 3.0)});  // wall across the whole map
-  // Degrees between the heading and the direction of travel at the end of the escape.
   const auto headingOff = [&](bool key) {
     VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
     cfg.escape_max_bearing_deg = 180.0;
     cfg.escape_looks_ahead = key;
-    VigoPlanner planner(cfg);
-    VehicleState s;
-    s.position = Vec3(0, 0, 1);
-    planner.reset(s, Vec3(8, 0, 1));
-    PlannerInput in;
-    in.state = s;
-    in.map = &map;
-    in.goal = Vec3(8, 0, 1);
-    in.obstacles = twoPeopleAhead();
-    planner.tick(in);
-    const auto& traj = planner.trajectory();
-    if (!traj) return std::nan("");
-    const double t = 0.95 * traj->duration();
-    const Vec3 v = traj->velocity(t);
-    const double off =
-        std::remainder(planner.setpoint(t)->yaw - std::atan2(v.y(), v.x()), 2 * M_PI);
-    return std::abs(off) * 180.0 / M_PI;
+    return escapeHeadingOff(cfg, map);
   };
   // 37 deg with the key (still turning at 1.5 rad/s), the keep's full 60 deg without.
   const double facing = headingOff(true), keeping = headingOff(false);
   EXPECT_GT(keeping, 55.0);
   EXPECT_LT(facing, keeping - 15.0);
+}
+
+// unseen_escape_looks_ahead (ours): the same escape, straight back. Where the map has observed
+// the space behind the drone the keep still holds the camera on the people it flees; where it
+// has not, the heading turns to face the way, so that the camera sees what the escape flies
+// into (every way allowed and ranked alike here: escape_seen_first off).
+TEST(VigoPlanner, FacesAnEscapeThroughUnseenSpace) {
+  GridMap grid(Vec3(-6, -6, 0), Vec3(22, 12, 3), 0.1, 0.3);
+  grid.addBox(Box3{Vec3(3, 0, 1.5), Vec3(0.4, 12.0, 3.0)});  // wall across the whole map
+  const UnseenBehind unseen_behind(grid);
+  const auto headingOff = [&](const StaticMapView& map, bool key) {
+    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+    cfg.escape_max_bearing_deg = 180.0;
+    cfg.escape_seen_first = false;
+    cfg.unseen_escape_looks_ahead = key;
+    return escapeHeadingOff(cfg, map);
+  };
+  const double seen_way = headingOff(grid, true);
+  const double unseen_without = headingOff(unseen_behind, false);
+  const double unseen_with = headingOff(unseen_behind, true);
+  std::printf("heading off the way: seen way %.0f deg; unseen way %.0f deg without, %.0f with\n",
+              seen_way, unseen_without, unseen_with);
+  EXPECT_GT(seen_way, 55.0);
+  EXPECT_GT(unseen_without, 55.0);
+  EXPECT_LT(unseen_with, unseen_without - 15.0);
 }
 
 // hull_margin_m (ours): a wall beside the way, its face 0.33 m from the straight line. The
@@ -1279,6 +1309,9 @@ TEST(VigoPlannerConfig, UnknownKeysAndBadValuesThrow) {
                 parseConfigText("navigation:\n  escape_retreat_m: 3\n", "l.yaml"))
                 .escape_retreat_m,
             3.0);
+  EXPECT_THROW(VigoPlannerConfig::fromConfig(
+                   parseConfigText("navigation:\n  unseen_escape_looks_ahead: 2\n", "m.yaml")),
+               ConfigError);
   try {
     VigoPlannerConfig::fromConfig(
         parseConfigText("navigation:\n  replan_period_s: 0.1\n  typo: 2\n", "f.yaml"));
