@@ -44,6 +44,13 @@ planner:
     # 1680 against 1535 (static contacts 10 -> 6; results/vigo_plus.md).
     hull_face_margin_m: 0.05
     stuck_escape_s: 1.0           # at rest with every replan failing for 1 s: escape, nothing moving near or not
+    # An escape whose way crosses space the map has never observed faces its way (no look, no
+    # keep: vigo_planner.h), so that the camera sees the wall it may fly into; escapes through
+    # seen space keep the camera on the people. Found with true people known beside the drone
+    # (corridor goal 7: escapes into the unseen right wall). Kept by a rule written before
+    # fresh runs: crowd runs 500-539 and paper runs 300-339, 1564 of 1680 against 1558
+    # (static contacts 10 -> 6; results/vigo_plus.md).
+    unseen_escape_looks_ahead: true
     yaw_to_goal: false            # face the travel direction (facing the goal measured worse)
     fallback_path: astar          # re-plan from an A* path when the straight path ends in static collision
   optimizer:

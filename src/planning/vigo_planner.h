@@ -80,7 +80,9 @@ struct VigoPlannerConfig {
   // escapes into walls nobody had seen: corridor goal 7, an escape 60 deg off the heading at
   // cruise speed while the keep held the camera on the people, its static check passing
   // until 0.02 s before the contact. Facing the way lets the map see the wall in time; an
-  // escape through seen space keeps the camera on the people it flees.
+  // escape through seen space keeps the camera on the people it flees. Kept in vigo_plus by
+  // fresh runs: crowd.yaml runs 500-539 and paper.yaml runs 300-339, 1564 of 1680 against 1558
+  // (results/vigo_plus.md).
   bool unseen_escape_looks_ahead{false};
   // Contingency instead of a hold (ours): when no escape passes the checks and holding where
   // the drone is would come within this predicted clearance of a moving obstacle (over the
