@@ -74,7 +74,7 @@ struct VigoPlannerConfig {
   // the keep would hold the camera on the person it flees while the way into space the view
   // has not seen stays unseen.
   bool escape_looks_ahead{false};
-  // Ours (off): the same, only for an escape whose straight way crosses space the map has
+  // Ours (vigo_plus): the same, only for an escape whose straight way crosses space the map has
   // never observed (the escape_seen_first test). With the people known beside and behind the
   // drone (true people within +-90 deg, or a rig), most contacts left in crowd.yaml were
   // escapes into walls nobody had seen: corridor goal 7, an escape 60 deg off the heading at
