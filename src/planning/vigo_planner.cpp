@@ -288,9 +288,10 @@ void VigoPlanner::tick(const PlannerInput& raw_input) {
     if (flown_.empty() || step >= kRetreatSampleM) {
       flown_.push_back(p);
       flown_length_m_ += step;
-      while (flown_.size() > 2 && flown_length_m_ - (flown_[1] - flown_[0]).head<2>().norm() >=
-                                      config_.escape_retreat_m) {
-        flown_length_m_ -= (flown_[1] - flown_[0]).head<2>().norm();
+      while (flown_.size() > 2) {  // drop the oldest while the rest still spans the length
+        const double oldest = (flown_[1] - flown_[0]).head<2>().norm();
+        if (flown_length_m_ - oldest < config_.escape_retreat_m) break;
+        flown_length_m_ -= oldest;
         flown_.pop_front();
       }
     }

@@ -203,10 +203,10 @@ TEST(VigoPlanner, IsDeterministic) {
   for (std::size_t i = 0; i < oa.flown.size(); ++i) ASSERT_EQ(oa.flown[i], ob.flown[i]) << i;
 }
 
-TEST(VigoPlanner, HoldsWhenNoTrajectoryIsPossible) {
-  GridMap map(Vec3(-3, -6, 0), Vec3(22, 12, 3), 0.1, 0.3);
-  map.addBox(Box3{Vec3(3, 0, 1.5), Vec3(0.4, 12.0, 3.0)});  // wall across the whole map
-  VigoPlanner planner(VigoPlannerConfig::fromConfig(vigoYaml()));
+// One tick of `planner` at rest at (0, 0, 1), facing +x, its goal (8, 0, 1), with `people` as
+// the obstacle list; returns the input it was given (for later ticks).
+PlannerInput tickOnceAtTheOrigin(VigoPlanner& planner, const StaticMapView& map,
+                                 const std::vector<DynamicObstacle>& people = {}) {
   VehicleState s;
   s.position = Vec3(0, 0, 1);
   planner.reset(s, Vec3(8, 0, 1));
@@ -214,7 +214,16 @@ TEST(VigoPlanner, HoldsWhenNoTrajectoryIsPossible) {
   in.state = s;
   in.map = &map;
   in.goal = Vec3(8, 0, 1);
+  in.obstacles = people;
   planner.tick(in);
+  return in;
+}
+
+TEST(VigoPlanner, HoldsWhenNoTrajectoryIsPossible) {
+  GridMap map(Vec3(-3, -6, 0), Vec3(22, 12, 3), 0.1, 0.3);
+  map.addBox(Box3{Vec3(3, 0, 1.5), Vec3(0.4, 12.0, 3.0)});  // wall across the whole map
+  VigoPlanner planner(VigoPlannerConfig::fromConfig(vigoYaml()));
+  PlannerInput in = tickOnceAtTheOrigin(planner, map);
   EXPECT_FALSE(planner.setpoint(0.0).has_value());
   EXPECT_EQ(planner.stats().failures, 1);
   EXPECT_FALSE(planner.lastFailure().empty());
@@ -293,19 +302,11 @@ TEST(VigoPlanner, FliesTheClearestEscapeInsteadOfHoldingWhenNoneIsSafe) {
 double firstEscapeBearing(const VigoPlannerConfig& cfg, const StaticMapView& map,
                           const std::vector<DynamicObstacle>& people) {
   VigoPlanner planner(cfg);
-  VehicleState s;
-  s.position = Vec3(0, 0, 1);  // facing +x, the goal direction
-  planner.reset(s, Vec3(8, 0, 1));
-  PlannerInput in;
-  in.state = s;
-  in.map = &map;
-  in.goal = Vec3(8, 0, 1);
-  in.obstacles = people;
-  planner.tick(in);
+  tickOnceAtTheOrigin(planner, map, people);
   EXPECT_GT(planner.stats().failures, 0);
   const auto& traj = planner.trajectory();
   if (!traj) return std::nan("");
-  const Vec3 d = traj->position(traj->duration()) - s.position;
+  const Vec3 d = traj->position(traj->duration()) - Vec3(0, 0, 1);
   return std::abs(std::atan2(d.y(), d.x())) * 180.0 / M_PI;
 }
 
@@ -418,15 +419,7 @@ TEST(VigoPlanner, EscapesThroughSeenSpaceFirst) {
 // ahead (NaN: none).
 double escapeHeadingOff(const VigoPlannerConfig& cfg, const StaticMapView& map) {
   VigoPlanner planner(cfg);
-  VehicleState s;
-  s.position = Vec3(0, 0, 1);
-  planner.reset(s, Vec3(8, 0, 1));
-  PlannerInput in;
-  in.state = s;
-  in.map = &map;
-  in.goal = Vec3(8, 0, 1);
-  in.obstacles = twoPeopleAhead();
-  planner.tick(in);
+  tickOnceAtTheOrigin(planner, map, twoPeopleAhead());
   const auto& traj = planner.trajectory();
   if (!traj) return std::nan("");
   const double t = 0.95 * traj->duration();
