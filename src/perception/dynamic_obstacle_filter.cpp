@@ -114,7 +114,8 @@ bool DynamicObstacleFilter::isPersonShaped(const Box3& box, const ViewCut& cut) 
   const bool side_relief =
       cfg_.view_cut_sides ||
       (cfg_.moved_in_relief == DynamicObstacleFilterConfig::MovedInRelief::Sides && movedIn(cut));
-  const bool cut_width = side_relief && std::min(cut.left, cut.right) < m;
+  const bool cut_width =
+      (side_relief && std::min(cut.left, cut.right) < m) || cut.occluded_left || cut.occluded_right;
   const double wx = box.size.x(), wy = box.size.y(), h = box.size.z();
   if ((!cut_height && h < cfg_.height_limit_lower_m) || h > cfg_.height_limit_upper_m) return false;
   const double rx = wx / h, ry = wy / h;

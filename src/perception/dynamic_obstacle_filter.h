@@ -118,6 +118,10 @@ struct ViewCut {
   // evidence (MapDepthFusionConfig::moved_in_window_s, FusedObstacle::movedInFraction).
   // Negative: not measured.
   double moved_in{-1.0};
+  // Neither a cut by the image: an occluder borders the box on that side
+  // (MapDepthFusionConfig::occluder_jump_m), so its widths are only lower bounds.
+  bool occluded_left{false};
+  bool occluded_right{false};
 };
 
 // What the filter reads and writes in a track.

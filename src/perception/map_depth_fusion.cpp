@@ -34,6 +34,7 @@ MapDepthFusionConfig MapDepthFusionConfig::fromConfig(const ConfigNode& node) {
                    "side_cut_edge_gap_px",
                    "moved_in_window_s",
                    "moved_in_max_range_m",
+                   "occluder_jump_m",
                    "side_cut_moved_in_fraction"});
   if (node.has("footprint")) {
     const std::string s = node.getString("footprint");
@@ -52,6 +53,7 @@ MapDepthFusionConfig MapDepthFusionConfig::fromConfig(const ConfigNode& node) {
       node.getIntInRange("side_cut_edge_gap_px", 1, 1000, c.side_cut_edge_gap_px);
   c.moved_in_window_s = node.getInRange("moved_in_window_s", 0.0, 60.0, c.moved_in_window_s);
   c.moved_in_max_range_m = node.getNonNegative("moved_in_max_range_m", c.moved_in_max_range_m);
+  c.occluder_jump_m = node.getInRange("occluder_jump_m", 0.0, 100.0, c.occluder_jump_m);
   c.side_cut_moved_in_fraction =
       node.getInRange("side_cut_moved_in_fraction", 0.0, 1.0, c.side_cut_moved_in_fraction);
   if (c.side_cut_moved_in_fraction > 0.0 && c.moved_in_window_s <= 0.0)
@@ -459,6 +461,52 @@ bool MapDepthFusion::uncutEdgeIsSilhouette(const FusedObstacle& f, const DepthFr
     if (jump) ++edges;
   }
   return rows > 0 && 2 * edges >= rows;
+}
+
+bool MapDepthFusion::sideIsOccluded(const FusedObstacle& f, const DepthFrame& frame,
+                                    bool left) const {
+  const CameraIntrinsics& in = frame.intrinsics;
+  Vec3 lo, hi;
+  pointRegion(f.box, lo, hi);
+  // From the far side outward across the proposal's columns: the last pixel of the box met is
+  // its outermost one on this side.
+  const int step = left ? -1 : 1;
+  const int u_from = std::clamp(left ? f.proposal.u_max : f.proposal.u_min, 0, in.width - 1);
+  const int u_to = std::clamp(left ? f.proposal.u_min : f.proposal.u_max, 0, in.width - 1);
+  const int v0 = std::max(0, f.proposal.v_min), v1 = std::min(in.height - 1, f.proposal.v_max);
+  int rows = 0, occluded = 0;
+  for (int v = v0; v <= v1; v += 4) {
+    int edge = -1;
+    double edge_d = 0.0;
+    for (int u = u_from; u != u_to + step; u += step) {
+      const double d = frame.at(u, v);
+      if (d > 0.0 && !outside(pixelPoint(frame, u, v, d), lo, hi)) {
+        edge = u;
+        edge_d = d;
+      }
+    }
+    if (edge < 0) continue;
+    ++rows;
+    for (int k = 1; k <= MapDepthFusionConfig::kOccluderGapPx; ++k) {
+      const int u = edge + k * step;
+      if (u < 0 || u >= in.width) break;  // the image's side, not an occluder
+      const double d = frame.at(u, v);
+      if (d > 0.0) {
+        if (d <= edge_d - cfg_.occluder_jump_m) ++occluded;
+        break;
+      }
+    }
+  }
+  return rows > 0 && 2 * occluded >= rows;
+}
+
+void MapDepthFusion::markOccludedSides(std::vector<FusedObstacle>& fused,
+                                       const DepthFrame& frame) const {
+  if (cfg_.occluder_jump_m <= 0.0) return;
+  for (FusedObstacle& f : fused) {
+    f.occluded_left = sideIsOccluded(f, frame, true);
+    f.occluded_right = sideIsOccluded(f, frame, false);
+  }
 }
 
 void MapDepthFusion::completeSideCuts(std::vector<FusedObstacle>& fused,

@@ -119,6 +119,18 @@ struct MapDepthFusionConfig {
   // and the layers in front of it are hit and freed by turns.
   double moved_in_window_s{0.0};
   double moved_in_max_range_m{3.5};
+  // Ours: the sides of a box that an occluder cuts. A person half hidden behind a pillar, a
+  // tree or another person shows only the part beside the occluder, 0.15-0.3 m of its 0.5 m,
+  // and the shape test's lower width bounds call it no person for as long as it stays there
+  // (crowd.yaml corridor goal 1, runs 9 and 11: 0.7 s in full view, 4 m away, every frame).
+  // A side of the box's proposal is occluded when, on at least half of the rows sampled, the
+  // first valid pixel within kOccluderGapPx beyond the box's outermost pixel on that side is
+  // at least occluder_jump_m nearer than it: something in front hides what continues there.
+  // Such a side is, for the shape test, a cut like the image's top or bottom: the widths are
+  // only lower bounds (ViewCut::occluded_left / occluded_right; the border gate and the
+  // side-cut completion do not read it). 0: off.
+  double occluder_jump_m{0.0};
+  static constexpr int kOccluderGapPx = 4;
 
   static MapDepthFusionConfig fromConfig(const ConfigNode& node);
 };
@@ -130,6 +142,9 @@ struct FusedObstacle {
   // ones freed within the window (both 0 when not measured).
   int hit_voxels{0};
   int moved_in_voxels{0};
+  // occluder_jump_m: a nearer surface borders the box's proposal on that side.
+  bool occluded_left{false};
+  bool occluded_right{false};
   double movedInFraction() const {
     return hit_voxels > 0 ? static_cast<double>(moved_in_voxels) / hit_voxels : 0.0;
   }
@@ -149,6 +164,8 @@ class MapDepthFusion {
   void refineFootprints(std::vector<FusedObstacle>& fused, const DepthFrame& frame) const;
   // The completion of boxes the image's side cuts (side_cut_width_m; a no-op when off).
   void completeSideCuts(std::vector<FusedObstacle>& fused, const DepthFrame& frame) const;
+  // The sides an occluder cuts (occluder_jump_m; a no-op when off).
+  void markOccludedSides(std::vector<FusedObstacle>& fused, const DepthFrame& frame) const;
   // The moved-in evidence of each box at `time_s` (moved_in_window_s; a no-op when off).
   void measureMovedIn(std::vector<FusedObstacle>& fused, const OccupancyMap& map,
                       const Vec3& camera_position, double time_s) const;
@@ -162,6 +179,8 @@ class MapDepthFusion {
   // Whether the uncut edge of a box the image's side cuts is a silhouette
   // (side_cut_edge_jump_m).
   bool uncutEdgeIsSilhouette(const FusedObstacle& f, const DepthFrame& frame, bool left_cut) const;
+  // Whether the left (or the right) side of fused box `f` is occluded (occluder_jump_m).
+  bool sideIsOccluded(const FusedObstacle& f, const DepthFrame& frame, bool left) const;
   void squareFootprint(double x0, double x1, double y0, double y1, const Vec3& camera_position,
                        Box3& box) const;
   MapDepthFusionConfig cfg_;

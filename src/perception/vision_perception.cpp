@@ -36,6 +36,8 @@ void mergeAcrossCameras(std::vector<RigBox>& boxes, double gap_m) {
         a.cut.top = std::max(a.cut.top, b.cut.top);
         a.cut.bottom = std::max(a.cut.bottom, b.cut.bottom);
         a.cut.moved_in = std::max(a.cut.moved_in, b.cut.moved_in);  // either view's evidence
+        a.cut.occluded_left = a.cut.occluded_left || b.cut.occluded_left;
+        a.cut.occluded_right = a.cut.occluded_right || b.cut.occluded_right;
         boxes.erase(boxes.begin() + static_cast<std::ptrdiff_t>(j));
         merged = true;
       }
@@ -49,6 +51,7 @@ bool VisionPerception::detectIn(const DepthFrame& frame, int camera, std::vector
   std::vector<FusedObstacle> fused =
       fusion_.refine(proposals, map_, &cleaner_, frame.world_T_camera.translation());
   fusion_.refineFootprints(fused, frame);
+  fusion_.markOccludedSides(fused, frame);
   // The evidence is measured on the box as the voxels give it, before a side cut is completed.
   fusion_.measureMovedIn(fused, map_, frame.world_T_camera.translation(), frame.time_s);
   fusion_.completeSideCuts(fused, frame);
@@ -57,7 +60,8 @@ bool VisionPerception::detectIn(const DepthFrame& frame, int camera, std::vector
     out->push_back(
         {f.box,
          {p.u_min, frame.intrinsics.width - 1 - p.u_max, p.v_min,
-          frame.intrinsics.height - 1 - p.v_max, f.hit_voxels > 0 ? f.movedInFraction() : -1.0},
+          frame.intrinsics.height - 1 - p.v_max, f.hit_voxels > 0 ? f.movedInFraction() : -1.0,
+          f.occluded_left, f.occluded_right},
          camera});
   }
   if (keep) {

@@ -134,6 +134,9 @@ TEST(FusionBias, UnknownOptionsAreRejected) {
   YAML::Node t;
   t["point_trim_fraction"] = 0.5;
   EXPECT_THROW(MapDepthFusionConfig::fromConfig(ConfigNode(t, "test.yaml", "")), ConfigError);
+  YAML::Node o;
+  o["occluder_jump_m"] = -0.3;
+  EXPECT_THROW(MapDepthFusionConfig::fromConfig(ConfigNode(o, "test.yaml", "")), ConfigError);
 }
 
 }  // namespace

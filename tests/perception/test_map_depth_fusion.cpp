@@ -143,5 +143,64 @@ TEST(MapDepthFusion, ASliverIsCompletedOnlyWithMovedInEvidence) {
   EXPECT_TRUE(stayed[0].box.size.isApprox(person.fused[0].box.size));
 }
 
+// occluder_jump_m (ours): a person at (4, 0) whose right half (y < 0) a nearer pillar hides
+// from a level camera at the origin looking along +x shows 0.25 m of its 0.5 m width (image
+// columns 294-320; the pillar's face at x = 2 fills columns 320-436). The fused box of that
+// part fails the shape test's width bounds. Its right side borders the nearer pillar, so it
+// is a cut there: the widths are lower bounds and the box is a person. A pole of the same
+// 0.25 m standing free has no occluded side and stays no person.
+struct HalfHiddenPerson {
+  explicit HalfHiddenPerson(bool pillar) {
+    std::vector<Box3> scene{test::groundSlab(), test::makeBox(Vec3(6, -6, 0), Vec3(6.2, 6, 2.5))};
+    scene.push_back(pillar ? test::personBox(4.0, 0.0)
+                           : test::makeBox(Vec3(3.75, 0.0, 0.0), Vec3(4.25, 0.25, 1.8)));
+    if (pillar) scene.push_back(test::makeBox(Vec3(2.0, -0.6, 0.0), Vec3(2.3, 0.0, 2.5)));
+    frame = test::renderDepth(scene, test::levelCameraPose(Vec3(0, 0, 1), 0.0), 0.0);
+    FusedObstacle f;  // the visible face of the visible part, squared as vigo_plus does
+    f.box = test::makeBox(Vec3(3.75, 0.0, 0.0), Vec3(4.0, 0.25, 1.8));
+    f.proposal.u_min = 290;
+    f.proposal.u_max = 324;  // the u-depth box reaches a few of the pillar's columns
+    f.proposal.v_min = 160;
+    f.proposal.v_max = 340;
+    fused.push_back(f);
+  }
+  FusedObstacle marked(double jump_m) const {
+    MapDepthFusionConfig c = test::plusPerceptionStruct().map_depth_fusion;
+    c.occluder_jump_m = jump_m;
+    std::vector<FusedObstacle> out = fused;
+    MapDepthFusion(c).markOccludedSides(out, frame);
+    return out[0];
+  }
+  static bool personShaped(const FusedObstacle& f) {
+    ViewCut cut;  // well inside the view
+    cut.occluded_left = f.occluded_left;
+    cut.occluded_right = f.occluded_right;
+    return DynamicObstacleFilter(test::plusPerceptionStruct().dynamic_filter)
+        .isPersonShaped(f.box, cut);
+  }
+  DepthFrame frame;
+  std::vector<FusedObstacle> fused;
+};
+
+TEST(MapDepthFusion, APersonHalfHiddenByAPillarIsCutThereNotThin) {
+  const HalfHiddenPerson s(true);
+  const FusedObstacle off = s.marked(0.0);
+  EXPECT_FALSE(off.occluded_left || off.occluded_right);
+  EXPECT_FALSE(HalfHiddenPerson::personShaped(off));  // 0.25 m wide: too thin without the key
+  const FusedObstacle on = s.marked(0.3);
+  EXPECT_TRUE(on.occluded_right);  // the pillar, 1.75 m nearer
+  EXPECT_FALSE(on.occluded_left);  // the wall beyond, farther
+  EXPECT_TRUE(HalfHiddenPerson::personShaped(on));
+  // A nearer surface that is not nearer by the jump is no occluder.
+  EXPECT_FALSE(s.marked(2.0).occluded_right);
+}
+
+TEST(MapDepthFusion, AThinPoleStandingFreeHasNoOccludedSide) {
+  const HalfHiddenPerson s(false);
+  const FusedObstacle on = s.marked(0.3);
+  EXPECT_FALSE(on.occluded_left || on.occluded_right);
+  EXPECT_FALSE(HalfHiddenPerson::personShaped(on));
+}
+
 }  // namespace
 }  // namespace vigo
