@@ -52,6 +52,7 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
                     "keep_in_view_max_deg",
                     "keep_side_cut_in_view",
                     "avoid_side_cut_movers",
+                    "side_cut_yield_speed_mps",
                     "hull_margin_m",
                     "hull_face_margin_m",
                     "hull_half_width_m",
@@ -117,6 +118,8 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
         nav.getInRange("keep_in_view_max_deg", 0.0, 180.0, c.keep_in_view_max_deg);
     c.keep_side_cut_in_view = nav.getBool("keep_side_cut_in_view", c.keep_side_cut_in_view);
     c.avoid_side_cut_movers = nav.getBool("avoid_side_cut_movers", c.avoid_side_cut_movers);
+    c.side_cut_yield_speed_mps =
+        nav.getNonNegative("side_cut_yield_speed_mps", c.side_cut_yield_speed_mps);
     c.hull_margin_m = nav.getInRange("hull_margin_m", 0.0, 1.0, c.hull_margin_m);
     c.hull_face_margin_m = nav.getInRange("hull_face_margin_m", 0.0, 1.0, c.hull_face_margin_m);
     c.hull_half_width_m = nav.getInRange("hull_half_width_m", 0.01, 5.0, c.hull_half_width_m);
@@ -450,6 +453,15 @@ void VigoPlanner::addClosingSideCutMovers(PlannerInput& input) {
   }
 }
 
+bool VigoPlanner::sideCutMoverCloses(const PlannerInput& input) const {
+  const Vec2 v = input.state.velocity.head<2>();
+  for (const DynamicObstacle& o : input.side_cut_movers) {
+    const Vec2 d = (o.position - input.state.position).head<2>();
+    if (d.norm() <= config_.look_range_m && closesOn(o, d, v)) return true;
+  }
+  return false;
+}
+
 void VigoPlanner::addTrailingCopies(std::vector<DynamicObstacle>& obstacles) const {
   appendCopiesOfMovers(obstacles, [&](const DynamicObstacle& o, DynamicObstacle& copy) {
     copy.position.head<2>() -= config_.trail_ghost_s * o.velocity.head<2>();
@@ -499,7 +511,15 @@ void VigoPlanner::plan(const PlannerInput& input) {
     finishPlan(input, wall_start, true, "");
     return;
   }
-  const auto initial = initialControlPoints(start, local_goal, config_);
+  const VigoPlannerConfig* path_config = &config_;
+  VigoPlannerConfig yielding;
+  if (config_.side_cut_yield_speed_mps > 0.0 && sideCutMoverCloses(input)) {
+    yielding = config_;
+    yielding.cruise_speed_mps =
+        std::min(config_.cruise_speed_mps, config_.side_cut_yield_speed_mps);
+    path_config = &yielding;
+  }
+  const auto initial = initialControlPoints(start, local_goal, *path_config);
   if (!initial) {
     finishPlan(input, wall_start, false, "B-spline fit of the initial path failed");
     return;

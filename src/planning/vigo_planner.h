@@ -200,6 +200,14 @@ struct VigoPlannerConfig {
   // Ours (off): the same side-cut movers, where they close on the drone, are avoided as moving
   // obstacles too (at least a person's 0.5 m footprint: the view hides the rest of it).
   bool avoid_side_cut_movers{false};
+  // Ours (off): yield to a side-cut mover. While one of those movers closes on the drone within
+  // look_range_m, each replan's initial path cruises at no more than this speed, so that a
+  // person on a collision course at constant bearing passes ahead of the drone instead of
+  // meeting it (braking turns the bearing; it needs neither the person's shape nor a good
+  // estimate of its motion, which a sliver at the image's side does not give). Found in
+  // paper.yaml corridor goal 1 (runs 1, 14, 17, 19: person_1 at the image's left edge for
+  // 1.2 s while it closed, every vote static). 0: off.
+  double side_cut_yield_speed_mps{0.0};
   // Ours (off): the hull's corners. The map inflates each occupied voxel by a square of
   // ceil(half size / resolution) voxels (0.3 m for the 0.5 m hull), which clears the hull
   // only while it is aligned with the map's axes; turned by 45 deg its corners reach its
@@ -359,6 +367,8 @@ class VigoPlanner : public Planner {
   // avoid_side_cut_movers: the side-cut movers of `input` that close on the drone, appended to
   // its obstacles.
   static void addClosingSideCutMovers(PlannerInput& input);
+  // side_cut_yield_speed_mps: whether a side-cut mover closes on the drone within look_range_m.
+  bool sideCutMoverCloses(const PlannerInput& input) const;
   // trail_ghost_s: a trailing copy of every moving obstacle, appended to `obstacles`.
   void addTrailingCopies(std::vector<DynamicObstacle>& obstacles) const;
   // turn_back_copy_range_m: a turned-back copy of every receding obstacle near `drone`.

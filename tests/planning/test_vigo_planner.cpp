@@ -957,6 +957,33 @@ TEST(VigoPlanner, AvoidsASideCutMoverThatClosesOnIt) {
   EXPECT_TRUE(planned(true, sliding).empty());
 }
 
+// side_cut_yield_speed_mps (ours): while a side-cut mover closes on the drone within
+// look_range_m, the plan cruises at no more than the yield speed; a sliding one (the visible part
+// of a wall at the image's side), one beyond the range, or any without the key leaves the
+// cruise speed alone.
+TEST(VigoPlanner, YieldsToASideCutMoverThatClosesOnIt) {
+  const GridMap map = forestMap({});
+  const auto speedAt1s = [&](double yield, const DynamicObstacle& mover) {
+    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+    cfg.side_cut_yield_speed_mps = yield;
+    StartedPlanner started(cfg, map, 10.0);
+    started.in.state.velocity = Vec3(1.0, 0.0, 0.0);
+    started.in.side_cut_movers.push_back(mover);
+    started.planner.tick(started.in);
+    return started.planner.setpoint(1.0)->velocity.norm();
+  };
+  DynamicObstacle crossing = person(3, Vec3(3.0, 2.0, 0.9), Vec3(0.0, -1.0, 0.0));
+  crossing.size.head<2>() = Vec2(0.1, 0.1);
+  EXPECT_LT(speedAt1s(0.5, crossing), 0.65);
+  EXPECT_GT(speedAt1s(0.0, crossing), 1.2);
+  DynamicObstacle sliding = crossing;
+  sliding.velocity = Vec3(1.0, 0.0, 0.0);
+  EXPECT_GT(speedAt1s(0.5, sliding), 1.2);
+  DynamicObstacle far = crossing;
+  far.position = Vec3(6.0, 3.0, 0.9);  // 6.7 m: beyond the 4 m look range
+  EXPECT_GT(speedAt1s(0.5, far), 1.2);
+}
+
 // look_only_approaching (ours): the look turns toward a remembered person walking toward the
 // drone, not toward one walking away (the heading then stays along the way).
 TEST(VigoPlanner, LooksOnlyTowardARememberedPersonThatApproaches) {
@@ -1297,6 +1324,9 @@ TEST(VigoPlannerConfig, UnknownKeysAndBadValuesThrow) {
             1.5);
   EXPECT_THROW(VigoPlannerConfig::fromConfig(
                    parseConfigText("navigation:\n  escape_retreat_m: -0.5\n", "k.yaml")),
+               ConfigError);
+  EXPECT_THROW(VigoPlannerConfig::fromConfig(
+                   parseConfigText("navigation:\n  side_cut_yield_speed_mps: -1\n", "m.yaml")),
                ConfigError);
   EXPECT_EQ(VigoPlannerConfig::fromConfig(
                 parseConfigText("navigation:\n  escape_retreat_m: 3\n", "l.yaml"))
