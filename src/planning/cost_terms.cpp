@@ -126,7 +126,10 @@ RecedingHorizonField::RecedingHorizonField(const std::vector<DynamicObstacle>& o
     const double len = reach.norm();
     // The apex must lie outside the circle for tangent lines to exist; otherwise the hull
     // is the circle itself (also the "w/o RH" ablation).
-    if (params.use_prediction && len > s.radius * (1.0 + 1e-9)) {
+    if (params.use_prediction && params.tube && len > 1e-12) {
+      s.axis = reach / len;
+      s.length = len;
+    } else if (params.use_prediction && !params.tube && len > s.radius * (1.0 + 1e-9)) {
       s.cone = true;
       s.axis = reach / len;
       s.normal = Vec2(-s.axis.y(), s.axis.x());
@@ -141,7 +144,9 @@ double RecedingHorizonField::penetration(std::size_t k, const Vec3& p, Vec3* gra
   const Shape& s = shapes_[k];
   if (grad != nullptr) grad->setZero();
   if (p.z() < s.z_lo || p.z() > s.z_hi) return -s.radius;
-  const Vec2 q = p.head<2>() - s.center;
+  Vec2 q = p.head<2>() - s.center;
+  // The tube: measured from the nearest point of the segment O_0 O_k.
+  if (s.length > 0.0) q -= std::clamp(q.dot(s.axis), 0.0, s.length) * s.axis;
   const double dist = q.norm();
   if (s.cone) {
     const double x = q.dot(s.axis), y = q.dot(s.normal);

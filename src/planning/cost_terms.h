@@ -66,6 +66,14 @@ struct RecedingHorizonParams {
   // and below. false: planar, every height (the paper's 2D circles, the released code).
   bool vertical_band{false};
   double vertical_margin_m{0.5};
+  // Ours (off; with use_prediction): the unsafe region is the tube (capsule) of the full safe
+  // radius r along the whole prediction, from O_0 to O_k, instead of the paper's cone whose
+  // radius shrinks to 0 at O_k. This is the field the released code builds: its discs' margin
+  // d_n = (1 - f n/N) d_dyn uses an integer n/N, so every disc but the last has the full margin
+  // (reference notes, J_dyn); the released code sums a penalty per disc, the tube takes the
+  // union. Penetration: r minus the distance to the segment O_0 O_k. Just ahead of a walking
+  // person the cone leaves little room; a plan crossing there meets the person at the margin.
+  bool tube{false};
 };
 
 // The receding-horizon distance field of a set of moving obstacles. For each obstacle the
@@ -97,6 +105,7 @@ class RecedingHorizonField {
     Vec2 center{Vec2::Zero()};
     double radius{0.0};
     bool cone{false};          // apex outside the circle
+    double length{0.0};        // tube: |O_k - O_0| (0: the circle alone)
     Vec2 axis{Vec2::UnitX()};  // unit O_0 -> O_k
     Vec2 normal{Vec2::UnitY()};
     double cos_phi{1.0};  // phi: angle at O_0 between the axis and the tangent point

@@ -85,7 +85,7 @@ ReguideConfig ReguideConfig::fromConfig(const ConfigNode& optimizer, const Confi
     const ConfigNode& d = dynamic;
     d.expectKeys({"enabled", "use_prediction", "prediction_horizon_s", "safety_distance_m",
                   "obstacle_radius", "vertical_band", "vertical_margin_m", "check",
-                  "check_horizon_s", "collision_margin_m", "check_step_s"});
+                  "check_horizon_s", "collision_margin_m", "check_step_s", "field_shape"});
     c.dynamic_enabled = d.getBool("enabled", c.dynamic_enabled);
     c.field.use_prediction = d.getBool("use_prediction", c.field.use_prediction);
     c.field.prediction_horizon_s =
@@ -100,6 +100,10 @@ ReguideConfig ReguideConfig::fromConfig(const ConfigNode& optimizer, const Confi
     c.field.radius =
         radius == "min_half_width" ? ObstacleRadius::kMinHalfWidth : ObstacleRadius::kHalfDiagonal;
     c.field.vertical_band = d.getBool("vertical_band", c.field.vertical_band);
+    const std::string shape = d.getString("field_shape", c.field.tube ? "tube" : "cone");
+    if (shape != "cone" && shape != "tube")
+      d.at("field_shape").fail("expected 'cone' or 'tube', got '" + shape + "'");
+    c.field.tube = shape == "tube";
     c.field.vertical_margin_m = d.getNonNegative("vertical_margin_m", c.field.vertical_margin_m);
     const std::string check = d.getString(
         "check", c.dynamic_check == DynamicCheckMode::kCurrent

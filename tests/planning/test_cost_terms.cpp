@@ -190,6 +190,56 @@ TEST(RecedingHorizonField, CircleOnlyIgnoresThePrediction) {
   EXPECT_NEAR(circle.penetration(0, behind, nullptr), cone.penetration(0, behind, nullptr), 1e-12);
 }
 
+// tube (ours, the released field's shape): the full safe radius along the whole prediction.
+// Just before the apex the cone is a thin tip; the tube is as deep there as beside the person.
+// Its depth is r minus the distance to the segment O_0 O_k, and its gradient matches finite
+// differences.
+TEST(RecedingHorizonField, TheTubeKeepsTheFullRadiusAlongThePrediction) {
+  RecedingHorizonParams params;
+  params.prediction_horizon_s = 2.0;
+  params.safety_distance_m = 0.8;
+  params.radius = ObstacleRadius::kHalfDiagonal;
+  const DynamicObstacle o = walker(Vec3(0, 0, 0.9), Vec3(1.0, 0.0, 0));  // apex at (2, 0)
+  const RecedingHorizonField cone({o}, params);
+  params.tube = true;
+  const RecedingHorizonField tube({o}, params);
+  const double r = 0.5 * std::sqrt(0.5) + 0.8;
+  // 1.8 m ahead, 0.6 m aside: outside the cone's tip (0.14 m wide there), inside the tube.
+  const Vec3 ahead(1.8, 0.6, 1.0);
+  EXPECT_LT(cone.penetration(0, ahead, nullptr), 0.0);
+  EXPECT_NEAR(tube.penetration(0, ahead, nullptr), r - 0.6, 1e-12);
+  // Beyond the apex: measured from it. Behind the person: the circle, as the cone.
+  EXPECT_NEAR(tube.penetration(0, Vec3(2.5, 0.0, 1.0), nullptr), r - 0.5, 1e-12);
+  // A walker slower than r / T has no cone beyond its circle; the tube still reaches ahead.
+  const DynamicObstacle slow = walker(Vec3(0, 0, 0.9), Vec3(0.5, 0.0, 0));  // apex at (1, 0)
+  params.tube = false;
+  EXPECT_LT(RecedingHorizonField({slow}, params).penetration(0, Vec3(1.0, 1.0, 1.0), nullptr), 0.0);
+  params.tube = true;
+  EXPECT_NEAR(RecedingHorizonField({slow}, params).penetration(0, Vec3(1.0, 1.0, 1.0), nullptr),
+              r - 1.0, 1e-12);
+  const Vec3 behind(-0.5, 0.3, 1.0);
+  EXPECT_NEAR(tube.penetration(0, behind, nullptr), cone.penetration(0, behind, nullptr), 1e-12);
+  Rng rng(13);
+  int checked = 0;
+  for (int k = 0; k < 200; ++k) {
+    const Vec3 p(rng.uniform(-1.5, 2.5), rng.uniform(-1.5, 1.5), 1.0);
+    if (std::abs(p.y()) < 1e-3 || tube.penetration(0, p, nullptr) <= 0.0) continue;
+    ++checked;
+    Vec3 g = Vec3::Zero();
+    tube.penetration(0, p, &g);
+    const double h = 1e-7;
+    Vec3 fd;
+    for (int d = 0; d < 3; ++d) {
+      Vec3 a = p, c = p;
+      a[d] += h;
+      c[d] -= h;
+      fd[d] = (tube.penetration(0, a, nullptr) - tube.penetration(0, c, nullptr)) / (2 * h);
+    }
+    EXPECT_LT((g - fd).norm() / std::max(fd.norm(), 1e-8), 1e-5) << p.transpose();
+  }
+  EXPECT_GT(checked, 30);
+}
+
 TEST(RecedingHorizonField, GradientInBothCasesAndNearBoundaries) {
   RecedingHorizonParams params;
   params.prediction_horizon_s = 2.0;
