@@ -129,6 +129,18 @@ RecedingHorizonField::RecedingHorizonField(const std::vector<DynamicObstacle>& o
     if (params.use_prediction && params.tube && len > 1e-12) {
       s.axis = reach / len;
       s.length = len;
+    } else if (params.use_prediction && params.end_margin_m >= 0.0) {
+      const double end = std::min(s.radius, obstacleRadius(o, params.radius) + params.end_margin_m);
+      // The end circle must reach out of the safe circle for tangent lines to exist.
+      if (len + end > s.radius * (1.0 + 1e-9) && len > 1e-12) {
+        s.frustum = true;
+        s.axis = reach / len;
+        s.normal = Vec2(-s.axis.y(), s.axis.x());
+        s.end_radius = end;
+        s.end_offset = len;
+        s.cos_phi = (s.radius - end) / len;  // the tangent points' angle from the axis
+        s.sin_phi = std::sqrt(std::max(0.0, 1.0 - s.cos_phi * s.cos_phi));
+      }
     } else if (params.use_prediction && !params.tube && len > s.radius * (1.0 + 1e-9)) {
       s.cone = true;
       s.axis = reach / len;
@@ -148,6 +160,23 @@ double RecedingHorizonField::penetration(std::size_t k, const Vec3& p, Vec3* gra
   // The tube: measured from the nearest point of the segment O_0 O_k.
   if (s.length > 0.0) q -= std::clamp(q.dot(s.axis), 0.0, s.length) * s.axis;
   const double dist = q.norm();
+  if (s.frustum) {
+    // Beyond the end circle's tangent points (as seen from O_k): the end circle. Within the
+    // safe circle's tangent sector and not there: the tangent line on the point's side, whose
+    // outward normal (the radius to both tangent points) is nb. Else the safe circle.
+    const Vec2 qe = q - s.end_offset * s.axis;
+    const double de = qe.norm();
+    if (qe.dot(s.axis) >= de * s.cos_phi) {
+      if (grad != nullptr && de > 1e-12) grad->head<2>() = -qe / de;
+      return s.end_radius - de;
+    }
+    if (q.dot(s.axis) >= dist * s.cos_phi) {
+      const double side = q.dot(s.normal) >= 0.0 ? 1.0 : -1.0;
+      const Vec2 nb = s.cos_phi * s.axis + side * s.sin_phi * s.normal;
+      if (grad != nullptr) grad->head<2>() = -nb;
+      return s.radius - q.dot(nb);
+    }
+  }
   if (s.cone) {
     const double x = q.dot(s.axis), y = q.dot(s.normal);
     // Inside the angular sector A O_0 B (|angle| <= phi): case 2, distance to the tangent

@@ -74,6 +74,13 @@ struct RecedingHorizonParams {
   // union. Penetration: r minus the distance to the segment O_0 O_k. Just ahead of a walking
   // person the cone leaves little room; a plan crossing there meets the person at the margin.
   bool tube{false};
+  // Ours (off; with use_prediction, not with tube): the unsafe region is the hull of the safe
+  // circle at O_0 and, at O_k, the circle of the obstacle radius plus end_margin_m (the plan
+  // check's collision margin) instead of the paper's point: the margin for an unsure prediction
+  // shrinks with time, the bodies of the person and the drone do not. A walker slower than
+  // r / T (the cone's apex inside its circle: no reach ahead at all) still reaches ahead by
+  // T |v| plus its end radius; a fast one gets a band narrower than the tube. Negative: off.
+  double end_margin_m{-1.0};
 };
 
 // The receding-horizon distance field of a set of moving obstacles. For each obstacle the
@@ -106,6 +113,9 @@ class RecedingHorizonField {
     double radius{0.0};
     bool cone{false};          // apex outside the circle
     double length{0.0};        // tube: |O_k - O_0| (0: the circle alone)
+    bool frustum{false};       // end_margin_m: the hull of this circle and the end circle
+    double end_radius{0.0};    // frustum: the radius at O_k
+    double end_offset{0.0};    // frustum: |O_k - O_0|
     Vec2 axis{Vec2::UnitX()};  // unit O_0 -> O_k
     Vec2 normal{Vec2::UnitY()};
     double cos_phi{1.0};  // phi: angle at O_0 between the axis and the tangent point

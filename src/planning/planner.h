@@ -47,6 +47,8 @@ struct PlannerDiagnostics {
   struct Cone {
     double horizon_s{0.0};
     double margin_m{0.0};
+    bool tube{false};           // RecedingHorizonParams::tube
+    double end_margin_m{-1.0};  // RecedingHorizonParams::end_margin_m (negative: the cone)
   };
   std::optional<Cone> cone;
   // The last planning call as a replay must give it, and what it produced.

@@ -60,6 +60,7 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
                     "escape_seen_first",
                     "escape_looks_ahead",
                     "unseen_escape_looks_ahead",
+                    "unseen_plan_looks_ahead",
                     "look_only_approaching",
                     "look_covers_most",
                     "scan_amplitude_deg",
@@ -128,6 +129,7 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
     c.escape_looks_ahead = nav.getBool("escape_looks_ahead", c.escape_looks_ahead);
     c.unseen_escape_looks_ahead =
         nav.getBool("unseen_escape_looks_ahead", c.unseen_escape_looks_ahead);
+    c.unseen_plan_looks_ahead = nav.getBool("unseen_plan_looks_ahead", c.unseen_plan_looks_ahead);
     c.look_only_approaching = nav.getBool("look_only_approaching", c.look_only_approaching);
     c.look_covers_most = nav.getBool("look_covers_most", c.look_covers_most);
     c.scan_amplitude_deg = nav.getInRange("scan_amplitude_deg", 0.0, 90.0, c.scan_amplitude_deg);
@@ -537,7 +539,15 @@ void VigoPlanner::plan(const PlannerInput& input) {
     escapeOrFail(input, start, start_yaw, wall_start, result.failure);
     return;
   }
-  setTrajectory(result.trajectory, map, now, start_yaw);
+  bool look_around = true;
+  if (config_.unseen_plan_looks_ahead) {
+    const BsplineTrajectory& traj = result.trajectory;
+    const double until = std::min(traj.duration(), VigoPlannerConfig::kUnseenPlanCheckS);
+    const int n = std::max(1, static_cast<int>(std::ceil(until / 0.05)));
+    for (int i = 1; i <= n && look_around; ++i)
+      look_around = !map.isUnknown(traj.position(until * i / n));
+  }
+  setTrajectory(result.trajectory, map, now, start_yaw, look_around);
   finishPlan(input, wall_start, true, "");
 }
 
@@ -1105,7 +1115,7 @@ PlannerDiagnostics VigoPlanner::diagnostics() const {
   for (const GuidePair& g : last_plan_.guides) d.guides.push_back({g.point, g.direction});
   const RecedingHorizonParams& field = config_.optimizer.field;
   d.cone = PlannerDiagnostics::Cone{field.use_prediction ? field.prediction_horizon_s : 0.0,
-                                    field.safety_distance_m};
+                                    field.safety_distance_m, field.tube, field.end_margin_m};
   PlannerDiagnostics::Call call;
   call.start = last_plan_.start;
   call.start_yaw = last_plan_.start_yaw;

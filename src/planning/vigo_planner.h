@@ -84,6 +84,13 @@ struct VigoPlannerConfig {
   // fresh runs: crowd.yaml runs 500-539 and paper.yaml runs 300-339, 1564 of 1680 against 1558
   // (results/vigo_plus.md).
   bool unseen_escape_looks_ahead{false};
+  // Ours (off): the same for every plan. While a new plan's first kUnseenPlanCheckS crosses space
+  // the map has never observed, the look and the keep do not turn the heading from the travel
+  // direction. Found with field_shape frustum, whose plans swerve beside a walker (crowd.yaml
+  // corridor goal 5 run 17: 48 deg right, into never-observed space by the right wall, while
+  // the keep held the camera 70 deg left, on the person).
+  bool unseen_plan_looks_ahead{false};
+  static constexpr double kUnseenPlanCheckS = 1.0;
   // Contingency instead of a hold (ours): when no escape passes the checks and holding where
   // the drone is would come within this predicted clearance of a moving obstacle (over the
   // prediction horizon, time-aligned), fly the escape attempt whose last optimizer pass is

@@ -44,37 +44,51 @@ struct Overlay {
   std::vector<PlannerDiagnostics::Guide> guides;
   double horizon_s{2.0};
   double margin_m{0.0};
+  // The field's shape (RecedingHorizonParams): the end circle's margin at the predicted
+  // position; negative: the paper's cone (a point there), kTubeEnd: the tube (the full radius).
+  double end_margin_m{-1.0};
   double plan_z{1.0};
 };
+constexpr double kTubeEnd = -2.0;
 
-// The predicted cone of an obstacle (paper Sec. III-D) as a closed outline at height z: the
-// circle around its current position and the tangents to the apex position + horizon * velocity.
+// The predicted region of an obstacle (paper Sec. III-D) as a closed outline at height z: the
+// hull of the circle around its current position and the end circle at position + horizon *
+// velocity (of radius 0 for the paper's cone, the full radius for the tube, the obstacle radius
+// plus end_margin_m for the frustum).
 std::vector<Vec3> coneOutline(const DynamicObstacle& o, double horizon_s, double margin_m,
-                              double z) {
-  const double r = 0.5 * std::hypot(o.size.x(), o.size.y()) + margin_m;
+                              double end_margin_m, double z) {
+  const double half_diag = 0.5 * std::hypot(o.size.x(), o.size.y());
+  const double r = half_diag + margin_m;
+  const double r_end = end_margin_m == kTubeEnd ? r
+                       : end_margin_m < 0.0     ? 0.0
+                                                : std::min(r, half_diag + end_margin_m);
   const Vec2 c = o.position.head<2>();
   const Vec2 apex = c + horizon_s * o.velocity.head<2>();
   const Vec2 d = apex - c;
   const double dist = d.norm();
   constexpr int kSegments = 48;
   std::vector<Vec3> out;
-  if (dist <= r + 1e-6) {
+  if (dist + r_end <= r + 1e-6) {
     for (int k = 0; k <= kSegments; ++k) {
       const double a = 2 * M_PI * k / kSegments;
       out.emplace_back(c.x() + r * std::cos(a), c.y() + r * std::sin(a), z);
     }
     return out;
   }
-  // Tangent points sit at +-acos(r / dist) from the direction to the apex; the outline runs
-  // apex -> tangent -> the far arc -> the other tangent -> apex.
+  // The tangent points sit at +-acos((r - r_end) / dist) from the direction to the end circle;
+  // the outline runs along the far arc of the start circle, then the near arc of the end one.
   const double base = std::atan2(d.y(), d.x());
-  const double half = std::acos(r / dist);
-  out.emplace_back(apex.x(), apex.y(), z);
+  const double half = std::acos((r - r_end) / dist);
   for (int k = 0; k <= kSegments; ++k) {
     const double a = base + half + (2 * M_PI - 2 * half) * k / kSegments;
     out.emplace_back(c.x() + r * std::cos(a), c.y() + r * std::sin(a), z);
   }
-  out.emplace_back(apex.x(), apex.y(), z);
+  const int end_segments = r_end > 0.0 ? kSegments / 2 : 0;
+  for (int k = 0; k <= end_segments; ++k) {
+    const double a = base - half + (end_segments > 0 ? 2 * half * k / end_segments : 0.0);
+    out.emplace_back(apex.x() + r_end * std::cos(a), apex.y() + r_end * std::sin(a), z);
+  }
+  out.push_back(out.front());
   return out;
 }
 
@@ -159,7 +173,8 @@ cv::Mat topDownInset(const World& world, const VehicleState& s, const Overlay& o
                   kTrueMover, 1, cv::LINE_AA);
   for (const auto& o : ov.tracks) {
     std::vector<cv::Point> cone;
-    for (const Vec3& p : coneOutline(o, ov.horizon_s, ov.margin_m, 0.0)) cone.push_back(pxv(p));
+    for (const Vec3& p : coneOutline(o, ov.horizon_s, ov.margin_m, ov.end_margin_m, 0.0))
+      cone.push_back(pxv(p));
     cv::polylines(img, cone, false, kCone, 1, cv::LINE_AA);
     cv::rectangle(img, px(o.position.x() - 0.5 * o.size.x(), o.position.y() + 0.5 * o.size.y()),
                   px(o.position.x() + 0.5 * o.size.x(), o.position.y() - 0.5 * o.size.y()), kTrack,
@@ -252,6 +267,7 @@ cv::Mat EpisodeVideoWriter::compose(const DepthFrame& frame, World& world,
   if (style_.cones_from_planner && planned.cone) {
     ov.horizon_s = planned.cone->horizon_s;
     ov.margin_m = planned.cone->margin_m;
+    ov.end_margin_m = planned.cone->tube ? kTubeEnd : planned.cone->end_margin_m;
   }
 
   cv::Mat out(size_, CV_8UC3, cv::Scalar(0, 0, 0));
@@ -262,7 +278,8 @@ cv::Mat EpisodeVideoWriter::compose(const DepthFrame& frame, World& world,
   chase_->render(s.position, s.yaw(), &chase);
   chase.copyTo(left);
   for (const auto& o : ov.tracks) {
-    drawPolyline3d(left, *chase_, coneOutline(o, ov.horizon_s, ov.margin_m, ov.plan_z), kCone, 1);
+    drawPolyline3d(left, *chase_,
+                   coneOutline(o, ov.horizon_s, ov.margin_m, ov.end_margin_m, ov.plan_z), kCone, 1);
     const auto c = boxCorners(o.position, o.size);
     for (const auto& [a, b] : kBoxEdges) drawPolyline3d(left, *chase_, {c[a], c[b]}, kTrack, 2);
     if (const auto top = chase_->project(o.position + Vec3(0, 0, 0.5 * o.size.z() + 0.15))) {

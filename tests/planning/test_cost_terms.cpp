@@ -240,6 +240,65 @@ TEST(RecedingHorizonField, TheTubeKeepsTheFullRadiusAlongThePrediction) {
   EXPECT_GT(checked, 30);
 }
 
+// end_margin_m (ours, field_shape frustum): the hull of the safe circle and, at the predicted
+// position, the collision circle (obstacle radius + the check's margin). Its depth lies between
+// the cone's and the tube's; a slow walker, whose cone is its circle alone, still reaches ahead;
+// the gradient matches finite differences.
+TEST(RecedingHorizonField, TheFrustumShrinksToTheCollisionCircle) {
+  RecedingHorizonParams params;
+  params.prediction_horizon_s = 2.0;
+  params.safety_distance_m = 0.8;
+  params.radius = ObstacleRadius::kHalfDiagonal;
+  const DynamicObstacle o = walker(Vec3(0, 0, 0.9), Vec3(1.0, 0.0, 0));  // O_k at (2, 0)
+  const RecedingHorizonField cone({o}, params);
+  RecedingHorizonParams tube_params = params;
+  tube_params.tube = true;
+  const RecedingHorizonField tube({o}, tube_params);
+  params.end_margin_m = 0.45;
+  const RecedingHorizonField frustum({o}, params);
+  const double half = 0.5 * std::sqrt(0.5), r = half + 0.8, end = half + 0.45;
+  EXPECT_NEAR(frustum.penetration(0, Vec3(2.0, 0.0, 1.0), nullptr), end, 1e-12);
+  EXPECT_NEAR(frustum.penetration(0, Vec3(2.5, 0.0, 1.0), nullptr), end - 0.5, 1e-12);
+  EXPECT_NEAR(frustum.penetration(0, Vec3(-0.5, 0.3, 1.0), nullptr), r - std::hypot(0.5, 0.3),
+              1e-12);
+  const Vec3 ahead(1.8, 0.6, 1.0);
+  const double dc = cone.penetration(0, ahead, nullptr),
+               df = frustum.penetration(0, ahead, nullptr);
+  EXPECT_LT(dc, 0.0);
+  EXPECT_GT(df, 0.0);
+  EXPECT_LT(df, tube.penetration(0, ahead, nullptr));
+  // A walker at 0.5 m/s: the cone is its circle; the frustum reaches 1 m + the end radius ahead.
+  const DynamicObstacle slow = walker(Vec3(0, 0, 0.9), Vec3(0.5, 0.0, 0));
+  RecedingHorizonParams cone_params = params;
+  cone_params.end_margin_m = -1.0;
+  EXPECT_LT(RecedingHorizonField({slow}, cone_params).penetration(0, Vec3(1.5, 0, 1), nullptr),
+            0.0);
+  EXPECT_NEAR(RecedingHorizonField({slow}, params).penetration(0, Vec3(1.5, 0, 1), nullptr),
+              end - 0.5, 1e-12);
+  Rng rng(17);
+  int checked = 0;
+  for (const DynamicObstacle& w : {o, slow}) {
+    const RecedingHorizonField f({w}, params);
+    for (int k = 0; k < 200; ++k) {
+      const Vec3 p(rng.uniform(-1.5, 3.0), rng.uniform(-1.5, 1.5), 1.0);
+      if (std::abs(p.y()) < 1e-3 || f.penetration(0, p, nullptr) <= 0.0) continue;
+      ++checked;
+      Vec3 g = Vec3::Zero();
+      f.penetration(0, p, &g);
+      const double h = 1e-7;
+      Vec3 fd;
+      for (int d = 0; d < 3; ++d) {
+        Vec3 a = p, c = p;
+        a[d] += h;
+        c[d] -= h;
+        fd[d] = (f.penetration(0, a, nullptr) - f.penetration(0, c, nullptr)) / (2 * h);
+      }
+      EXPECT_LT((g - fd).norm() / std::max(fd.norm(), 1e-8), 1e-5) << p.transpose();
+    }
+  }
+  EXPECT_GT(checked, 60);
+}
+
 TEST(RecedingHorizonField, GradientInBothCasesAndNearBoundaries) {
   RecedingHorizonParams params;
   params.prediction_horizon_s = 2.0;

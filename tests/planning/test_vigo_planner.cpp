@@ -590,7 +590,7 @@ TEST(VigoPlanner, RemembersOnlyObstaclesReportedLongEnough) {
 // The same with a walker whose state at time t is walkerAt(t) (it may turn).
 // The loop of both: `perceive` fills each tick's input (time, state, map and goal are set)
 // from the time and the flown state.
-void flyFrom0To10(VigoPlanner& planner, const GridMap& map,
+void flyFrom0To10(VigoPlanner& planner, const StaticMapView& map,
                   const std::function<void(double, const VehicleState&, PlannerInput&)>& perceive,
                   double until_s, const std::function<void(double, const VehicleState&)>& each) {
   VehicleState state;
@@ -614,7 +614,7 @@ void flyFrom0To10(VigoPlanner& planner, const GridMap& map,
   }
 }
 
-void flyWithMotion(VigoPlanner& planner, const GridMap& map,
+void flyWithMotion(VigoPlanner& planner, const StaticMapView& map,
                    const std::function<DynamicObstacle(double)>& walkerAt, double visible_until_s,
                    double until_s,
                    const std::function<void(double, const VehicleState&)>& each = nullptr) {
@@ -626,7 +626,7 @@ void flyWithMotion(VigoPlanner& planner, const GridMap& map,
       until_s, each);
 }
 
-void flyWithWalker(VigoPlanner& planner, const GridMap& map, const DynamicObstacle& walker,
+void flyWithWalker(VigoPlanner& planner, const StaticMapView& map, const DynamicObstacle& walker,
                    double visible_until_s, double until_s,
                    const std::function<void(double, const VehicleState&)>& each = nullptr) {
   const auto at = [&](double t) {
@@ -857,6 +857,36 @@ TEST(VigoPlanner, KeepsAPersonSeenCloseByInView) {
   EXPECT_LT(std::abs(not_keeping), 10.0);
   const DynamicObstacle standing = person(2, Vec3(2.5, 1.2, 0.9), Vec3(0.0, 0.0, 0.0));
   EXPECT_LT(std::abs(yawAfter(standing, 25.0)), 10.0);
+}
+
+// unseen_plan_looks_ahead (ours): the keep in view turns the heading toward a person walking
+// beside the way; where the plan's first second crosses space the map has never observed (here
+// everything beyond x = 0.5 m), the key keeps the heading on the travel direction instead. Where
+// the map has observed the way, the keep turns as before.
+TEST(VigoPlanner, FacesAPlanThroughUnseenSpace) {
+  const GridMap grid = forestMap({});
+  class UnseenAhead : public StaticMapView {
+   public:
+    explicit UnseenAhead(const GridMap& base) : base_(base) {}
+    double resolution() const override { return base_.resolution(); }
+    bool isInflatedOccupied(const Vec3& p) const override { return base_.isInflatedOccupied(p); }
+    bool isOccupied(const Vec3& p) const override { return base_.isOccupied(p); }
+    bool isUnknown(const Vec3& p) const override { return p.x() > 0.5; }
+
+   private:
+    const GridMap& base_;
+  } unseen(grid);
+  const auto yawAfter = [&](const StaticMapView& map, bool key) {
+    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+    cfg.look_offset_deg = 0.0;
+    cfg.unseen_plan_looks_ahead = key;
+    VigoPlanner planner(cfg);
+    flyWithWalker(planner, map, person(1, Vec3(2.5, 1.2, 0.9), Vec3(0.0, 0.8, 0.0)), 10.0, 1.5);
+    return planner.setpoint(1.5)->yaw * 180.0 / M_PI;
+  };
+  EXPECT_GT(yawAfter(unseen, false), 15.0);
+  EXPECT_LT(std::abs(yawAfter(unseen, true)), 10.0);
+  EXPECT_GT(yawAfter(grid, true), 15.0);
 }
 
 // look_covers_most (ours): one person walks along on the left of the way, the nearest, and
@@ -1328,6 +1358,22 @@ TEST(VigoPlannerConfig, UnknownKeysAndBadValuesThrow) {
   EXPECT_THROW(VigoPlannerConfig::fromConfig(
                    parseConfigText("navigation:\n  side_cut_yield_speed_mps: -1\n", "m.yaml")),
                ConfigError);
+  EXPECT_TRUE(VigoPlannerConfig::fromConfig(
+                  parseConfigText("navigation:\n  unseen_plan_looks_ahead: true\n", "n.yaml"))
+                  .unseen_plan_looks_ahead);
+  EXPECT_THROW(VigoPlannerConfig::fromConfig(
+                   parseConfigText("navigation:\n  unseen_plan_looks_ahead: 3\n", "o.yaml")),
+               ConfigError);
+  EXPECT_THROW(VigoPlannerConfig::fromConfig(
+                   parseConfigText("dynamic_cost:\n  field_shape: blob\n", "p.yaml")),
+               ConfigError);
+  const VigoPlannerConfig frustum = VigoPlannerConfig::fromConfig(parseConfigText(
+      "dynamic_cost:\n  field_shape: frustum\n  collision_margin_m: 0.4\n", "q.yaml"));
+  EXPECT_DOUBLE_EQ(frustum.optimizer.field.end_margin_m, 0.4);  // the check's collision circle
+  EXPECT_FALSE(frustum.optimizer.field.tube);
+  EXPECT_TRUE(VigoPlannerConfig::fromConfig(
+                  parseConfigText("dynamic_cost:\n  field_shape: tube\n", "r.yaml"))
+                  .optimizer.field.tube);
   EXPECT_EQ(VigoPlannerConfig::fromConfig(
                 parseConfigText("navigation:\n  escape_retreat_m: 3\n", "l.yaml"))
                 .escape_retreat_m,
