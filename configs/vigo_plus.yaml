@@ -51,6 +51,11 @@ planner:
     # fresh runs: crowd runs 500-539 and paper runs 300-339, 1564 of 1680 against 1558
     # (static contacts 10 -> 6; results/vigo_plus.md).
     unseen_escape_looks_ahead: true
+    # Every plan whose first second crosses never-observed space faces its way too (the look
+    # and the keep wait), so that a plan swerving beside a walker sees the wall it swerves to.
+    # Kept with the frustum below, by a rule written before fresh runs: crowd runs 540-579 and
+    # paper runs 340-379, 1557 of 1680 against 1551 (results/vigo_plus.md, results/rules/).
+    unseen_plan_looks_ahead: true
     yaw_to_goal: false            # face the travel direction (facing the goal measured worse)
     fallback_path: astar          # re-plan from an A* path when the straight path ends in static collision
   optimizer:
@@ -67,6 +72,11 @@ planner:
     check: predicted              # time-aligned check against the linear predictions
     check_horizon_s: 1.5
     collision_margin_m: 0.45      # robot radius and a little slack
+    # The field shrinks from the safe circle to the check's collision circle at the predicted
+    # position, not to a point (cost_terms.h): the paper's cone has no reach ahead for a person
+    # slower than r / T (0.58 m/s here, so for every person of paper.yaml). Kept with the
+    # heading key above (the same rule and windows).
+    field_shape: frustum
 
 perception:
   occupancy_map:

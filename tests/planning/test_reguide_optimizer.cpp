@@ -129,8 +129,11 @@ ConeResult personWalkingAcross(VigoPlannerConfig rh) {
 
 TEST(ReguideOptimizer, PersonWalkingAcrossBendsAwayFromThePredictedCone) {
   // The paper's method (its check looks at the current position only, so the cone cost does
-  // the work) and ours (the time-aligned check also raises the dynamic weight).
-  for (const VigoPlannerConfig& cfg : {defaultConfig(), plusConfig()}) {
+  // the work) and ours with the paper's cone (the time-aligned check also raises the dynamic
+  // weight).
+  VigoPlannerConfig plus_cone = plusConfig();
+  plus_cone.optimizer.field.end_margin_m = -1.0;
+  for (const VigoPlannerConfig& cfg : {defaultConfig(), plus_cone}) {
     const ConeResult r = personWalkingAcross(cfg);
     EXPECT_GT(r.pen_circle, 0.2) << "the circle-only trajectory should cut through the cone";
     // The cubic penalty is soft: a small residual depth remains, far below the circle-only one.
@@ -140,6 +143,13 @@ TEST(ReguideOptimizer, PersonWalkingAcrossBendsAwayFromThePredictedCone) {
     EXPECT_LT(r.pen_circle_now, 0.1);
     EXPECT_GT(std::abs(r.y_at_4), 0.25);  // bends away where it crosses the person's line
   }
+  // vigo_plus's frustum (ours) is a larger region, ending in the collision circle 2 m on: the
+  // soft cost leaves a deeper residual in it (0.38 m), still under half the circle-only
+  // trajectory's (0.89 m), and the plan bends farther away (y = 0.92 m where it crosses).
+  const ConeResult f = personWalkingAcross(plusConfig());
+  EXPECT_LT(f.pen_rh, 0.6 * f.pen_circle);
+  EXPECT_LT(f.pen_rh_now, 0.1);
+  EXPECT_GT(std::abs(f.y_at_4), 0.6);
 }
 
 // C_control keeps the limits at the nominal knot interval: a diagonal path at the cruise

@@ -275,6 +275,16 @@ TEST(VigoPlanner, EscapesAPersonWalkingAtItWhenPlanningFails) {
   EXPECT_LT(h.min_person_distance, 0.2);
 }
 
+// The vigo_plus that the dropped keys below were measured against: its field the paper's cone
+// (field_shape: frustum came later). With the frustum the drone already keeps 1.5-1.8 m from
+// the walkers of the trailing-copy and turned-back tests without any copy, which leaves those
+// keys nothing to show.
+VigoPlannerConfig vigoPlusWithTheCone() {
+  VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+  cfg.optimizer.field.end_margin_m = -1.0;
+  return cfg;
+}
+
 // The goal is walled off and a person walks at the drone from 1.8 m ahead at 1.5 m/s: no
 // escape keeps the 0.8 m safety distance within the second it has, so every escape fails its
 // dynamic check. Without the contingency (vigo_plus today) the drone holds and is walked into;
@@ -284,7 +294,7 @@ TEST(VigoPlanner, FliesTheClearestEscapeInsteadOfHoldingWhenNoneIsSafe) {
   GridMap map(Vec3(-6, -6, 0), Vec3(22, 12, 3), 0.1, 0.3);
   map.addBox(Box3{Vec3(3, 0, 1.5), Vec3(0.4, 12.0, 3.0)});  // wall across the whole map
   const DynamicObstacle walker = person(1, Vec3(1.8, 0.0, 0.9), Vec3(-1.5, 0.0, 0.0));
-  VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+  VigoPlannerConfig cfg = vigoPlusWithTheCone();
   ASSERT_EQ(cfg.contingency_clearance_m, 0.0);
   VigoPlanner holding(cfg);
   const Outcome h = fly(holding, map, Vec3(0, 0, 1), Vec3(8, 0, 1), {walker}, 3.0);
@@ -680,7 +690,7 @@ TEST(VigoPlanner, KeepsTheGroundAPersonJustWalkedClear) {
   const GridMap map = forestMap({});
   const DynamicObstacle walker = person(1, Vec3(2.5, -1.0, 0.9), Vec3(0.0, 1.0, 0.0));
   auto fly = [&](double trail_s, double* nearest_trail) {
-    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+    VigoPlannerConfig cfg = vigoPlusWithTheCone();
     cfg.trail_ghost_s = trail_s;
     cfg.keep_in_view_deg = 0.0;  // the heading along the way: the copies alone make the difference
     VigoPlanner planner(cfg);
@@ -695,7 +705,7 @@ TEST(VigoPlanner, KeepsTheGroundAPersonJustWalkedClear) {
   EXPECT_EQ(fly(0.5, &with), 2u);
   EXPECT_EQ(fly(0.0, &without), 1u);
   EXPECT_GT(with, without + 0.3);  // 2.0 m against 1.4 m
-  VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+  VigoPlannerConfig cfg = vigoPlusWithTheCone();
   cfg.trail_ghost_s = 0.5;
   StartedPlanner standing(cfg, map, 10.0);
   standing.in.obstacles.push_back(person(2, Vec3(4.0, 1.0, 0.9), Vec3(0.1, 0.0, 0.0)));
@@ -715,7 +725,7 @@ TEST(VigoPlanner, KeepsClearOfAPersonWhoMayTurnBack) {
     return person(1, Vec3(3.0, -0.5 + 1.0 * along, 0.9), Vec3(0.0, t < kTurnS ? 1.0 : -1.0, 0.0));
   };
   auto nearest = [&](double range_m) {
-    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+    VigoPlannerConfig cfg = vigoPlusWithTheCone();
     cfg.turn_back_copy_range_m = range_m;
     cfg.keep_in_view_deg = 0.0;  // the heading along the way: the copies alone make the difference
     VigoPlanner planner(cfg);
