@@ -424,80 +424,67 @@ void MapDepthFusion::pointRegion(const Box3& b, Vec3& lo, Vec3& hi) const {
   hi = Vec3(b.max().x() + cfg_.point_margin_m, b.max().y() + cfg_.point_margin_m, b.max().z());
 }
 
-bool MapDepthFusion::uncutEdgeIsSilhouette(const FusedObstacle& f, const DepthFrame& frame,
-                                           bool left_cut) const {
+std::vector<MapDepthFusion::EdgeRow> MapDepthFusion::edgeRows(const FusedObstacle& f,
+                                                              const DepthFrame& frame, int u_from,
+                                                              int u_to, int step,
+                                                              int gap_px) const {
   const CameraIntrinsics& in = frame.intrinsics;
   Vec3 lo, hi;
   pointRegion(f.box, lo, hi);
-  // From the cut side inward, across the proposal's columns (it holds the box's pixels).
-  const int step = left_cut ? 1 : -1;
-  const int u_from = left_cut ? 0 : in.width - 1;
-  const int u_to =
-      left_cut ? std::min(in.width - 1, f.proposal.u_max) : std::max(0, f.proposal.u_min);
   const int v0 = std::max(0, f.proposal.v_min), v1 = std::min(in.height - 1, f.proposal.v_max);
-  int rows = 0, edges = 0;
+  std::vector<EdgeRow> rows;
   for (int v = v0; v <= v1; v += 4) {
     int edge = -1;
-    double edge_d = 0.0;
+    EdgeRow row;
     for (int u = u_from; u != u_to + step; u += step) {
       const double d = frame.at(u, v);
       if (d > 0.0 && !outside(pixelPoint(frame, u, v, d), lo, hi)) {
         edge = u;
-        edge_d = d;
+        row.edge_d = d;
       }
     }
     if (edge < 0) continue;
-    ++rows;
-    bool jump = true;  // nothing valid beyond: open space behind the edge
-    for (int k = 1; k <= cfg_.side_cut_edge_gap_px; ++k) {
+    for (int k = 1; k <= gap_px; ++k) {
       const int u = edge + k * step;
       if (u < 0 || u >= in.width) break;
       const double d = frame.at(u, v);
       if (d > 0.0) {
-        jump = d >= edge_d + cfg_.side_cut_edge_jump_m;
+        row.beyond_d = d;
         break;
       }
     }
-    if (jump) ++edges;
+    rows.push_back(row);
   }
-  return rows > 0 && 2 * edges >= rows;
+  return rows;
+}
+
+bool MapDepthFusion::uncutEdgeIsSilhouette(const FusedObstacle& f, const DepthFrame& frame,
+                                           bool left_cut) const {
+  const int w = frame.intrinsics.width;
+  // From the cut side inward, across the proposal's columns (it holds the box's pixels).
+  const int u_from = left_cut ? 0 : w - 1;
+  const int u_to = left_cut ? std::min(w - 1, f.proposal.u_max) : std::max(0, f.proposal.u_min);
+  const auto rows = edgeRows(f, frame, u_from, u_to, left_cut ? 1 : -1, cfg_.side_cut_edge_gap_px);
+  // Nothing valid beyond the edge is open space behind it.
+  const auto edges = std::count_if(rows.begin(), rows.end(), [&](const EdgeRow& r) {
+    return r.beyond_d <= 0.0 || r.beyond_d >= r.edge_d + cfg_.side_cut_edge_jump_m;
+  });
+  return !rows.empty() && 2 * static_cast<std::size_t>(edges) >= rows.size();
 }
 
 bool MapDepthFusion::sideIsOccluded(const FusedObstacle& f, const DepthFrame& frame,
                                     bool left) const {
-  const CameraIntrinsics& in = frame.intrinsics;
-  Vec3 lo, hi;
-  pointRegion(f.box, lo, hi);
+  const int w = frame.intrinsics.width;
   // From the far side outward across the proposal's columns: the last pixel of the box met is
-  // its outermost one on this side.
-  const int step = left ? -1 : 1;
-  const int u_from = std::clamp(left ? f.proposal.u_max : f.proposal.u_min, 0, in.width - 1);
-  const int u_to = std::clamp(left ? f.proposal.u_min : f.proposal.u_max, 0, in.width - 1);
-  const int v0 = std::max(0, f.proposal.v_min), v1 = std::min(in.height - 1, f.proposal.v_max);
-  int rows = 0, occluded = 0;
-  for (int v = v0; v <= v1; v += 4) {
-    int edge = -1;
-    double edge_d = 0.0;
-    for (int u = u_from; u != u_to + step; u += step) {
-      const double d = frame.at(u, v);
-      if (d > 0.0 && !outside(pixelPoint(frame, u, v, d), lo, hi)) {
-        edge = u;
-        edge_d = d;
-      }
-    }
-    if (edge < 0) continue;
-    ++rows;
-    for (int k = 1; k <= MapDepthFusionConfig::kOccluderGapPx; ++k) {
-      const int u = edge + k * step;
-      if (u < 0 || u >= in.width) break;  // the image's side, not an occluder
-      const double d = frame.at(u, v);
-      if (d > 0.0) {
-        if (d <= edge_d - cfg_.occluder_jump_m) ++occluded;
-        break;
-      }
-    }
-  }
-  return rows > 0 && 2 * occluded >= rows;
+  // its outermost one on this side (nothing valid beyond it, or the image's side: no occluder).
+  const int u_from = std::clamp(left ? f.proposal.u_max : f.proposal.u_min, 0, w - 1);
+  const int u_to = std::clamp(left ? f.proposal.u_min : f.proposal.u_max, 0, w - 1);
+  const auto rows =
+      edgeRows(f, frame, u_from, u_to, left ? -1 : 1, MapDepthFusionConfig::kOccluderGapPx);
+  const auto occluded = std::count_if(rows.begin(), rows.end(), [&](const EdgeRow& r) {
+    return r.beyond_d > 0.0 && r.beyond_d <= r.edge_d - cfg_.occluder_jump_m;
+  });
+  return !rows.empty() && 2 * static_cast<std::size_t>(occluded) >= rows.size();
 }
 
 void MapDepthFusion::markOccludedSides(std::vector<FusedObstacle>& fused,

@@ -181,6 +181,16 @@ class MapDepthFusion {
   bool uncutEdgeIsSilhouette(const FusedObstacle& f, const DepthFrame& frame, bool left_cut) const;
   // Whether the left (or the right) side of fused box `f` is occluded (occluder_jump_m).
   bool sideIsOccluded(const FusedObstacle& f, const DepthFrame& frame, bool left) const;
+  // Per sampled row of `f`'s proposal (every 4th): the depth of the last pixel inside its point
+  // region met scanning from column u_from to u_to by `step` (+1 or -1), and of the first valid
+  // pixel within gap_px beyond it (0: none, or the image's side first). Rows without such a
+  // pixel are left out.
+  struct EdgeRow {
+    double edge_d{0.0};
+    double beyond_d{0.0};
+  };
+  std::vector<EdgeRow> edgeRows(const FusedObstacle& f, const DepthFrame& frame, int u_from,
+                                int u_to, int step, int gap_px) const;
   void squareFootprint(double x0, double x1, double y0, double y1, const Vec3& camera_position,
                        Box3& box) const;
   MapDepthFusionConfig cfg_;

@@ -190,6 +190,23 @@ TEST(RecedingHorizonField, CircleOnlyIgnoresThePrediction) {
   EXPECT_NEAR(circle.penetration(0, behind, nullptr), cone.penetration(0, behind, nullptr), 1e-12);
 }
 
+// The analytic gradient of obstacle 0's penetration at p against central differences; the
+// field is planar, so its z component is zero.
+void expectGradientMatchesFiniteDifferences(const RecedingHorizonField& field, const Vec3& p) {
+  Vec3 g = Vec3::Zero();
+  field.penetration(0, p, &g);
+  const double h = 1e-7;
+  Vec3 fd;
+  for (int d = 0; d < 3; ++d) {
+    Vec3 a = p, c = p;
+    a[d] += h;
+    c[d] -= h;
+    fd[d] = (field.penetration(0, a, nullptr) - field.penetration(0, c, nullptr)) / (2 * h);
+  }
+  EXPECT_LT((g - fd).norm() / std::max(fd.norm(), 1e-8), 1e-5) << p.transpose();
+  EXPECT_EQ(g.z(), 0.0);
+}
+
 // tube (ours, the released field's shape): the full safe radius along the whole prediction.
 // Just before the apex the cone is a thin tip; the tube is as deep there as beside the person.
 // Its depth is r minus the distance to the segment O_0 O_k, and its gradient matches finite
@@ -225,17 +242,7 @@ TEST(RecedingHorizonField, TheTubeKeepsTheFullRadiusAlongThePrediction) {
     const Vec3 p(rng.uniform(-1.5, 2.5), rng.uniform(-1.5, 1.5), 1.0);
     if (std::abs(p.y()) < 1e-3 || tube.penetration(0, p, nullptr) <= 0.0) continue;
     ++checked;
-    Vec3 g = Vec3::Zero();
-    tube.penetration(0, p, &g);
-    const double h = 1e-7;
-    Vec3 fd;
-    for (int d = 0; d < 3; ++d) {
-      Vec3 a = p, c = p;
-      a[d] += h;
-      c[d] -= h;
-      fd[d] = (tube.penetration(0, a, nullptr) - tube.penetration(0, c, nullptr)) / (2 * h);
-    }
-    EXPECT_LT((g - fd).norm() / std::max(fd.norm(), 1e-8), 1e-5) << p.transpose();
+    expectGradientMatchesFiniteDifferences(tube, p);
   }
   EXPECT_GT(checked, 30);
 }
@@ -283,17 +290,7 @@ TEST(RecedingHorizonField, TheFrustumShrinksToTheCollisionCircle) {
       const Vec3 p(rng.uniform(-1.5, 3.0), rng.uniform(-1.5, 1.5), 1.0);
       if (std::abs(p.y()) < 1e-3 || f.penetration(0, p, nullptr) <= 0.0) continue;
       ++checked;
-      Vec3 g = Vec3::Zero();
-      f.penetration(0, p, &g);
-      const double h = 1e-7;
-      Vec3 fd;
-      for (int d = 0; d < 3; ++d) {
-        Vec3 a = p, c = p;
-        a[d] += h;
-        c[d] -= h;
-        fd[d] = (f.penetration(0, a, nullptr) - f.penetration(0, c, nullptr)) / (2 * h);
-      }
-      EXPECT_LT((g - fd).norm() / std::max(fd.norm(), 1e-8), 1e-5) << p.transpose();
+      expectGradientMatchesFiniteDifferences(f, p);
     }
   }
   EXPECT_GT(checked, 60);
@@ -331,18 +328,7 @@ TEST(RecedingHorizonField, GradientInBothCasesAndNearBoundaries) {
     if (std::abs(q.dot(nrm)) < 1e-4) continue;
     if (field.penetration(0, p, nullptr) <= 0.0) continue;
     ++checked;
-    Vec3 g = Vec3::Zero();
-    field.penetration(0, p, &g);
-    const double h = 1e-7;
-    Vec3 fd;
-    for (int d = 0; d < 3; ++d) {
-      Vec3 a = p, c = p;
-      a[d] += h;
-      c[d] -= h;
-      fd[d] = (field.penetration(0, a, nullptr) - field.penetration(0, c, nullptr)) / (2 * h);
-    }
-    EXPECT_LT((g - fd).norm() / std::max(fd.norm(), 1e-8), 1e-5) << q.transpose();
-    EXPECT_EQ(g.z(), 0.0);
+    expectGradientMatchesFiniteDifferences(field, p);
   }
   EXPECT_GT(checked, 30);
 
