@@ -126,10 +126,10 @@ RecedingHorizonField::RecedingHorizonField(const std::vector<DynamicObstacle>& o
     const double len = reach.norm();
     // The apex must lie outside the circle for tangent lines to exist; otherwise the hull
     // is the circle itself (also the "w/o RH" ablation).
-    if (params.use_prediction && params.tube && len > 1e-12) {
+    if (params.use_prediction && params.shape == FieldShape::kTube && len > 1e-12) {
       s.axis = reach / len;
       s.length = len;
-    } else if (params.use_prediction && params.end_margin_m >= 0.0) {
+    } else if (params.use_prediction && params.shape == FieldShape::kFrustum) {
       const double end = std::min(s.radius, obstacleRadius(o, params.radius) + params.end_margin_m);
       // The end circle must reach out of the safe circle for tangent lines to exist.
       if (len + end > s.radius * (1.0 + 1e-9) && len > 1e-12) {
@@ -141,7 +141,8 @@ RecedingHorizonField::RecedingHorizonField(const std::vector<DynamicObstacle>& o
         s.cos_phi = (s.radius - end) / len;  // the tangent points' angle from the axis
         s.sin_phi = std::sqrt(std::max(0.0, 1.0 - s.cos_phi * s.cos_phi));
       }
-    } else if (params.use_prediction && !params.tube && len > s.radius * (1.0 + 1e-9)) {
+    } else if (params.use_prediction && params.shape == FieldShape::kCone &&
+               len > s.radius * (1.0 + 1e-9)) {
       s.cone = true;
       s.axis = reach / len;
       s.normal = Vec2(-s.axis.y(), s.axis.x());

@@ -56,6 +56,13 @@ enum class ObstacleRadius {
 };
 double obstacleRadius(const DynamicObstacle& o, ObstacleRadius form);
 
+// The unsafe region of one moving obstacle (RecedingHorizonParams::shape).
+enum class FieldShape {
+  kCone,     // the paper's: the safe circle at O_0 and its tangents to the point O_k
+  kTube,     // ours (the released field's shape): the full safe radius along O_0 O_k
+  kFrustum,  // ours: the safe circle at O_0 and the end circle of end_margin_m at O_k
+};
+
 // Parameters of the receding-horizon distance field (paper Sec. III-D).
 struct RecedingHorizonParams {
   double prediction_horizon_s{2.0};  // T: apex O_k = O_0 + T v
@@ -66,21 +73,20 @@ struct RecedingHorizonParams {
   // and below. false: planar, every height (the paper's 2D circles, the released code).
   bool vertical_band{false};
   double vertical_margin_m{0.5};
-  // Ours (off; with use_prediction): the unsafe region is the tube (capsule) of the full safe
-  // radius r along the whole prediction, from O_0 to O_k, instead of the paper's cone whose
-  // radius shrinks to 0 at O_k. This is the field the released code builds: its discs' margin
-  // d_n = (1 - f n/N) d_dyn uses an integer n/N, so every disc but the last has the full margin
-  // (reference notes, J_dyn); the released code sums a penalty per disc, the tube takes the
-  // union. Penetration: r minus the distance to the segment O_0 O_k. Just ahead of a walking
-  // person the cone leaves little room; a plan crossing there meets the person at the margin.
-  bool tube{false};
-  // Ours (off; with use_prediction, not with tube): the unsafe region is the hull of the safe
-  // circle at O_0 and, at O_k, the circle of the obstacle radius plus end_margin_m (the plan
-  // check's collision margin) instead of the paper's point: the margin for an unsure prediction
-  // shrinks with time, the bodies of the person and the drone do not. A walker slower than
-  // r / T (the cone's apex inside its circle: no reach ahead at all) still reaches ahead by
-  // T |v| plus its end radius; a fast one gets a band narrower than the tube. Negative: off.
-  double end_margin_m{-1.0};
+  // With use_prediction. kCone (the paper's): the radius shrinks to 0 at O_k.
+  // kTube (ours): the full safe radius r along the whole prediction, the hull of two equal
+  // circles. This is the field the released code builds: its discs' margin d_n = (1 - f n/N)
+  // d_dyn uses an integer n/N, so every disc but the last has the full margin (reference notes,
+  // J_dyn); the released code sums a penalty per disc, the tube takes the union. Just ahead of a
+  // walking person the cone leaves little room; a plan crossing there meets the person at the
+  // margin.
+  // kFrustum (ours): the hull of the safe circle at O_0 and, at O_k, the circle of the obstacle
+  // radius plus end_margin_m (the plan check's collision margin): the margin for an unsure
+  // prediction shrinks with time, the bodies of the person and the drone do not. A walker slower
+  // than r / T (the cone's apex inside its circle: no reach ahead at all) still reaches ahead by
+  // T |v| plus its end radius; a fast one gets a band narrower than the tube.
+  FieldShape shape{FieldShape::kCone};
+  double end_margin_m{0.0};  // kFrustum only
 };
 
 // The receding-horizon distance field of a set of moving obstacles. For each obstacle the
@@ -91,7 +97,10 @@ struct RecedingHorizonParams {
 //   case 2 (polygon A O_0 B O_k): dd = distance from P to the tangent line on P's side.
 // Planar: only x, y are used and the z gradient is zero.
 // The paper's linearly shrinking cone; the released code's integer division n/N makes the
-// radius constant except at the last sample (a tube), which is not reproduced here.
+// radius constant except at the last sample (a tube), which the paper's methods do not
+// reproduce (FieldShape::kTube is ours, off: r minus the distance to the segment O_0 O_k). The
+// frustum is the hull of the safe circle at O_0 and the end circle at O_k, with their common
+// tangents.
 class RecedingHorizonField {
  public:
   RecedingHorizonField() = default;
@@ -112,8 +121,8 @@ class RecedingHorizonField {
     Vec2 center{Vec2::Zero()};
     double radius{0.0};
     bool cone{false};          // apex outside the circle
-    double length{0.0};        // tube: |O_k - O_0| (0: the circle alone)
-    bool frustum{false};       // end_margin_m: the hull of this circle and the end circle
+    double length{0.0};        // kTube: |O_k - O_0| (0: the circle alone)
+    bool frustum{false};       // kFrustum: the hull of this circle and the end circle
     double end_radius{0.0};    // frustum: the radius at O_k
     double end_offset{0.0};    // frustum: |O_k - O_0|
     Vec2 axis{Vec2::UnitX()};  // unit O_0 -> O_k

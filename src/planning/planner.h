@@ -47,8 +47,10 @@ struct PlannerDiagnostics {
   struct Cone {
     double horizon_s{0.0};
     double margin_m{0.0};
-    bool tube{false};           // RecedingHorizonParams::tube
-    double end_margin_m{-1.0};  // RecedingHorizonParams::end_margin_m (negative: the cone)
+    // The margin of the circle the region ends in at the prediction (RecedingHorizonParams::
+    // shape): none for the paper's cone (a point), margin_m for the tube, the check's
+    // collision margin for the frustum.
+    std::optional<double> end_margin_m;
   };
   std::optional<Cone> cone;
   // The last planning call as a replay must give it, and what it produced.

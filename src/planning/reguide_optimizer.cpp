@@ -1,8 +1,10 @@
 #include "planning/reguide_optimizer.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <new>
+#include <utility>
 #include <vector>
 
 #include "planning/lbfgs_adapter.h"
@@ -83,7 +85,6 @@ ReguideConfig ReguideConfig::fromConfig(const ConfigNode& optimizer, const Confi
   }
   if (dynamic.valid()) {
     const ConfigNode& d = dynamic;
-    bool frustum = false;
     d.expectKeys({"enabled", "use_prediction", "prediction_horizon_s", "safety_distance_m",
                   "obstacle_radius", "vertical_band", "vertical_margin_m", "check",
                   "check_horizon_s", "collision_margin_m", "check_step_s", "field_shape"});
@@ -101,12 +102,18 @@ ReguideConfig ReguideConfig::fromConfig(const ConfigNode& optimizer, const Confi
     c.field.radius =
         radius == "min_half_width" ? ObstacleRadius::kMinHalfWidth : ObstacleRadius::kHalfDiagonal;
     c.field.vertical_band = d.getBool("vertical_band", c.field.vertical_band);
-    const std::string shape = d.getString(
-        "field_shape", c.field.tube ? "tube" : (c.field.end_margin_m >= 0.0 ? "frustum" : "cone"));
-    if (shape != "cone" && shape != "tube" && shape != "frustum")
-      d.at("field_shape").fail("expected 'cone', 'tube' or 'frustum', got '" + shape + "'");
-    c.field.tube = shape == "tube";
-    frustum = shape == "frustum";
+    static const std::array<std::pair<const char*, FieldShape>, 3> kShapes{
+        {{"cone", FieldShape::kCone},
+         {"tube", FieldShape::kTube},
+         {"frustum", FieldShape::kFrustum}}};
+    if (d.has("field_shape")) {
+      const std::string shape = d.getString("field_shape");
+      const auto it = std::find_if(kShapes.begin(), kShapes.end(),
+                                   [&](const auto& k) { return shape == k.first; });
+      if (it == kShapes.end())
+        d.at("field_shape").fail("expected 'cone', 'tube' or 'frustum', got '" + shape + "'");
+      c.field.shape = it->second;
+    }
     c.field.vertical_margin_m = d.getNonNegative("vertical_margin_m", c.field.vertical_margin_m);
     const std::string check = d.getString(
         "check", c.dynamic_check == DynamicCheckMode::kCurrent
@@ -125,7 +132,7 @@ ReguideConfig ReguideConfig::fromConfig(const ConfigNode& optimizer, const Confi
     c.dynamic_collision_margin_m =
         d.getNonNegative("collision_margin_m", c.dynamic_collision_margin_m);
     // The frustum's end circle is the check's collision circle.
-    c.field.end_margin_m = frustum ? c.dynamic_collision_margin_m : -1.0;
+    c.field.end_margin_m = c.dynamic_collision_margin_m;
     c.dynamic_check_step_s = d.getInRange("check_step_s", 0.005, 1.0, c.dynamic_check_step_s);
   }
   c.guide = GuidePointConfig::fromConfig(guide);

@@ -1114,8 +1114,11 @@ PlannerDiagnostics VigoPlanner::diagnostics() const {
   PlannerDiagnostics d;
   for (const GuidePair& g : last_plan_.guides) d.guides.push_back({g.point, g.direction});
   const RecedingHorizonParams& field = config_.optimizer.field;
+  std::optional<double> end_margin;
+  if (field.shape == FieldShape::kTube) end_margin = field.safety_distance_m;
+  if (field.shape == FieldShape::kFrustum) end_margin = field.end_margin_m;
   d.cone = PlannerDiagnostics::Cone{field.use_prediction ? field.prediction_horizon_s : 0.0,
-                                    field.safety_distance_m, field.tube, field.end_margin_m};
+                                    field.safety_distance_m, end_margin};
   PlannerDiagnostics::Call call;
   call.start = last_plan_.start;
   call.start_yaw = last_plan_.start_yaw;

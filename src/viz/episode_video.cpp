@@ -44,24 +44,19 @@ struct Overlay {
   std::vector<PlannerDiagnostics::Guide> guides;
   double horizon_s{2.0};
   double margin_m{0.0};
-  // The field's shape (RecedingHorizonParams): the end circle's margin at the predicted
-  // position; negative: the paper's cone (a point there), kTubeEnd: the tube (the full radius).
-  double end_margin_m{-1.0};
+  std::optional<double> end_margin_m;  // PlannerDiagnostics::Cone::end_margin_m
   double plan_z{1.0};
 };
-constexpr double kTubeEnd = -2.0;
 
 // The predicted region of an obstacle (paper Sec. III-D) as a closed outline at height z: the
 // hull of the circle around its current position and the end circle at position + horizon *
 // velocity (of radius 0 for the paper's cone, the full radius for the tube, the obstacle radius
 // plus end_margin_m for the frustum).
 std::vector<Vec3> coneOutline(const DynamicObstacle& o, double horizon_s, double margin_m,
-                              double end_margin_m, double z) {
+                              const std::optional<double>& end_margin_m, double z) {
   const double half_diag = 0.5 * std::hypot(o.size.x(), o.size.y());
   const double r = half_diag + margin_m;
-  const double r_end = end_margin_m == kTubeEnd ? r
-                       : end_margin_m < 0.0     ? 0.0
-                                                : std::min(r, half_diag + end_margin_m);
+  const double r_end = end_margin_m ? std::min(r, half_diag + *end_margin_m) : 0.0;
   const Vec2 c = o.position.head<2>();
   const Vec2 apex = c + horizon_s * o.velocity.head<2>();
   const Vec2 d = apex - c;
@@ -267,7 +262,7 @@ cv::Mat EpisodeVideoWriter::compose(const DepthFrame& frame, World& world,
   if (style_.cones_from_planner && planned.cone) {
     ov.horizon_s = planned.cone->horizon_s;
     ov.margin_m = planned.cone->margin_m;
-    ov.end_margin_m = planned.cone->tube ? kTubeEnd : planned.cone->end_margin_m;
+    ov.end_margin_m = planned.cone->end_margin_m;
   }
 
   cv::Mat out(size_, CV_8UC3, cv::Scalar(0, 0, 0));

@@ -207,6 +207,19 @@ void expectGradientMatchesFiniteDifferences(const RecedingHorizonField& field, c
   EXPECT_EQ(g.z(), 0.0);
 }
 
+// The same at 200 random points (x in [x_lo, x_hi], |y| <= 1.5, off the axis y = 0, where the
+// field has a ridge) inside obstacle 0's region; returns how many were inside.
+int expectGradientsInside(const RecedingHorizonField& field, Rng& rng, double x_lo, double x_hi) {
+  int checked = 0;
+  for (int k = 0; k < 200; ++k) {
+    const Vec3 p(rng.uniform(x_lo, x_hi), rng.uniform(-1.5, 1.5), 1.0);
+    if (std::abs(p.y()) < 1e-3 || field.penetration(0, p, nullptr) <= 0.0) continue;
+    ++checked;
+    expectGradientMatchesFiniteDifferences(field, p);
+  }
+  return checked;
+}
+
 // tube (ours, the released field's shape): the full safe radius along the whole prediction.
 // Just before the apex the cone is a thin tip; the tube is as deep there as beside the person.
 // Its depth is r minus the distance to the segment O_0 O_k, and its gradient matches finite
@@ -218,7 +231,7 @@ TEST(RecedingHorizonField, TheTubeKeepsTheFullRadiusAlongThePrediction) {
   params.radius = ObstacleRadius::kHalfDiagonal;
   const DynamicObstacle o = walker(Vec3(0, 0, 0.9), Vec3(1.0, 0.0, 0));  // apex at (2, 0)
   const RecedingHorizonField cone({o}, params);
-  params.tube = true;
+  params.shape = FieldShape::kTube;
   const RecedingHorizonField tube({o}, params);
   const double r = 0.5 * std::sqrt(0.5) + 0.8;
   // 1.8 m ahead, 0.6 m aside: outside the cone's tip (0.14 m wide there), inside the tube.
@@ -229,25 +242,18 @@ TEST(RecedingHorizonField, TheTubeKeepsTheFullRadiusAlongThePrediction) {
   EXPECT_NEAR(tube.penetration(0, Vec3(2.5, 0.0, 1.0), nullptr), r - 0.5, 1e-12);
   // A walker slower than r / T has no cone beyond its circle; the tube still reaches ahead.
   const DynamicObstacle slow = walker(Vec3(0, 0, 0.9), Vec3(0.5, 0.0, 0));  // apex at (1, 0)
-  params.tube = false;
+  params.shape = FieldShape::kCone;
   EXPECT_LT(RecedingHorizonField({slow}, params).penetration(0, Vec3(1.0, 1.0, 1.0), nullptr), 0.0);
-  params.tube = true;
+  params.shape = FieldShape::kTube;
   EXPECT_NEAR(RecedingHorizonField({slow}, params).penetration(0, Vec3(1.0, 1.0, 1.0), nullptr),
               r - 1.0, 1e-12);
   const Vec3 behind(-0.5, 0.3, 1.0);
   EXPECT_NEAR(tube.penetration(0, behind, nullptr), cone.penetration(0, behind, nullptr), 1e-12);
   Rng rng(13);
-  int checked = 0;
-  for (int k = 0; k < 200; ++k) {
-    const Vec3 p(rng.uniform(-1.5, 2.5), rng.uniform(-1.5, 1.5), 1.0);
-    if (std::abs(p.y()) < 1e-3 || tube.penetration(0, p, nullptr) <= 0.0) continue;
-    ++checked;
-    expectGradientMatchesFiniteDifferences(tube, p);
-  }
-  EXPECT_GT(checked, 30);
+  EXPECT_GT(expectGradientsInside(tube, rng, -1.5, 2.5), 30);
 }
 
-// end_margin_m (ours, field_shape frustum): the hull of the safe circle and, at the predicted
+// FieldShape::kFrustum (ours): the hull of the safe circle and, at the predicted
 // position, the collision circle (obstacle radius + the check's margin). Its depth lies between
 // the cone's and the tube's; a slow walker, whose cone is its circle alone, still reaches ahead;
 // the gradient matches finite differences.
@@ -259,8 +265,9 @@ TEST(RecedingHorizonField, TheFrustumShrinksToTheCollisionCircle) {
   const DynamicObstacle o = walker(Vec3(0, 0, 0.9), Vec3(1.0, 0.0, 0));  // O_k at (2, 0)
   const RecedingHorizonField cone({o}, params);
   RecedingHorizonParams tube_params = params;
-  tube_params.tube = true;
+  tube_params.shape = FieldShape::kTube;
   const RecedingHorizonField tube({o}, tube_params);
+  params.shape = FieldShape::kFrustum;
   params.end_margin_m = 0.45;
   const RecedingHorizonField frustum({o}, params);
   const double half = 0.5 * std::sqrt(0.5), r = half + 0.8, end = half + 0.45;
@@ -277,22 +284,15 @@ TEST(RecedingHorizonField, TheFrustumShrinksToTheCollisionCircle) {
   // A walker at 0.5 m/s: the cone is its circle; the frustum reaches 1 m + the end radius ahead.
   const DynamicObstacle slow = walker(Vec3(0, 0, 0.9), Vec3(0.5, 0.0, 0));
   RecedingHorizonParams cone_params = params;
-  cone_params.end_margin_m = -1.0;
+  cone_params.shape = FieldShape::kCone;
   EXPECT_LT(RecedingHorizonField({slow}, cone_params).penetration(0, Vec3(1.5, 0, 1), nullptr),
             0.0);
   EXPECT_NEAR(RecedingHorizonField({slow}, params).penetration(0, Vec3(1.5, 0, 1), nullptr),
               end - 0.5, 1e-12);
   Rng rng(17);
   int checked = 0;
-  for (const DynamicObstacle& w : {o, slow}) {
-    const RecedingHorizonField f({w}, params);
-    for (int k = 0; k < 200; ++k) {
-      const Vec3 p(rng.uniform(-1.5, 3.0), rng.uniform(-1.5, 1.5), 1.0);
-      if (std::abs(p.y()) < 1e-3 || f.penetration(0, p, nullptr) <= 0.0) continue;
-      ++checked;
-      expectGradientMatchesFiniteDifferences(f, p);
-    }
-  }
+  for (const DynamicObstacle& w : {o, slow})
+    checked += expectGradientsInside(RecedingHorizonField({w}, params), rng, -1.5, 3.0);
   EXPECT_GT(checked, 60);
 }
 

@@ -132,7 +132,7 @@ TEST(ReguideOptimizer, PersonWalkingAcrossBendsAwayFromThePredictedCone) {
   // the work) and ours with the paper's cone (the time-aligned check also raises the dynamic
   // weight).
   VigoPlannerConfig plus_cone = plusConfig();
-  plus_cone.optimizer.field.end_margin_m = -1.0;
+  plus_cone.optimizer.field.shape = FieldShape::kCone;
   for (const VigoPlannerConfig& cfg : {defaultConfig(), plus_cone}) {
     const ConeResult r = personWalkingAcross(cfg);
     EXPECT_GT(r.pen_circle, 0.2) << "the circle-only trajectory should cut through the cone";

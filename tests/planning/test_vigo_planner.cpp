@@ -281,7 +281,7 @@ TEST(VigoPlanner, EscapesAPersonWalkingAtItWhenPlanningFails) {
 // keys nothing to show.
 VigoPlannerConfig vigoPlusWithTheCone() {
   VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
-  cfg.optimizer.field.end_margin_m = -1.0;
+  cfg.optimizer.field.shape = FieldShape::kCone;
   return cfg;
 }
 
@@ -1380,10 +1380,10 @@ TEST(VigoPlannerConfig, UnknownKeysAndBadValuesThrow) {
   const VigoPlannerConfig frustum = VigoPlannerConfig::fromConfig(parseConfigText(
       "dynamic_cost:\n  field_shape: frustum\n  collision_margin_m: 0.4\n", "q.yaml"));
   EXPECT_DOUBLE_EQ(frustum.optimizer.field.end_margin_m, 0.4);  // the check's collision circle
-  EXPECT_FALSE(frustum.optimizer.field.tube);
+  EXPECT_EQ(frustum.optimizer.field.shape, FieldShape::kFrustum);
   EXPECT_TRUE(VigoPlannerConfig::fromConfig(
                   parseConfigText("dynamic_cost:\n  field_shape: tube\n", "r.yaml"))
-                  .optimizer.field.tube);
+                  .optimizer.field.shape == FieldShape::kTube);
   EXPECT_EQ(VigoPlannerConfig::fromConfig(
                 parseConfigText("navigation:\n  escape_retreat_m: 3\n", "l.yaml"))
                 .escape_retreat_m,
