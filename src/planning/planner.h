@@ -25,6 +25,12 @@ struct PlannerInput {
   // the obstacles it plans against). Not in recorded problems: the heading is not replayed,
   // and the obstacles a plan was made against are recorded as such.
   std::vector<DynamicObstacle> side_cut_movers;
+  // The cameras' views, for a planner that keeps track of where it has looked (VigoPlanner's
+  // threat_look_deg): each camera's yaw on the body (rad, counter-clockwise from the forward
+  // one) and their horizontal half angle (rad; 0: not given, as in recorded problems and most
+  // tests). Like side_cut_movers, not in recorded problems.
+  std::vector<double> view_yaws_rad;
+  double view_half_angle_rad{0.0};
 };
 
 // Counters that the benchmark stores per episode.

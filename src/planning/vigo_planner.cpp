@@ -65,6 +65,9 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
                     "look_covers_most",
                     "scan_amplitude_deg",
                     "scan_period_s",
+                    "threat_look_deg",
+                    "threat_walk_speed_mps",
+                    "threat_horizon_s",
                     "start_hold_s",
                     "fallback_path",
                     "fallback_clearance_m",
@@ -134,6 +137,10 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
     c.look_covers_most = nav.getBool("look_covers_most", c.look_covers_most);
     c.scan_amplitude_deg = nav.getInRange("scan_amplitude_deg", 0.0, 90.0, c.scan_amplitude_deg);
     c.scan_period_s = nav.getInRange("scan_period_s", 0.1, 100.0, c.scan_period_s);
+    c.threat_look_deg = nav.getInRange("threat_look_deg", 0.0, 90.0, c.threat_look_deg);
+    c.threat_walk_speed_mps =
+        nav.getInRange("threat_walk_speed_mps", 0.0, 10.0, c.threat_walk_speed_mps);
+    c.threat_horizon_s = nav.getInRange("threat_horizon_s", 0.1, 10.0, c.threat_horizon_s);
     c.start_hold_s = nav.getInRange("start_hold_s", 0.0, 60.0, c.start_hold_s);
     const std::string fallback =
         nav.getString("fallback_path", c.fallback_astar ? "astar" : "none");
@@ -271,6 +278,9 @@ void VigoPlanner::reset(const VehicleState& start, const Vec3& goal) {
   side_cut_.clear();
   flown_.clear();
   flown_length_m_ = 0.0;
+  view_history_.clear();
+  view_marked_s_ = -std::numeric_limits<double>::infinity();
+  view_half_angle_rad_ = 0.0;
 }
 
 bool VigoPlanner::currentTrajectoryCollides(const PlannerInput& input) const {
@@ -300,6 +310,17 @@ void VigoPlanner::tick(const PlannerInput& raw_input) {
         flown_.pop_front();
       }
     }
+  }
+  if (config_.threat_look_deg > 0.0 && raw_input.view_half_angle_rad > 0.0 &&
+      raw_input.time_s - view_marked_s_ >= kViewMarkPeriodS - 1e-9) {
+    // The views of this frame, from the drone's position (the camera's offset on the body is
+    // a few centimetres, below the history's cell).
+    view_marked_s_ = raw_input.time_s;
+    view_half_angle_rad_ = raw_input.view_half_angle_rad;
+    const double yaw = raw_input.state.yaw();
+    for (const double on_body : raw_input.view_yaws_rad)
+      view_history_.mark(*raw_input.map, raw_input.state.position, yaw + on_body,
+                         raw_input.view_half_angle_rad, raw_input.time_s);
   }
   PlannerInput input = raw_input;
   std::optional<ClearanceMapView> hull;  // hull_margin_m: every query of this tick sees it
@@ -962,6 +983,21 @@ void VigoPlanner::setTrajectory(const BsplineTrajectory& traj, const StaticMapVi
   start_yaw_ = start_yaw;
   // Yaw toward the goal or the direction of travel, rate-limited, integrated once per
   // trajectory so that setpoint() stays a pure function of time.
+  // threat_look_deg: one offset for the whole trajectory, from where it starts (the next
+  // replan, a tenth of a second on, looks again).
+  double threat_offset = 0.0;
+  if (look_around && config_.threat_look_deg > 0.0 && traj.duration() > 0.0) {
+    const Vec3 v = traj.velocity(0.0);
+    if (v.head<2>().norm() > config_.yaw_min_speed_mps) {
+      ThreatLookParams params;
+      params.max_offset_rad = config_.threat_look_deg * M_PI / 180.0;
+      params.half_angle_rad = view_half_angle_rad_;
+      params.walk_speed_mps = config_.threat_walk_speed_mps;
+      params.horizon_s = config_.threat_horizon_s;
+      threat_offset =
+          threatOffset(view_history_, map, traj, start_s, std::atan2(v.y(), v.x()), params);
+    }
+  }
   const std::vector<std::optional<Nearest>> face = config_.hull_face_margin_m > 0.0
                                                        ? faceSamples(traj, map, config_)
                                                        : std::vector<std::optional<Nearest>>{};
@@ -979,7 +1015,11 @@ void VigoPlanner::setTrajectory(const BsplineTrajectory& traj, const StaticMapVi
     }
     double target = std::atan2(dir.y(), dir.x());
     const double way = target;
-    if (look_around) target = lookAround(traj, t, start_s, target);
+    if (look_around) {
+      bool drawn = false;
+      target = lookAround(traj, t, start_s, target, &drawn);
+      if (!drawn && threat_offset != 0.0) target += threat_offset;
+    }
     if (config_.scan_amplitude_deg > 0.0)
       target += config_.scan_amplitude_deg * M_PI / 180.0 *
                 std::sin(2.0 * M_PI * (start_s + t) / config_.scan_period_s);
@@ -1020,9 +1060,12 @@ std::optional<Nearest> nearestBearing(const std::vector<DynamicObstacle>& obstac
 }  // namespace
 
 double VigoPlanner::lookAround(const BsplineTrajectory& traj, double tau, double start_s,
-                               double heading) const {
+                               double heading, bool* drawn) const {
   const Vec3 p = traj.position(tau);
   const double t = start_s + tau - unseen_s_;  // time since the estimates
+  bool unused = false;
+  bool& by_person = drawn != nullptr ? *drawn : unused;
+  by_person = true;
   if (config_.look_covers_most) return coveringHeading(p, t, heading);
   if (config_.look_offset_deg > 0.0) {
     const auto unseen = nearestBearing(
@@ -1053,6 +1096,7 @@ double VigoPlanner::lookAround(const BsplineTrajectory& traj, double tau, double
       return heading + std::clamp(turn, -max_turn, max_turn);
     }
   }
+  by_person = false;
   return heading;
 }
 

@@ -21,6 +21,7 @@
 #include "planning/bspline.h"
 #include "planning/planner.h"
 #include "planning/reguide_optimizer.h"
+#include "planning/view_history.h"
 #include "planning/yaw_profile.h"
 
 namespace vigo {
@@ -30,6 +31,8 @@ namespace vigo {
 inline constexpr double kContingencyGainM = 0.1;
 // escape_retreat_m: the spacing along the flown path of the positions the way back heads for.
 inline constexpr double kRetreatSampleM = 0.5;
+// threat_look_deg: how often the planner marks where the camera looks (about its frame rate).
+inline constexpr double kViewMarkPeriodS = 1.0 / 30.0;
 
 // Defaults are the paper's method as configs/vigo.yaml states it; the options of ours
 // (escape, obstacle memory, fallback path, yaw along the travel direction) are off.
@@ -263,6 +266,21 @@ struct VigoPlannerConfig {
   // obstacle memory carry it between). 0: off.
   double scan_amplitude_deg{0.0};
   double scan_period_s{2.0};
+  // Looking where an unseen person could come from (ours, off): while no person draws the look
+  // or the keep, the heading turns from the travel direction by up to threat_look_deg (5 deg
+  // steps) toward the ground from which a person walking at threat_walk_speed_mps could reach
+  // the trajectory within threat_horizon_s and that the camera has not looked at for a while
+  // (planning/view_history.h: the planner keeps where and when the camera's view, from
+  // PlannerInput's view_yaws_rad and view_half_angle_rad, has covered the ground, stopped at
+  // the map's walls). Unlike the fixed sweep above it does not look at walls, nor at a side it
+  // has just seen, and it looks the way of the travel when that is where the stale ground is.
+  // A person crossing on a collision course keeps a constant bearing near or beyond the edge
+  // of the +-39.6 deg view; the turn toward the open side brings it in. 0: off. Measured and
+  // not kept in vigo_plus: 30 deg flew 382 of crowd.yaml's 420 against 384 (people never in
+  // view 7 -> 3, but seen and unconfirmed at the view's side 11 -> 14; results/vigo_plus.md).
+  double threat_look_deg{0.0};
+  double threat_walk_speed_mps{1.5};
+  double threat_horizon_s{2.0};
   // Warm-up (ours): for the first start_hold_s of the episode the drone hovers where it
   // started, facing the way it started, while perception builds its map and its tracks. Each
   // trajectory starts with an empty map and no tracks; a track needs about 20 frames (0.67 s
@@ -382,9 +400,10 @@ class VigoPlanner : public Planner {
   void addTurnedBackCopies(const Vec3& drone, std::vector<DynamicObstacle>& obstacles) const;
   // The heading toward the nearest remembered obstacle not seen now (look_offset_deg), else
   // the heading that keeps the nearest moving one seen now in view (keep_in_view_deg), or
-  // `heading` when none is within look_range_m of the trajectory at tau.
-  double lookAround(const BsplineTrajectory& traj, double tau, double start_s,
-                    double heading) const;
+  // `heading` when none is within look_range_m of the trajectory at tau. `drawn` (if given):
+  // whether a person drew the heading (false: `heading` returned as it came).
+  double lookAround(const BsplineTrajectory& traj, double tau, double start_s, double heading,
+                    bool* drawn = nullptr) const;
   // look_covers_most: the heading that covers the most weight of the people near p (t after
   // the estimates), `heading` when none is near.
   double coveringHeading(const Vec3& p, double t, double heading) const;
@@ -417,6 +436,10 @@ class VigoPlanner : public Planner {
   std::deque<Vec3> flown_;
   double flown_length_m_{0.0};
   double unseen_s_{0.0};
+  // threat_look_deg: where and when the camera has looked, marked once per camera frame.
+  ViewHistory view_history_;
+  double view_marked_s_{0.0};
+  double view_half_angle_rad_{0.0};  // the last input's
 };
 
 // hull_face_margin_m: `heading` turned by the least angle that keeps a square hull of half

@@ -95,6 +95,11 @@ EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string&
   std::unique_ptr<Perception> perception = makeMethodPerception(method, env.bounds());
   std::unique_ptr<Planner> planner = makePlanner(method);
 
+  // What the planner may know of its own cameras: their yaws on the body and half angle.
+  std::vector<double> view_yaws_rad{0.0};
+  for (const double deg : camera_spec.extra_yaw_deg) view_yaws_rad.push_back(deg * M_PI / 180.0);
+  const double view_half_angle_rad = std::atan(0.5 * camera_spec.width / camera_spec.fx);
+
   VehicleState state = world.vehicleState();
   planner->reset(state, target);
   if (options.trace) {
@@ -166,6 +171,8 @@ EpisodeResult EpisodeRunner::run(const std::string& env_name, const std::string&
       pin.map = &perception->staticMap();
       pin.obstacles = obstacles;
       pin.side_cut_movers = side_cut_movers;
+      pin.view_yaws_rad = view_yaws_rad;
+      pin.view_half_angle_rad = view_half_angle_rad;
       pin.goal = target;
       const auto t0 = Clock::now();
       planner->tick(pin);

@@ -899,6 +899,50 @@ TEST(VigoPlanner, FacesAPlanThroughUnseenSpace) {
   EXPECT_GT(yawAfter(grid, true), 15.0);
 }
 
+// threat_look_deg (ours): flying along a wall 1 m to its right with nobody in sight, the
+// heading turns toward the open left, where an unseen person could come from, and comes back
+// toward the way as that side is seen; without the key, or without the cameras' views in the
+// input, it follows the travel direction.
+TEST(VigoPlanner, LooksWhereAnUnseenPersonCouldComeFrom) {
+  GridMap map = forestMap({});
+  map.addBox(Box3{Vec3(8.0, -1.0, 1.25), Vec3(22.0, 0.2, 2.5)});
+  const auto headings = [&](double key_deg, bool views) {
+    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+    cfg.threat_look_deg = key_deg;
+    VigoPlanner planner(cfg);
+    double sum = 0.0, most = 0.0;
+    int n = 0;
+    flyFrom0To10(
+        planner, map,
+        [&](double, const VehicleState&, PlannerInput& in) {
+          if (!views) return;
+          in.view_yaws_rad = {0.0};
+          in.view_half_angle_rad = 39.64 * M_PI / 180.0;
+        },
+        4.0,
+        [&](double t, const VehicleState& s) {
+          if (t < 0.5) return;
+          const double yaw = s.yaw() * 180.0 / M_PI;
+          sum += yaw;
+          most = std::max(most, yaw);
+          ++n;
+        });
+    return std::pair<double, double>(sum / n, most);
+  };
+  const auto [mean_on, most_on] = headings(30.0, true);
+  const auto [mean_off, most_off] = headings(0.0, true);
+  const auto [mean_blind, most_blind] = headings(30.0, false);
+  std::printf("heading 0.5-4 s: mean %.1f deg, most %.1f deg (off: %.1f, %.1f; no views: %.1f)\n",
+              mean_on, most_on, mean_off, most_off, mean_blind);
+  EXPECT_GT(most_on, 20.0);
+  EXPECT_LE(most_on, 30.0 + 1.0);
+  EXPECT_GT(mean_on, 5.0);
+  EXPECT_LT(std::abs(mean_off), 2.0);
+  EXPECT_LT(std::abs(most_off), 3.0);
+  EXPECT_DOUBLE_EQ(mean_blind, mean_off);
+  EXPECT_DOUBLE_EQ(VigoPlannerConfig::fromConfig(vigoPlusYaml()).threat_look_deg, 0.0);
+}
+
 // look_covers_most (ours): one person walks along on the left of the way, the nearest, and
 // two walk along on the right, a little farther. The keep turns the heading left toward the
 // nearest (the two on the right leave the view); weighing all three, the heading turns right,
