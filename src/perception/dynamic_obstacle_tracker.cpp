@@ -27,6 +27,7 @@ DynamicObstacleTrackerConfig DynamicObstacleTrackerConfig::fromConfig(const Conf
                    "reacquire_speed_mps",
                    "provisional_segment_slope",
                    "vote_slope_frames",
+                   "restart_slope_frames",
                    "report_largest_size",
                    "sticky_report",
                    "ground_thickness_m",
@@ -67,6 +68,10 @@ DynamicObstacleTrackerConfig DynamicObstacleTrackerConfig::fromConfig(const Conf
   c.vote_slope_frames =
       node.getIntInRange("vote_slope_frames", 0, c.history_size, c.vote_slope_frames);
   if (c.vote_slope_frames == 1) node.at("vote_slope_frames").fail("expected 0 (off) or at least 2");
+  c.restart_slope_frames =
+      node.getIntInRange("restart_slope_frames", 0, c.history_size, c.restart_slope_frames);
+  if (c.restart_slope_frames == 1)
+    node.at("restart_slope_frames").fail("expected 0 (off) or at least 2");
   c.report_largest_size = node.getBool("report_largest_size", c.report_largest_size);
   c.sticky_report = node.getBool("sticky_report", c.sticky_report);
   c.ground_thickness_m = node.getDouble("ground_thickness_m", c.ground_thickness_m);
@@ -184,6 +189,7 @@ void DynamicObstacleTracker::restartVelocity(Track& t, const Vec2& v) const {
   t.mean_velocity = v;
   t.turn_count = 0;
   ++t.restarts;
+  t.since_restart = 0;
 }
 
 bool DynamicObstacleTracker::detectChange(const Track& t, Vec2* velocity) const {
@@ -430,6 +436,15 @@ void DynamicObstacleTracker::updateMatched(Track& t, const Box3& m, double time_
       restartVelocity(t, recent);
       restarted = true;
     }
+  }
+  if (!restarted && t.since_restart >= 0 && ++t.since_restart == cfg_.restart_slope_frames) {
+    // restart_slope_frames: the restart's estimate came from centres that straddle the turn,
+    // and the mean of the filter's velocities would refill from it; the centres measured
+    // since give the new motion (the restart counts once).
+    restartVelocity(t, recentSlope(t, t.since_restart + 1));
+    --t.restarts;
+    t.since_restart = -1;
+    restarted = true;
   }
   if (restarted || !sizeJumped(t)) t.reported_velocity = t.mean_velocity;
   t.cut_by_view = filter_.atImageBorder(cut);

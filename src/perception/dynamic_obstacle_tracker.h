@@ -110,6 +110,16 @@ struct DynamicObstacleTrackerConfig {
   // frames; a static object's 1 cm jitter gives it about 0.07 m/s. Only the vote reads it; the
   // reported velocity is unchanged.
   int vote_slope_frames{0};
+  // Ours (0: off): this many detections after a restart of the velocity (the turn gate or the
+  // change detector), the velocity is restarted once more, from the least-squares slope of the
+  // centres measured since the restart (its own and the ones after it). The first restart's
+  // estimate comes from centres that straddle the turn, and the filter and the mean of its
+  // velocities start from it: a person who turned back at once at 1.4 m/s was reported at
+  // about 0.1 m/s at the restart and reached 1.2 m/s 0.4 s later (crowd.yaml corridor goal 5
+  // run 12, the rig: the drone crossed behind the person, who came back), while its measured
+  // centres showed the new motion from the first frames after the turn. Measured and not kept
+  // in vigo_plus: 2 flew 381 of crowd.yaml's 420 against 384 (results/vigo_plus.md).
+  int restart_slope_frames{0};
   // Ours (off): a reported obstacle has the largest size (x, y and z each) of its measured
   // boxes (history_size long), not the last one's. A person does not shrink, but its box does
   // when it comes so near that the view cuts it, which is when its size matters most.
@@ -160,15 +170,16 @@ struct Track {
   Vec2 mean_velocity{Vec2::Zero()};
   Vec2 reported_velocity{Vec2::Zero()};  // mean_velocity, held while the footprint's size jumps
   DynamicVoteState vote;
-  int turn_count{0};           // consecutive frames whose recent slope disagrees with the velocity
-  int segment_frames{0};       // detections since the last restart of the change detector's segment
-  int restarts{0};             // velocity restarts by the turn gate or the change detector
-  bool cut_by_view{false};     // the last detection's proposal was cut by the image's side
-  int age{0};                  // frames with a detection
-  int missed{0};               // consecutive frames without one
-  double lost_s{0.0};          // time of the frame it died in (a lost track, reacquire_s)
-  int reacquired{0};           // times a re-acquisition resumed this track
-  bool reported_once{false};   // ever confirmed or provisional (sticky_report)
+  int turn_count{0};          // consecutive frames whose recent slope disagrees with the velocity
+  int segment_frames{0};      // detections since the last restart of the change detector's segment
+  int restarts{0};            // velocity restarts by the turn gate or the change detector
+  int since_restart{-1};      // detections since the last velocity restart (-1: none, or re-seeded)
+  bool cut_by_view{false};    // the last detection's proposal was cut by the image's side
+  int age{0};                 // frames with a detection
+  int missed{0};              // consecutive frames without one
+  double lost_s{0.0};         // time of the frame it died in (a lost track, reacquire_s)
+  int reacquired{0};          // times a re-acquisition resumed this track
+  bool reported_once{false};  // ever confirmed or provisional (sticky_report)
   bool confirmed_once{false};  // ever confirmed (sticky_report)
 };
 

@@ -522,16 +522,68 @@ TEST(VoteSlope, APersonStartingToWalkVotesMovingSooner) {
 }
 
 // vote_slope_frames 1 is no slope, and a slope longer than the stored centres never applies.
+// The tracker's configuration with one integer key set.
+DynamicObstacleTrackerConfig trackerWith(const char* key, int value) {
+  YAML::Node n;
+  n[key] = value;
+  return DynamicObstacleTrackerConfig::fromConfig(ConfigNode(n, "test.yaml", ""));
+}
+
 TEST(VoteSlope, BadKeysAreRejected) {
-  const auto parse = [](int value) {
-    YAML::Node n;
-    n["vote_slope_frames"] = value;
-    return DynamicObstacleTrackerConfig::fromConfig(ConfigNode(n, "test.yaml", ""));
-  };
+  const auto parse = [](int value) { return trackerWith("vote_slope_frames", value); };
   EXPECT_THROW(parse(1), ConfigError);
   EXPECT_THROW(parse(21), ConfigError);  // history_size 20
   EXPECT_EQ(parse(0).vote_slope_frames, 0);
   EXPECT_EQ(parse(6).vote_slope_frames, 6);
+}
+
+// restart_slope_frames (ours): with vigo_plus's tracker, a person walking at 1.4 m/s (5 mm of
+// centre noise) reverses at once while it is not detected for two frames (as in crowd.yaml
+// corridor goal 5 run 12). The velocity's restart comes from centres that straddle the turn,
+// and the filter and the mean of its velocities converge from it; with the key the velocity
+// is restarted once more two detections later, from the three centres measured since, and is
+// reported within 0.3 m/s of the new velocity many frames sooner.
+TEST(RestartSlope, AReversalIsReportedSoonerFromTheCentresSinceTheRestart) {
+  PerceptionConfig plus = test::plusPerceptionStruct();
+  EXPECT_EQ(plus.tracker.restart_slope_frames, 0);
+  const double speed = 1.4;
+  const int reverse_at = 60;
+  const auto settledAfter = [&](int slope_frames, int* restarts) {
+    plus.tracker.restart_slope_frames = slope_frames;
+    DynamicObstacleTracker tracker(plus.tracker, plus.dynamic_filter);
+    CentreNoise noise(5, 0.005);
+    int settled = -1;
+    for (int i = 0; i < 110; ++i) {
+      const double y =
+          i < reverse_at ? -2.0 + speed * i * kDt : -2.0 + speed * (2 * reverse_at - i) * kDt;
+      Box3 b = test::personBox(3.0, y);
+      b.center.head<2>() += noise();
+      const bool hidden = i == reverse_at - 1 || i == reverse_at;
+      tracker.update(hidden ? std::vector<Box3>{} : std::vector<Box3>{b}, i * kDt);
+      if (i < reverse_at + 2) continue;
+      EXPECT_EQ(tracker.tracks().size(), 1u);
+      const double err = (tracker.tracks().front().reported_velocity - Vec2(0.0, -speed)).norm();
+      if (err > 0.3)
+        settled = -1;
+      else if (settled < 0)
+        settled = i - reverse_at;
+    }
+    *restarts = tracker.tracks().front().restarts;
+    return settled;
+  };
+  int restarts_with = 0, restarts_without = 0;
+  const int with = settledAfter(2, &restarts_with), without = settledAfter(0, &restarts_without);
+  std::printf("reversal reported within 0.3 m/s %d frames after it with the slope, %d without\n",
+              with, without);
+  ASSERT_GE(with, 0);
+  ASSERT_GE(without, 0);
+  EXPECT_GT(restarts_with, 0);
+  EXPECT_EQ(restarts_with, restarts_without);  // the report changes, not the filter
+  EXPECT_LE(with + 3, without);
+  const auto parse = [](int value) { return trackerWith("restart_slope_frames", value); };
+  EXPECT_THROW(parse(1), ConfigError);
+  EXPECT_THROW(parse(21), ConfigError);  // history_size 20
+  EXPECT_EQ(parse(3).restart_slope_frames, 3);
 }
 
 // provisional_hold_votes (ours): a provisional report survives single "not moving" votes and
