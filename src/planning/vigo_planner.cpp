@@ -42,6 +42,7 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
                     "obstacle_memory_growth_mps",
                     "obstacle_memory_min_report_s",
                     "obstacle_memory_turns_at_walls",
+                    "obstacle_memory_last_seen",
                     "trail_ghost_s",
                     "turn_back_copy_range_m",
                     "yaw_to_goal",
@@ -110,6 +111,8 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
         nav.getInRange("obstacle_memory_min_report_s", 0.0, 60.0, c.obstacle_memory_min_report_s);
     c.obstacle_memory_turns_at_walls =
         nav.getBool("obstacle_memory_turns_at_walls", c.obstacle_memory_turns_at_walls);
+    c.obstacle_memory_last_seen =
+        nav.getBool("obstacle_memory_last_seen", c.obstacle_memory_last_seen);
     c.trail_ghost_s = nav.getInRange("trail_ghost_s", 0.0, 10.0, c.trail_ghost_s);
     c.turn_back_copy_range_m =
         nav.getInRange("turn_back_copy_range_m", 0.0, 100.0, c.turn_back_copy_range_m);
@@ -292,6 +295,44 @@ bool VigoPlanner::currentTrajectoryCollides(const PlannerInput& input) const {
          TrajectoryChecks::dynamicCollision(*trajectory_, input.obstacles, config_.optimizer, tau);
 }
 
+namespace {
+
+// Below this speed an obstacle counts as standing for the planner's copies, turns and looks
+// (a standing person or a static object the tracker reports: its velocity is noise).
+constexpr double kMinMoverSpeedMps = 0.3;
+// A person's footprint (m), the least a side-cut mover is avoided as.
+constexpr double kPersonFootprintM = 0.5;
+
+bool isMover(const DynamicObstacle& o) { return o.velocity.head<2>().norm() >= kMinMoverSpeedMps; }
+
+// `o` at offset d from the drone (moving at v) closes on it: their relative velocity has a
+// component of at least kMinMoverSpeedMps toward the drone.
+bool closesOn(const DynamicObstacle& o, const Vec2& d, const Vec2& v) {
+  return (o.velocity.head<2>() - v).dot(d) <= -kMinMoverSpeedMps * d.norm();
+}
+
+// The distance (m) a person at `from` walking along the unit vector `dir` covers before its
+// leading side (the footprint's half-extent along `dir` ahead of its centre) reaches an
+// occupied voxel of `map` at the person's centre height, searched up to `range_m`; nullopt if
+// none is reached. Sampled at the map's resolution from kOwnReachM ahead of the leading side:
+// the person's own voxels are nearer (the map keeps a track's voxels until it is confirmed, and
+// the body leads a lagging estimate, or is wider than a box the view cut), and would turn it
+// back at once.
+std::optional<double> distanceToWall(const StaticMapView& map, const Vec3& from, const Vec2& dir,
+                                     const Vec3& size, double range_m) {
+  constexpr double kOwnReachM = 0.5;
+  const double lead = 0.5 * (std::abs(dir.x()) * size.x() + std::abs(dir.y()) * size.y());
+  const double step = map.resolution();
+  for (double s = kOwnReachM; s <= range_m + step + 1e-9; s += step) {
+    Vec3 q = from;
+    q.head<2>() += (s + lead) * dir;
+    if (map.isOccupied(q)) return std::min(s - step, range_m);
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 void VigoPlanner::tick(const PlannerInput& raw_input) {
   if (raw_input.map == nullptr) {
     last_failure_ = "no map";
@@ -363,6 +404,11 @@ void VigoPlanner::tick(const PlannerInput& raw_input) {
         mirror->size = o.size;
         input.obstacles.push_back(*mirror);
       }
+      if (config_.obstacle_memory_last_seen && isMover(r.obstacle)) {
+        DynamicObstacle standing = r.obstacle;  // where it was last seen, at rest
+        standing.velocity.setZero();
+        input.obstacles.push_back(standing);
+      }
     }
   }
   if (config_.avoid_side_cut_movers) addClosingSideCutMovers(input);
@@ -379,44 +425,6 @@ void VigoPlanner::tick(const PlannerInput& raw_input) {
   }
   plan(input);
 }
-
-namespace {
-
-// Below this speed an obstacle counts as standing for the planner's copies, turns and looks
-// (a standing person or a static object the tracker reports: its velocity is noise).
-constexpr double kMinMoverSpeedMps = 0.3;
-// A person's footprint (m), the least a side-cut mover is avoided as.
-constexpr double kPersonFootprintM = 0.5;
-
-bool isMover(const DynamicObstacle& o) { return o.velocity.head<2>().norm() >= kMinMoverSpeedMps; }
-
-// `o` at offset d from the drone (moving at v) closes on it: their relative velocity has a
-// component of at least kMinMoverSpeedMps toward the drone.
-bool closesOn(const DynamicObstacle& o, const Vec2& d, const Vec2& v) {
-  return (o.velocity.head<2>() - v).dot(d) <= -kMinMoverSpeedMps * d.norm();
-}
-
-// The distance (m) a person at `from` walking along the unit vector `dir` covers before its
-// leading side (the footprint's half-extent along `dir` ahead of its centre) reaches an
-// occupied voxel of `map` at the person's centre height, searched up to `range_m`; nullopt if
-// none is reached. Sampled at the map's resolution from kOwnReachM ahead of the leading side:
-// the person's own voxels are nearer (the map keeps a track's voxels until it is confirmed, and
-// the body leads a lagging estimate, or is wider than a box the view cut), and would turn it
-// back at once.
-std::optional<double> distanceToWall(const StaticMapView& map, const Vec3& from, const Vec2& dir,
-                                     const Vec3& size, double range_m) {
-  constexpr double kOwnReachM = 0.5;
-  const double lead = 0.5 * (std::abs(dir.x()) * size.x() + std::abs(dir.y()) * size.y());
-  const double step = map.resolution();
-  for (double s = kOwnReachM; s <= range_m + step + 1e-9; s += step) {
-    Vec3 q = from;
-    q.head<2>() += (s + lead) * dir;
-    if (map.isOccupied(q)) return std::min(s - step, range_m);
-  }
-  return std::nullopt;
-}
-
-}  // namespace
 
 std::optional<DynamicObstacle> coastTurningAtWalls(const StaticMapView& map, double unseen_s,
                                                    double ahead_s, DynamicObstacle& o) {

@@ -154,6 +154,20 @@ struct VigoPlannerConfig {
   // and a drone that lost such a person near the camera otherwise avoids a guess walking on
   // through the wall while the person comes back. false: coast through (as before).
   bool obstacle_memory_turns_at_walls{false};
+  // Where a person was last seen (ours, off): each remembered moving person not seen now also
+  // stands, for the planner, where it was last seen (at rest, its last size), for as long as
+  // the memory holds it. The coasted estimate assumes the person walks on as it did; a person
+  // who stops or turns back out of view (people turn at the ends of their walks, the crowd's
+  // at once) is near where it was last seen, or walks back through it, and a drone that
+  // crosses there behind it meets it. The place seen empty again does not clear it: a person
+  // who walked on and turns back passes through it later. Found with the true people in view
+  // (crowd.yaml corridor goal 7 run 12, a temporary print): a person crossing 1.5 m from the
+  // start left the view walking away, turned back 0.7 s later, and met the drone as it
+  // crossed 0.7 m from where the person had been seen last; of vigo_gt's six failures of that
+  // trajectory, the four such are flown with the key. false: the coasted estimate only.
+  // Measured and not kept in vigo_plus: it flew 379 of crowd.yaml's 420 against 384 (lost 13
+  // -> 17); with the true people in view 400 against 398 (results/vigo_plus.md).
+  bool obstacle_memory_last_seen{false};
   // The ground a person just walked (ours, off): each moving obstacle (seen or remembered) also
   // stands, for the planner, where it was this many seconds ago, walking on at the same
   // velocity (a trailing copy). A person may turn back at any moment (people reverse at the

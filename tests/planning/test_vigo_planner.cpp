@@ -647,6 +647,45 @@ void flyWithWalker(VigoPlanner& planner, const StaticMapView& map, const Dynamic
   flyWithMotion(planner, map, at, visible_until_s, until_s, each);
 }
 
+// obstacle_memory_last_seen (ours): a person crossing the way at 1 m/s 3 m ahead leaves the
+// view at 0.5 s (last seen at (3, 0.5)), walking away from the way; it may have stopped or
+// turned back. With the key the planner also plans against the person standing where it was
+// last seen, for as long as the memory holds it (3 s), and the drone passes that place outside
+// the plan check's collision circle (0.35 + 0.45 m); without it the coasted estimate has walked
+// on, and the drone flies on close by the place.
+TEST(VigoPlanner, RemembersWhereAPersonWasLastSeen) {
+  const GridMap map = forestMap({});
+  const Vec3 last_seen(3.0, 0.49, 0.9);  // at the last tick that saw it (0.49 s)
+  const auto fly = [&](bool key, double until_s, double* nearest) {
+    VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
+    cfg.obstacle_memory_last_seen = key;
+    auto planner = std::make_unique<VigoPlanner>(cfg);
+    *nearest = 1e9;
+    flyWithWalker(*planner, map, person(1, Vec3(3.0, 0.0, 0.9), Vec3(0.0, 1.0, 0.0)), 0.5, until_s,
+                  [&](double, const VehicleState& s) {
+                    *nearest = std::min(*nearest, (s.position - last_seen).head<2>().norm());
+                  });
+    return planner;
+  };
+  const auto standing = [&](const VigoPlanner& planner) {
+    const auto& obstacles = planner.lastPlan().obstacles;
+    return std::count_if(obstacles.begin(), obstacles.end(), [&](const DynamicObstacle& o) {
+      return o.velocity.norm() < 1e-9 && (o.position - last_seen).head<2>().norm() < 1e-6;
+    });
+  };
+  double near_with = 0.0, near_without = 0.0, unused = 0.0;
+  EXPECT_EQ(standing(*fly(true, 1.0, &unused)), 1);
+  EXPECT_EQ(standing(*fly(false, 1.0, &unused)), 0);
+  EXPECT_EQ(standing(*fly(true, 3.7, &unused)), 0);  // forgotten 3 s after it was last seen
+  fly(true, 4.0, &near_with);
+  fly(false, 4.0, &near_without);
+  std::printf("nearest to where the person was last seen: %.2f m with the key, %.2f m without\n",
+              near_with, near_without);
+  EXPECT_GT(near_with, 0.9);
+  EXPECT_LT(near_without, 0.8);
+  EXPECT_FALSE(VigoPlannerConfig::fromConfig(vigoPlusYaml()).obstacle_memory_last_seen);
+}
+
 // hull_face_margin_m (ours): a wall beside the way, its face 0.33 m right of the straight
 // line, and a remembered person beyond it draws the look 60 deg to the right. Without the key
 // the hull passes the wall yawed, a corner nearer than its centre's clearance allows (it
