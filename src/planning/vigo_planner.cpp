@@ -43,6 +43,7 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
                     "obstacle_memory_min_report_s",
                     "obstacle_memory_turns_at_walls",
                     "obstacle_memory_last_seen",
+                    "obstacle_memory_last_seen_min_report_s",
                     "trail_ghost_s",
                     "turn_back_copy_range_m",
                     "yaw_to_goal",
@@ -113,6 +114,9 @@ VigoPlannerConfig VigoPlannerConfig::fromConfig(const ConfigNode& node) {
         nav.getBool("obstacle_memory_turns_at_walls", c.obstacle_memory_turns_at_walls);
     c.obstacle_memory_last_seen =
         nav.getBool("obstacle_memory_last_seen", c.obstacle_memory_last_seen);
+    c.obstacle_memory_last_seen_min_report_s =
+        nav.getInRange("obstacle_memory_last_seen_min_report_s", 0.0, 60.0,
+                       c.obstacle_memory_last_seen_min_report_s);
     c.trail_ghost_s = nav.getInRange("trail_ghost_s", 0.0, 10.0, c.trail_ghost_s);
     c.turn_back_copy_range_m =
         nav.getInRange("turn_back_copy_range_m", 0.0, 100.0, c.turn_back_copy_range_m);
@@ -404,7 +408,8 @@ void VigoPlanner::tick(const PlannerInput& raw_input) {
         mirror->size = o.size;
         input.obstacles.push_back(*mirror);
       }
-      if (config_.obstacle_memory_last_seen && isMover(r.obstacle)) {
+      if (config_.obstacle_memory_last_seen && isMover(r.obstacle) &&
+          r.seen_s - r.first_s >= config_.obstacle_memory_last_seen_min_report_s) {
         DynamicObstacle standing = r.obstacle;  // where it was last seen, at rest
         standing.velocity.setZero();
         input.obstacles.push_back(standing);

@@ -168,6 +168,11 @@ struct VigoPlannerConfig {
   // Measured and not kept in vigo_plus: it flew 379 of crowd.yaml's 420 against 384 (lost 13
   // -> 17); with the true people in view 400 against 398 (results/vigo_plus.md).
   bool obstacle_memory_last_seen{false};
+  // Ours (with obstacle_memory_last_seen): only a person reported for at least this long
+  // before it was lost gets the copy where it was last seen; a report of a few frames (a
+  // provisional track that lapsed, a track that flickered) puts it where nobody stands. 0: all.
+  // Measured and not kept: 1 s flew 382 of crowd.yaml's 420 against 384.
+  double obstacle_memory_last_seen_min_report_s{0.0};
   // The ground a person just walked (ours, off): each moving obstacle (seen or remembered) also
   // stands, for the planner, where it was this many seconds ago, walking on at the same
   // velocity (a trailing copy). A person may turn back at any moment (people reverse at the

@@ -656,9 +656,10 @@ void flyWithWalker(VigoPlanner& planner, const StaticMapView& map, const Dynamic
 TEST(VigoPlanner, RemembersWhereAPersonWasLastSeen) {
   const GridMap map = forestMap({});
   const Vec3 last_seen(3.0, 0.49, 0.9);  // at the last tick that saw it (0.49 s)
-  const auto fly = [&](bool key, double until_s, double* nearest) {
+  const auto fly = [&](bool key, double until_s, double* nearest, double min_report_s = 0.0) {
     VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
     cfg.obstacle_memory_last_seen = key;
+    cfg.obstacle_memory_last_seen_min_report_s = min_report_s;
     auto planner = std::make_unique<VigoPlanner>(cfg);
     *nearest = 1e9;
     flyWithWalker(*planner, map, person(1, Vec3(3.0, 0.0, 0.9), Vec3(0.0, 1.0, 0.0)), 0.5, until_s,
@@ -677,6 +678,9 @@ TEST(VigoPlanner, RemembersWhereAPersonWasLastSeen) {
   EXPECT_EQ(standing(*fly(true, 1.0, &unused)), 1);
   EXPECT_EQ(standing(*fly(false, 1.0, &unused)), 0);
   EXPECT_EQ(standing(*fly(true, 3.7, &unused)), 0);  // forgotten 3 s after it was last seen
+  // Reported for 0.49 s only: no copy when the key asks for a report of 1 s or more.
+  EXPECT_EQ(standing(*fly(true, 1.0, &unused, 0.4)), 1);
+  EXPECT_EQ(standing(*fly(true, 1.0, &unused, 1.0)), 0);
   fly(true, 4.0, &near_with);
   fly(false, 4.0, &near_without);
   std::printf("nearest to where the person was last seen: %.2f m with the key, %.2f m without\n",
