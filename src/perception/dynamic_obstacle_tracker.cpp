@@ -183,11 +183,15 @@ bool sizeWithin(const Box3& b, const Vec2& size, double tolerance) {
 
 }  // namespace
 
-void DynamicObstacleTracker::restartVelocity(Track& t, const Vec2& v) const {
+void DynamicObstacleTracker::seedVelocity(Track& t, const Vec2& v) const {
   t.kf.setVelocity(v.x(), v.y());
   for (Vec2& h : t.velocities) h = v;
   t.mean_velocity = v;
   t.turn_count = 0;
+}
+
+void DynamicObstacleTracker::restartVelocity(Track& t, const Vec2& v) const {
+  seedVelocity(t, v);
   ++t.restarts;
   t.since_restart = 0;
 }
@@ -441,8 +445,7 @@ void DynamicObstacleTracker::updateMatched(Track& t, const Box3& m, double time_
     // restart_slope_frames: the restart's estimate came from centres that straddle the turn,
     // and the mean of the filter's velocities would refill from it; the centres measured
     // since give the new motion (the restart counts once).
-    restartVelocity(t, recentSlope(t, t.since_restart + 1));
-    --t.restarts;
+    seedVelocity(t, recentSlope(t, t.since_restart + 1));
     t.since_restart = -1;
     restarted = true;
   }

@@ -218,6 +218,9 @@ class DynamicObstacleTracker {
   void push(Track& t, const Box3& measured, double time_s, const Vec2& offset);
   bool detectChange(const Track& t, Vec2* velocity) const;
   bool sizeJumped(const Track& t) const;
+  // The velocity estimate (filter state, the history of its velocities, their mean) set to v.
+  void seedVelocity(Track& t, const Vec2& v) const;
+  // seedVelocity, counted as a restart (Track::restarts, Track::since_restart).
   void restartVelocity(Track& t, const Vec2& v) const;
   // The update of a track matched to a measured box (offset: its surface offset), after the
   // filter's prediction to this frame.

@@ -393,18 +393,25 @@ TEST(VigoPlanner, BacksAwayTheWayItCame) {
   EXPECT_GT(backing, 0.9);
 }
 
-// A map whose space behind the drone's start (x < -0.3) was never observed.
-class UnseenBehind : public StaticMapView {
+// `base` with the space where `unseen` holds never observed.
+class PartlyUnseen : public StaticMapView {
  public:
-  explicit UnseenBehind(const GridMap& base) : base_(base) {}
+  PartlyUnseen(const GridMap& base, std::function<bool(const Vec3&)> unseen)
+      : base_(base), unseen_(std::move(unseen)) {}
   double resolution() const override { return base_.resolution(); }
   bool isInflatedOccupied(const Vec3& p) const override { return base_.isInflatedOccupied(p); }
   bool isOccupied(const Vec3& p) const override { return base_.isOccupied(p); }
-  bool isUnknown(const Vec3& p) const override { return p.x() < -0.3; }
+  bool isUnknown(const Vec3& p) const override { return unseen_(p); }
 
  private:
   const GridMap& base_;
+  std::function<bool(const Vec3&)> unseen_;
 };
+
+// A map whose space behind the drone's start (x < -0.3) was never observed.
+PartlyUnseen unseenBehind(const GridMap& base) {
+  return PartlyUnseen(base, [](const Vec3& p) { return p.x() < -0.3; });
+}
 
 // escape_seen_first (ours): the same two people as above, every direction allowed. The
 // clearest escape is straight back; where the map has never seen the space behind the drone,
@@ -412,7 +419,7 @@ class UnseenBehind : public StaticMapView {
 TEST(VigoPlanner, EscapesThroughSeenSpaceFirst) {
   GridMap grid(Vec3(-6, -6, 0), Vec3(22, 12, 3), 0.1, 0.3);
   grid.addBox(Box3{Vec3(3, 0, 1.5), Vec3(0.4, 12.0, 3.0)});  // wall across the whole map
-  const UnseenBehind map(grid);
+  const PartlyUnseen map = unseenBehind(grid);
   auto escapeBearing = [&](bool seen_first) {
     VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
     cfg.escape_max_bearing_deg = 180.0;
@@ -464,7 +471,7 @@ TEST(VigoPlanner, FliesAnEscapeFacingItsWay) {
 TEST(VigoPlanner, FacesAnEscapeThroughUnseenSpace) {
   GridMap grid(Vec3(-6, -6, 0), Vec3(22, 12, 3), 0.1, 0.3);
   grid.addBox(Box3{Vec3(3, 0, 1.5), Vec3(0.4, 12.0, 3.0)});  // wall across the whole map
-  const UnseenBehind unseen_behind(grid);
+  const PartlyUnseen unseen_behind = unseenBehind(grid);
   const auto headingOff = [&](const StaticMapView& map, bool key) {
     VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
     cfg.escape_max_bearing_deg = 180.0;
@@ -918,17 +925,7 @@ TEST(VigoPlanner, KeepsAPersonSeenCloseByInView) {
 // the map has observed the way, the keep turns as before.
 TEST(VigoPlanner, FacesAPlanThroughUnseenSpace) {
   const GridMap grid = forestMap({});
-  class UnseenAhead : public StaticMapView {
-   public:
-    explicit UnseenAhead(const GridMap& base) : base_(base) {}
-    double resolution() const override { return base_.resolution(); }
-    bool isInflatedOccupied(const Vec3& p) const override { return base_.isInflatedOccupied(p); }
-    bool isOccupied(const Vec3& p) const override { return base_.isOccupied(p); }
-    bool isUnknown(const Vec3& p) const override { return p.x() > 0.5; }
-
-   private:
-    const GridMap& base_;
-  } unseen(grid);
+  const PartlyUnseen unseen(grid, [](const Vec3& p) { return p.x() > 0.5; });
   const auto yawAfter = [&](const StaticMapView& map, bool key) {
     VigoPlannerConfig cfg = VigoPlannerConfig::fromConfig(vigoPlusYaml());
     cfg.look_offset_deg = 0.0;
